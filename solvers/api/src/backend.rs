@@ -1,0 +1,116 @@
+//! The trait every solver backend implements.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::{ConeKind, FormError, Solution, StandardForm};
+
+/// What a backend can take.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Capabilities {
+    /// Integer columns.
+    pub integer: bool,
+    /// Second-order cones.
+    pub soc: bool,
+    /// Rotated second-order cones.
+    pub rsoc: bool,
+}
+
+impl Capabilities {
+    /// The first capability `form` needs that this backend lacks, by name.
+    ///
+    /// ```
+    /// use mixcone_api::{Capabilities, StandardForm};
+    /// let lp_only = Capabilities::default();
+    /// assert_eq!(lp_only.missing_for(&StandardForm::default()), None);
+    /// ```
+    pub fn missing_for(&self, form: &StandardForm) -> Option<&'static str> {
+        if form.has_integers() && !self.integer {
+            return Some("integer");
+        }
+        if form.has_cone(ConeKind::SecondOrder) && !self.soc {
+            return Some("soc");
+        }
+        if form.has_cone(ConeKind::RotatedSecondOrder) && !self.rsoc {
+            return Some("rsoc");
+        }
+        None
+    }
+}
+
+/// Options common to every backend. Numbers users tune, with documented defaults.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SolveOptions {
+    /// Wall-clock limit in seconds (default: none).
+    pub time_limit: Option<f64>,
+    /// Absolute optimality gap for mixed-integer solves (default 1e-6).
+    pub abs_gap: f64,
+    /// Relative optimality gap for mixed-integer solves (default 1e-6).
+    pub rel_gap: f64,
+    /// Limit on branch-and-bound nodes (default: none).
+    pub node_limit: Option<u64>,
+    /// Print the solver's own log (default false).
+    pub verbose: bool,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        SolveOptions {
+            time_limit: None,
+            abs_gap: 1e-6,
+            rel_gap: 1e-6,
+            node_limit: None,
+            verbose: false,
+        }
+    }
+}
+
+/// Why a backend could not even attempt a solve.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum BackendError {
+    /// The form needs a capability the backend lacks.
+    #[error("backend {backend} cannot take this model: it lacks the capability `{capability}`")]
+    Unsupported {
+        /// The backend.
+        backend: String,
+        /// The missing capability.
+        capability: &'static str,
+    },
+    /// The form is malformed.
+    #[error("invalid standard form: {0}")]
+    InvalidForm(#[from] FormError),
+    /// The underlying solver failed to set up.
+    #[error("backend {backend} failed: {message}")]
+    Solver {
+        /// The backend.
+        backend: String,
+        /// What it said.
+        message: String,
+    },
+}
+
+/// A solver backend: numbers in, a [`Solution`] out.
+pub trait Backend {
+    /// A short name (`clarabel`, `highs`, ...).
+    fn name(&self) -> &str;
+
+    /// What the backend can take.
+    fn capabilities(&self) -> Capabilities;
+
+    /// Solves `form`. Implementations validate the form, refuse what they cannot
+    /// take with [`BackendError::Unsupported`], and map statuses conservatively:
+    /// a status that is not a proof is never reported as one.
+    fn solve(&self, form: &StandardForm, options: &SolveOptions) -> Result<Solution, BackendError>;
+
+    /// Returns an error when `form` needs a capability this backend lacks.
+    fn ensure_supports(&self, form: &StandardForm) -> Result<(), BackendError> {
+        match self.capabilities().missing_for(form) {
+            Some(capability) => Err(BackendError::Unsupported {
+                backend: self.name().to_string(),
+                capability,
+            }),
+            None => Ok(()),
+        }
+    }
+}

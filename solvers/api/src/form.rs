@@ -1,0 +1,214 @@
+//! The numeric standard form every backend receives.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::{ConeKind, ConeRows, CscMatrix};
+
+/// Whether the objective is minimised or maximised.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Sense {
+    /// Minimise the objective.
+    #[default]
+    Minimize,
+    /// Maximise the objective.
+    Maximize,
+}
+
+/// A mixed-integer conic problem in numbers only:
+///
+/// ```text
+/// min or max  objective' x + objective_constant
+/// subject to  row_lower <= rows * x <= row_upper
+///             cones.matrix * x + cones.offset  in  K_1 x ... x K_p
+///             col_lower <= x <= col_upper,   x_j integer where integer[j]
+/// ```
+///
+/// Infinite bounds are `f64::INFINITY` / `f64::NEG_INFINITY`; equal lower and
+/// upper bounds make an equality.
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+pub struct StandardForm {
+    /// Direction of optimisation.
+    pub sense: Sense,
+    /// Linear objective coefficients, one per column.
+    pub objective: Vec<f64>,
+    /// Constant added to the objective.
+    pub objective_constant: f64,
+    /// Lower bound of every column.
+    pub col_lower: Vec<f64>,
+    /// Upper bound of every column.
+    pub col_upper: Vec<f64>,
+    /// Integrality of every column.
+    pub integer: Vec<bool>,
+    /// Linear rows, `nrows x ncols`.
+    pub rows: CscMatrix,
+    /// Lower bound of every linear row.
+    pub row_lower: Vec<f64>,
+    /// Upper bound of every linear row.
+    pub row_upper: Vec<f64>,
+    /// Conic rows.
+    pub cones: ConeRows,
+}
+
+/// A standard form whose parts do not fit together.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum FormError {
+    /// Two arrays that must have the same length do not.
+    #[error("dimension mismatch: {what} has length {found}, expected {expected}")]
+    Dimension {
+        /// Which array.
+        what: &'static str,
+        /// Its length.
+        found: usize,
+        /// The length it should have.
+        expected: usize,
+    },
+    /// A coefficient or bound is NaN, or infinite where only finite values fit.
+    #[error("non-finite number in {what} at index {index}")]
+    NonFinite {
+        /// Which array.
+        what: &'static str,
+        /// Position in it.
+        index: usize,
+    },
+    /// A lower bound exceeds its upper bound.
+    #[error("{what} {index} has lower bound {lower} above upper bound {upper}")]
+    EmptyInterval {
+        /// Columns or rows.
+        what: &'static str,
+        /// Which one.
+        index: usize,
+        /// Its lower bound.
+        lower: f64,
+        /// Its upper bound.
+        upper: f64,
+    },
+    /// A cone block is smaller than its kind allows, or the blocks do not cover the cone rows.
+    #[error("cone block {index}: {reason}")]
+    Cone {
+        /// Block index.
+        index: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A sparse matrix is malformed.
+    #[error(transparent)]
+    Matrix(#[from] crate::CscError),
+}
+
+impl StandardForm {
+    /// Number of columns (variables).
+    pub fn num_cols(&self) -> usize {
+        self.objective.len()
+    }
+
+    /// Number of linear rows.
+    pub fn num_rows(&self) -> usize {
+        self.row_lower.len()
+    }
+
+    /// True when some column is integer.
+    pub fn has_integers(&self) -> bool {
+        self.integer.iter().any(|&b| b)
+    }
+
+    /// True when some cone block is of the given kind.
+    pub fn has_cone(&self, kind: ConeKind) -> bool {
+        self.cones.blocks.iter().any(|b| b.kind == kind)
+    }
+
+    /// The objective value at `x` in the form's own sense.
+    pub fn objective_value(&self, x: &[f64]) -> f64 {
+        self.objective
+            .iter()
+            .zip(x)
+            .map(|(c, v)| c * v)
+            .sum::<f64>()
+            + self.objective_constant
+    }
+
+    /// Checks dimensions, finiteness of coefficients (bounds may be infinite,
+    /// never NaN), bound order and cone block sizes.
+    pub fn validate(&self) -> Result<(), FormError> {
+        let n = self.num_cols();
+        let m = self.num_rows();
+        let dim = |what, found, expected| {
+            if found == expected {
+                Ok(())
+            } else {
+                Err(FormError::Dimension {
+                    what,
+                    found,
+                    expected,
+                })
+            }
+        };
+        dim("col_lower", self.col_lower.len(), n)?;
+        dim("col_upper", self.col_upper.len(), n)?;
+        dim("integer", self.integer.len(), n)?;
+        dim("row_upper", self.row_upper.len(), m)?;
+        dim("rows (row count)", self.rows.nrows, m)?;
+        dim("rows (column count)", self.rows.ncols, n)?;
+        let k = self.cones.offset.len();
+        dim("cone matrix (row count)", self.cones.matrix.nrows, k)?;
+        dim("cone matrix (column count)", self.cones.matrix.ncols, n)?;
+        self.rows.check()?;
+        self.cones.matrix.check()?;
+        finite("objective", &self.objective)?;
+        finite("objective_constant", &[self.objective_constant])?;
+        finite("rows", &self.rows.nzval)?;
+        finite("cone matrix", &self.cones.matrix.nzval)?;
+        finite("cone offset", &self.cones.offset)?;
+        intervals("column", &self.col_lower, &self.col_upper)?;
+        intervals("row", &self.row_lower, &self.row_upper)?;
+        let mut covered = 0;
+        for (index, b) in self.cones.blocks.iter().enumerate() {
+            if b.dim < b.kind.min_dim() {
+                return Err(FormError::Cone {
+                    index,
+                    reason: format!("dimension {} below the minimum {}", b.dim, b.kind.min_dim()),
+                });
+            }
+            covered += b.dim;
+        }
+        if covered != k {
+            return Err(FormError::Cone {
+                index: self.cones.blocks.len(),
+                reason: format!("blocks cover {covered} rows but there are {k} cone rows"),
+            });
+        }
+        Ok(())
+    }
+}
+
+fn finite(what: &'static str, values: &[f64]) -> Result<(), FormError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(index) => Err(FormError::NonFinite { what, index }),
+        None => Ok(()),
+    }
+}
+
+fn intervals(what: &'static str, lower: &[f64], upper: &[f64]) -> Result<(), FormError> {
+    for (index, (&lo, &up)) in lower.iter().zip(upper).enumerate() {
+        if lo.is_nan() || up.is_nan() || lo == f64::INFINITY || up == f64::NEG_INFINITY {
+            return Err(FormError::NonFinite {
+                what: if what == "row" {
+                    "row bounds"
+                } else {
+                    "column bounds"
+                },
+                index,
+            });
+        }
+        if lo > up {
+            return Err(FormError::EmptyInterval {
+                what,
+                index,
+                lower: lo,
+                upper: up,
+            });
+        }
+    }
+    Ok(())
+}

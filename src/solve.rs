@@ -1,0 +1,191 @@
+//! Solving a model: lowering, backend choice, and the check of every answer
+//! against the original model before it is reported.
+
+use mixcone_api::{Backend, BackendError, SolveOptions, Status};
+use mixcone_clarabel::ClarabelBackend;
+use thiserror::Error;
+
+use crate::check::CheckReport;
+use crate::error::{LowerError, ModelError};
+use crate::{LinExpr, Model, Var};
+
+/// Why a solve could not produce an answer at all.
+#[derive(Debug, Error)]
+pub enum SolveError {
+    /// The model could not be lowered.
+    #[error(transparent)]
+    Lower(#[from] LowerError),
+    /// No registered backend has a capability the model needs.
+    #[error("no registered backend can take this model: none has the capability `{capability}`")]
+    NoBackend {
+        /// The first missing capability.
+        capability: &'static str,
+    },
+    /// The backend refused or failed.
+    #[error(transparent)]
+    Backend(#[from] BackendError),
+    /// The model is invalid.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+}
+
+/// A backend's answer, mapped back to the model's variables and checked.
+#[derive(Clone, Debug)]
+pub struct ModelSolution {
+    /// How the solve ended. An answer that fails [`Model::check`] is downgraded
+    /// to [`Status::NumericalError`], with the violations in `violations`.
+    pub status: Status,
+    /// Objective value of `values`, in the model's sense.
+    pub objective: Option<f64>,
+    /// Best proven bound on the optimum.
+    pub bound: Option<f64>,
+    /// One value per model variable, by index, when a point is known.
+    pub values: Option<Vec<f64>>,
+    /// Branch-and-bound nodes.
+    pub nodes: u64,
+    /// Solver iterations.
+    pub iterations: u64,
+    /// Wall-clock seconds of the backend.
+    pub seconds: f64,
+    /// Name of the backend that solved it.
+    pub backend: String,
+    /// The check of `values` against the original model.
+    pub check: CheckReport,
+}
+
+impl ModelSolution {
+    /// The value of a variable, when a point is known.
+    pub fn value(&self, v: Var) -> Option<f64> {
+        self.values.as_ref().and_then(|x| x.get(v.index()).copied())
+    }
+
+    /// The value of an expression, when a point is known.
+    pub fn eval(&self, e: &LinExpr) -> Option<f64> {
+        self.values.as_ref().map(|x| e.value(x))
+    }
+}
+
+/// Tolerance, relative to the size of the values, for the check of a backend's answer.
+pub const CHECK_TOLERANCE: f64 = 1e-6;
+
+/// An ordered list of backends; the first one that can take a model solves it.
+pub struct Registry {
+    backends: Vec<Box<dyn Backend>>,
+}
+
+impl Default for Registry {
+    /// The default registry: Clarabel for LP and SOCP.
+    fn default() -> Self {
+        Registry {
+            backends: vec![Box::new(ClarabelBackend::default())],
+        }
+    }
+}
+
+impl Registry {
+    /// An empty registry.
+    pub fn empty() -> Self {
+        Registry {
+            backends: Vec::new(),
+        }
+    }
+
+    /// Adds a backend at the end (lowest priority).
+    pub fn register(&mut self, backend: Box<dyn Backend>) -> &mut Self {
+        self.backends.push(backend);
+        self
+    }
+
+    /// Names of the registered backends in priority order.
+    pub fn names(&self) -> Vec<&str> {
+        self.backends.iter().map(|b| b.name()).collect()
+    }
+
+    /// The first backend that can take `form`, or the first capability none has.
+    pub fn choose(&self, form: &mixcone_api::StandardForm) -> Result<&dyn Backend, SolveError> {
+        let mut missing = None;
+        for b in &self.backends {
+            match b.capabilities().missing_for(form) {
+                None => return Ok(b.as_ref()),
+                Some(cap) => missing = missing.or(Some(cap)),
+            }
+        }
+        Err(SolveError::NoBackend {
+            capability: missing.unwrap_or("any backend"),
+        })
+    }
+}
+
+impl Model {
+    /// Solves with the default registry and default options.
+    pub fn solve(&self) -> Result<ModelSolution, SolveError> {
+        self.solve_in(&Registry::default(), &SolveOptions::default())
+    }
+
+    /// Solves with the first backend of `registry` that can take the model.
+    pub fn solve_in(
+        &self,
+        registry: &Registry,
+        options: &SolveOptions,
+    ) -> Result<ModelSolution, SolveError> {
+        let lowered = self.lower()?;
+        let backend = registry.choose(&lowered.form)?;
+        self.solve_lowered(&lowered, backend, options)
+    }
+
+    /// Solves with one given backend: swapping a backend is this one call.
+    ///
+    /// ```
+    /// use mixcone::{Model, SolveOptions};
+    /// use mixcone_clarabel::ClarabelBackend;
+    /// let mut m = Model::new();
+    /// let x = m.continuous(1.0, 2.0).unwrap();
+    /// m.minimize(x).unwrap();
+    /// let sol = m.solve_with(&ClarabelBackend::default(), &SolveOptions::default()).unwrap();
+    /// assert!((sol.value(x).unwrap() - 1.0).abs() < 1e-6);
+    /// ```
+    pub fn solve_with(
+        &self,
+        backend: &dyn Backend,
+        options: &SolveOptions,
+    ) -> Result<ModelSolution, SolveError> {
+        let lowered = self.lower()?;
+        self.solve_lowered(&lowered, backend, options)
+    }
+
+    fn solve_lowered(
+        &self,
+        lowered: &crate::Lowered,
+        backend: &dyn Backend,
+        options: &SolveOptions,
+    ) -> Result<ModelSolution, SolveError> {
+        let raw = backend.solve(&lowered.form, options)?;
+        let values = raw.x.as_ref().map(|x| lowered.model_values(x));
+        let mut status = raw.status;
+        let mut check = CheckReport::default();
+        let mut objective = raw.objective;
+        if let Some(v) = &values {
+            let scale = v.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            check = self.check(v, CHECK_TOLERANCE * scale)?;
+            objective = Some(self.objective_value(v));
+            if !check.is_feasible() && status == Status::Optimal {
+                status = Status::NumericalError;
+            }
+        }
+        Ok(ModelSolution {
+            status,
+            objective: if status == Status::Unbounded {
+                None
+            } else {
+                objective
+            },
+            bound: raw.bound,
+            values,
+            nodes: raw.nodes,
+            iterations: raw.iterations,
+            seconds: raw.seconds,
+            backend: backend.name().to_string(),
+            check,
+        })
+    }
+}
