@@ -15,7 +15,7 @@ use thiserror::Error;
 /// assert_eq!(a.get(1, 0), 4.0); // duplicates are summed
 /// assert_eq!(a.nnz(), 2);
 /// ```
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CscMatrix {
     /// Number of rows.
     pub nrows: usize,
@@ -47,6 +47,13 @@ pub enum CscError {
     /// The compressed arrays disagree with each other.
     #[error("inconsistent CSC structure: {0}")]
     Structure(String),
+}
+
+impl Default for CscMatrix {
+    /// The empty `0 x 0` matrix.
+    fn default() -> Self {
+        CscMatrix::zeros(0, 0)
+    }
 }
 
 impl CscMatrix {

@@ -149,10 +149,15 @@ impl StandardForm {
         dim("integer", self.integer.len(), n)?;
         dim("row_upper", self.row_upper.len(), m)?;
         dim("rows (row count)", self.rows.nrows, m)?;
-        dim("rows (column count)", self.rows.ncols, n)?;
+        // An empty matrix (no rows) fits any number of columns.
+        if m > 0 {
+            dim("rows (column count)", self.rows.ncols, n)?;
+        }
         let k = self.cones.offset.len();
         dim("cone matrix (row count)", self.cones.matrix.nrows, k)?;
-        dim("cone matrix (column count)", self.cones.matrix.ncols, n)?;
+        if k > 0 {
+            dim("cone matrix (column count)", self.cones.matrix.ncols, n)?;
+        }
         self.rows.check()?;
         self.cones.matrix.check()?;
         finite("objective", &self.objective)?;

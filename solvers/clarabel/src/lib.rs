@@ -11,7 +11,7 @@
 //! feasible point; otherwise the problem is infeasible.
 //!
 //! ```
-//! use mixcone_api::{Backend, CscMatrix, Sense, SolveOptions, StandardForm, Status};
+//! use mixcone_api::{Backend, Sense, SolveOptions, StandardForm, Status};
 //! use mixcone_clarabel::ClarabelBackend;
 //!
 //! // minimise x subject to x >= 2
@@ -21,8 +21,6 @@
 //!     col_lower: vec![2.0],
 //!     col_upper: vec![f64::INFINITY],
 //!     integer: vec![false],
-//!     rows: CscMatrix::zeros(0, 1),
-//!     cones: mixcone_api::ConeRows { matrix: CscMatrix::zeros(0, 1), ..Default::default() },
 //!     ..Default::default()
 //! };
 //! let sol = ClarabelBackend::default().solve(&form, &SolveOptions::default()).unwrap();
