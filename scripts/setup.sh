@@ -17,13 +17,18 @@ mixcone_tools="$mixcone_root/.tools/py"
 
 mixcone_log() { printf 'setup: %s\n' "$*" >&2; }
 
+mixcone_has_libclang() {
+  # libclang.so or libclang-<version>.so (not libclang-cpp, which bindgen cannot use)
+  compgen -G "$1/libclang.so*" >/dev/null || compgen -G "$1/libclang-[0-9]*.so*" >/dev/null
+}
+
 mixcone_find_libclang() {
   local dir
-  if [ -n "${LIBCLANG_PATH:-}" ] && ls "$LIBCLANG_PATH"/libclang*.so* >/dev/null 2>&1; then
+  if [ -n "${LIBCLANG_PATH:-}" ] && mixcone_has_libclang "$LIBCLANG_PATH"; then
     return 0
   fi
   for dir in /usr/lib/llvm-*/lib /usr/lib/x86_64-linux-gnu /usr/lib64 /usr/lib "$mixcone_tools/clang/native"; do
-    if ls "$dir"/libclang.so* "$dir"/libclang-*.so* >/dev/null 2>&1; then
+    if [ -d "$dir" ] && mixcone_has_libclang "$dir"; then
       export LIBCLANG_PATH="$dir"
       return 0
     fi
@@ -49,9 +54,12 @@ mixcone_setup() {
   fi
   if [ "${MIXCONE_SETUP:-}" != pip ] && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
     mixcone_log "installing cmake and libclang-dev with apt-get"
-    if { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq cmake libclang-dev; } >&2; then
+    mkdir -p "$mixcone_root/.tools"
+    local log="$mixcone_root/.tools/apt.log"
+    if { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq cmake libclang-dev; } >"$log" 2>&1; then
       mixcone_have_tools && return 0
     fi
+    tail -n 5 "$log" >&2
     mixcone_log "apt-get did not provide them; trying PyPI wheels"
   fi
   local py

@@ -154,6 +154,11 @@ impl Var {
     pub fn equals(self, rhs: impl Into<LinExpr>) -> LinearRow {
         LinExpr::from(self).equals(rhs)
     }
+
+    /// `lower <= self <= upper` as a row.
+    pub fn between(self, lower: f64, upper: f64) -> LinearRow {
+        LinExpr::from(self).between(lower, upper)
+    }
 }
 
 impl From<Var> for LinExpr {

@@ -30,6 +30,7 @@
 
 mod check;
 mod constraint;
+mod encode;
 mod error;
 mod expr;
 mod grid;
@@ -46,6 +47,7 @@ pub use constraint::{
     BigMRow, Constraint, GridSos2, Indicator, LinearRow, PiecewiseLinear, RotatedCone,
     SecondOrderCone, SosSet,
 };
+pub use encode::{bits_for, EncodeError, Encoded, EncodingOptions, SosEncoding};
 pub use error::{LowerError, ModelError};
 pub use expr::LinExpr;
 pub use grid::Grid;

@@ -3,9 +3,11 @@
 
 use mixcone_api::{Backend, BackendError, SolveOptions, Status};
 use mixcone_clarabel::ClarabelBackend;
+use mixcone_highs::HighsBackend;
 use thiserror::Error;
 
 use crate::check::CheckReport;
+use crate::encode::{EncodeError, EncodingOptions};
 use crate::error::{LowerError, ModelError};
 use crate::{LinExpr, Model, Var};
 
@@ -15,15 +17,22 @@ pub enum SolveError {
     /// The model could not be lowered.
     #[error(transparent)]
     Lower(#[from] LowerError),
-    /// No registered backend has a capability the model needs.
-    #[error("no registered backend can take this model: none has the capability `{capability}`")]
+    /// No registered backend has every capability the model needs.
+    #[error("no registered backend can take this model (it needs {needs}): {refusals}")]
     NoBackend {
-        /// The first missing capability.
+        /// What the model needs, e.g. `integer + soc`.
+        needs: String,
+        /// Each backend with the first capability it lacks, e.g. `clarabel lacks integer`.
+        refusals: String,
+        /// The first capability the first backend lacks.
         capability: &'static str,
     },
     /// The backend refused or failed.
     #[error(transparent)]
     Backend(#[from] BackendError),
+    /// The model could not be encoded.
+    #[error(transparent)]
+    Encode(#[from] EncodeError),
     /// The model is invalid.
     #[error(transparent)]
     Model(#[from] ModelError),
@@ -74,10 +83,10 @@ pub struct Registry {
 }
 
 impl Default for Registry {
-    /// The default registry: Clarabel for LP and SOCP.
+    /// The default registry: Clarabel for LP and SOCP, HiGHS for MILP.
     fn default() -> Self {
         Registry {
-            backends: vec![Box::new(ClarabelBackend::default())],
+            backends: vec![Box::new(ClarabelBackend::default()), Box::new(HighsBackend::default())],
         }
     }
 }
@@ -103,15 +112,25 @@ impl Registry {
 
     /// The first backend that can take `form`, or the first capability none has.
     pub fn choose(&self, form: &mixcone_api::StandardForm) -> Result<&dyn Backend, SolveError> {
-        let mut missing = None;
+        let mut refusals = Vec::new();
+        let mut first = None;
         for b in &self.backends {
             match b.capabilities().missing_for(form) {
                 None => return Ok(b.as_ref()),
-                Some(cap) => missing = missing.or(Some(cap)),
+                Some(cap) => {
+                    first = first.or(Some(cap));
+                    refusals.push(format!("{} lacks {cap}", b.name()));
+                }
             }
         }
         Err(SolveError::NoBackend {
-            capability: missing.unwrap_or("any backend"),
+            needs: mixcone_api::Capabilities::required_by(form).describe(),
+            refusals: if refusals.is_empty() {
+                "no backend is registered".to_string()
+            } else {
+                refusals.join("; ")
+            },
+            capability: first.unwrap_or("any backend"),
         })
     }
 }
@@ -122,15 +141,9 @@ impl Model {
         self.solve_in(&Registry::default(), &SolveOptions::default())
     }
 
-    /// Solves with the first backend of `registry` that can take the model.
-    pub fn solve_in(
-        &self,
-        registry: &Registry,
-        options: &SolveOptions,
-    ) -> Result<ModelSolution, SolveError> {
-        let lowered = self.lower()?;
-        let backend = registry.choose(&lowered.form)?;
-        self.solve_lowered(&lowered, backend, options)
+    /// Solves with the first backend of `registry` that can take the (encoded) model.
+    pub fn solve_in(&self, registry: &Registry, options: &SolveOptions) -> Result<ModelSolution, SolveError> {
+        self.solve_encoded(|form| registry.choose(form), options, &EncodingOptions::default())
     }
 
     /// Solves with one given backend: swapping a backend is this one call.
@@ -144,23 +157,47 @@ impl Model {
     /// let sol = m.solve_with(&ClarabelBackend::default(), &SolveOptions::default()).unwrap();
     /// assert!((sol.value(x).unwrap() - 1.0).abs() < 1e-6);
     /// ```
-    pub fn solve_with(
-        &self,
-        backend: &dyn Backend,
-        options: &SolveOptions,
-    ) -> Result<ModelSolution, SolveError> {
-        let lowered = self.lower()?;
-        self.solve_lowered(&lowered, backend, options)
+    pub fn solve_with(&self, backend: &dyn Backend, options: &SolveOptions) -> Result<ModelSolution, SolveError> {
+        self.solve_with_encoding(backend, options, &EncodingOptions::default())
     }
 
-    fn solve_lowered(
+    /// Solves with one given backend and the given choice of encodings.
+    pub fn solve_with_encoding(
         &self,
-        lowered: &crate::Lowered,
         backend: &dyn Backend,
         options: &SolveOptions,
+        encoding: &EncodingOptions,
     ) -> Result<ModelSolution, SolveError> {
+        self.solve_encoded(|_| Ok(backend), options, encoding)
+    }
+
+    /// Encodes (when the model needs it), lowers, lets `choose` pick the backend
+    /// for the standard form, solves, lifts the point back and checks it
+    /// against this, the original, model.
+    fn solve_encoded<'b>(
+        &self,
+        choose: impl FnOnce(&mixcone_api::StandardForm) -> Result<&'b dyn Backend, SolveError>,
+        options: &SolveOptions,
+        encoding: &EncodingOptions,
+    ) -> Result<ModelSolution, SolveError> {
+        let encoded = if self.stats().needs_encoding() {
+            Some(self.encode(encoding)?)
+        } else {
+            None
+        };
+        let lowered = match &encoded {
+            Some(e) => e.model.lower()?,
+            None => self.lower()?,
+        };
+        let backend = choose(&lowered.form)?;
         let raw = backend.solve(&lowered.form, options)?;
-        let values = raw.x.as_ref().map(|x| lowered.model_values(x));
+        let values = raw.x.as_ref().map(|x| {
+            let v = lowered.model_values(x);
+            match &encoded {
+                Some(e) => e.lift(&v),
+                None => v,
+            }
+        });
         let mut status = raw.status;
         let mut check = CheckReport::default();
         let mut objective = raw.objective;
@@ -174,11 +211,7 @@ impl Model {
         }
         Ok(ModelSolution {
             status,
-            objective: if status == Status::Unbounded {
-                None
-            } else {
-                objective
-            },
+            objective: if status == Status::Unbounded { None } else { objective },
             bound: raw.bound,
             values,
             nodes: raw.nodes,

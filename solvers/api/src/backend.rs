@@ -17,6 +17,33 @@ pub struct Capabilities {
 }
 
 impl Capabilities {
+    /// The capabilities `form` needs.
+    ///
+    /// ```
+    /// use mixcone_api::{Capabilities, StandardForm};
+    /// assert_eq!(Capabilities::required_by(&StandardForm::default()), Capabilities::default());
+    /// ```
+    pub fn required_by(form: &StandardForm) -> Capabilities {
+        Capabilities {
+            integer: form.has_integers(),
+            soc: form.has_cone(ConeKind::SecondOrder),
+            rsoc: form.has_cone(ConeKind::RotatedSecondOrder),
+        }
+    }
+
+    /// The names of the capabilities that are set, joined by ` + ` (`continuous linear` when none).
+    pub fn describe(&self) -> String {
+        let names: Vec<&str> = [(self.integer, "integer"), (self.soc, "soc"), (self.rsoc, "rsoc")]
+            .into_iter()
+            .filter_map(|(on, n)| on.then_some(n))
+            .collect();
+        if names.is_empty() {
+            "continuous linear".to_string()
+        } else {
+            names.join(" + ")
+        }
+    }
+
     /// The first capability `form` needs that this backend lacks, by name.
     ///
     /// ```

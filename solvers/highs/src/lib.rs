@@ -1,2 +1,206 @@
-//! placeholder
-pub use highs;
+//! HiGHS backend for mixcone: LP and MILP.
+//!
+//! A form with cone blocks is refused ([`BackendError::Unsupported`] naming
+//! `soc` or `rsoc`). HiGHS's `UnboundedOrInfeasible` is resolved by a second
+//! solve with a zero objective, so `Unbounded` and `Infeasible` are always proofs;
+//! limits report the incumbent (when HiGHS has one) and the dual bound.
+//!
+//! ```
+//! use mixcone_api::{Backend, CscMatrix, Sense, SolveOptions, StandardForm, Status};
+//! use mixcone_highs::HighsBackend;
+//!
+//! // maximise x + y  subject to  2x + 2y <= 3, x, y binary  ->  1
+//! let form = StandardForm {
+//!     sense: Sense::Maximize,
+//!     objective: vec![1.0, 1.0],
+//!     col_lower: vec![0.0, 0.0],
+//!     col_upper: vec![1.0, 1.0],
+//!     integer: vec![true, true],
+//!     rows: CscMatrix::from_triplets(1, 2, &[(0, 0, 2.0), (0, 1, 2.0)]).unwrap(),
+//!     row_lower: vec![f64::NEG_INFINITY],
+//!     row_upper: vec![3.0],
+//!     ..Default::default()
+//! };
+//! let sol = HighsBackend::default().solve(&form, &SolveOptions::default()).unwrap();
+//! assert_eq!(sol.status, Status::Optimal);
+//! assert!((sol.objective.unwrap() - 1.0).abs() < 1e-9);
+//! ```
+
+use std::time::Instant;
+
+use highs::{ColProblem, HighsModelStatus, HighsOptionValue, HighsSolutionStatus, Row};
+use mixcone_api::{Backend, BackendError, Capabilities, Sense, Solution, SolveOptions, StandardForm, Status};
+
+/// The HiGHS solver as a mixcone backend.
+#[derive(Clone, Debug, Default)]
+pub struct HighsBackend {
+    /// Threads HiGHS may use (default: its own choice).
+    pub threads: Option<u32>,
+}
+
+/// What one HiGHS run ended with.
+struct Run {
+    status: HighsModelStatus,
+    x: Option<Vec<f64>>,
+    objective: f64,
+    dual_bound: Option<f64>,
+    nodes: u64,
+    iterations: u64,
+}
+
+impl HighsBackend {
+    fn run(&self, form: &StandardForm, zero_objective: bool, options: &SolveOptions) -> Result<Run, BackendError> {
+        let mut problem = ColProblem::default();
+        let rows: Vec<Row> = (0..form.num_rows())
+            .map(|i| problem.add_row(form.row_lower[i]..=form.row_upper[i]))
+            .collect();
+        for j in 0..form.num_cols() {
+            let cost = if zero_objective { 0.0 } else { form.objective[j] };
+            let entries = if form.rows.ncols == form.num_cols() {
+                form.rows.colptr[j]..form.rows.colptr[j + 1]
+            } else {
+                0..0
+            };
+            let factors = entries.map(|k| (rows[form.rows.rowval[k]], form.rows.nzval[k]));
+            problem.add_column_with_integrality(
+                cost,
+                form.col_lower[j]..=form.col_upper[j],
+                factors,
+                form.integer[j],
+            );
+        }
+        let sense = match form.sense {
+            Sense::Minimize => highs::Sense::Minimise,
+            Sense::Maximize => highs::Sense::Maximise,
+        };
+        let mut model = problem
+            .try_optimise(sense)
+            .map_err(|e| self.error(format!("HiGHS refused the problem: {e:?}")))?;
+        if !options.verbose {
+            model.make_quiet();
+        }
+        if let Some(t) = options.time_limit {
+            self.option(&mut model, "time_limit", t.max(0.0))?;
+        }
+        self.option(&mut model, "mip_rel_gap", options.rel_gap)?;
+        self.option(&mut model, "mip_abs_gap", options.abs_gap)?;
+        if let Some(n) = options.node_limit {
+            self.option(&mut model, "mip_max_nodes", i32::try_from(n).unwrap_or(i32::MAX))?;
+        }
+        if let Some(t) = self.threads {
+            self.option(&mut model, "threads", i32::try_from(t.max(1)).unwrap_or(1))?;
+        }
+        let solved = model
+            .try_solve()
+            .map_err(|e| self.error(format!("HiGHS failed: {e:?}")))?;
+        let status = solved.status();
+        let has_point = matches!(solved.primal_solution_status(), HighsSolutionStatus::Feasible);
+        let x = has_point.then(|| solved.get_solution().columns().to_vec());
+        let mip = form.has_integers();
+        let dual_bound = if mip {
+            solved.double_info_value(c"mip_dual_bound").ok().filter(|b| b.is_finite())
+        } else {
+            None
+        };
+        let nodes = if mip {
+            solved.int_info_value(c"mip_node_count").unwrap_or(0).max(0) as u64
+        } else {
+            0
+        };
+        Ok(Run {
+            status,
+            x,
+            objective: solved.objective_value(),
+            dual_bound,
+            nodes,
+            iterations: solved.simplex_iteration_count().max(0) as u64,
+        })
+    }
+
+    fn option<V: HighsOptionValue>(&self, model: &mut highs::Model, name: &str, value: V) -> Result<(), BackendError> {
+        model
+            .try_set_option(name, value)
+            .map_err(|_| self.error(format!("HiGHS rejected the option {name}")))
+    }
+
+    fn error(&self, message: String) -> BackendError {
+        BackendError::Solver {
+            backend: self.name().to_string(),
+            message,
+        }
+    }
+}
+
+impl Backend for HighsBackend {
+    fn name(&self) -> &str {
+        "highs"
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities {
+            integer: true,
+            soc: false,
+            rsoc: false,
+        }
+    }
+
+    fn solve(&self, form: &StandardForm, options: &SolveOptions) -> Result<Solution, BackendError> {
+        let start = Instant::now();
+        form.validate()?;
+        self.ensure_supports(form)?;
+        let mut solution = Solution::with_status(Status::NumericalError);
+        if form.num_cols() == 0 {
+            // HiGHS reports an empty model as such; the answer is the constant.
+            let feasible = (0..form.num_rows()).all(|i| form.row_lower[i] <= 0.0 && 0.0 <= form.row_upper[i]);
+            solution.status = if feasible { Status::Optimal } else { Status::Infeasible };
+            if feasible {
+                solution.objective = Some(form.objective_constant);
+                solution.bound = solution.objective;
+                solution.x = Some(Vec::new());
+            }
+            return Ok(solution);
+        }
+        let run = self.run(form, false, options)?;
+        solution.nodes = run.nodes;
+        solution.iterations = run.iterations;
+        let objective = run.objective + form.objective_constant;
+        let bound = run.dual_bound.map(|b| b + form.objective_constant);
+        match run.status {
+            HighsModelStatus::Optimal => {
+                solution.status = Status::Optimal;
+                solution.objective = Some(objective);
+                solution.bound = bound.or(Some(objective));
+                solution.x = run.x;
+            }
+            HighsModelStatus::Infeasible => solution.status = Status::Infeasible,
+            HighsModelStatus::Unbounded | HighsModelStatus::UnboundedOrInfeasible => {
+                // Decide between the two with a feasibility solve.
+                let feasibility = self.run(form, true, options)?;
+                solution.status = match feasibility.status {
+                    HighsModelStatus::Optimal => {
+                        solution.x = feasibility.x;
+                        Status::Unbounded
+                    }
+                    HighsModelStatus::Infeasible => Status::Infeasible,
+                    _ => Status::NumericalError,
+                };
+            }
+            other => {
+                solution.status = match other {
+                    HighsModelStatus::ReachedTimeLimit => Status::TimeLimit,
+                    HighsModelStatus::ReachedIterationLimit | HighsModelStatus::ReachedSolutionLimit => {
+                        Status::NodeLimit
+                    }
+                    _ => Status::NumericalError,
+                };
+                if run.x.is_some() {
+                    solution.objective = Some(objective);
+                    solution.x = run.x;
+                }
+                solution.bound = bound;
+            }
+        }
+        solution.seconds = start.elapsed().as_secs_f64();
+        Ok(solution)
+    }
+}

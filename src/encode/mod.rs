@@ -1,0 +1,290 @@
+//! The encoding pass: every constraint that no backend takes natively (SOS1,
+//! SOS2, grids, piecewise-linear functions, indicators) is rewritten into linear
+//! rows and binaries; rows, cones and explicit big-M rows pass through.
+//!
+//! The encoded model keeps the original variables first, at the same indices
+//! and with the same names, and appends its auxiliary variables after them, so
+//! lifting a solution back is taking the first `original_vars` values.
+//!
+//! ```
+//! use mixcone::{Constraint, EncodingOptions, Model, VarDef};
+//! let mut m = Model::new();
+//! let w = m.add_vars(9, VarDef::continuous().bounds(0.0, 1.0)).unwrap();
+//! m.add(w.iter().sum::<mixcone::LinExpr>().equals(1.0)).unwrap();
+//! m.add(Constraint::sos2(w.clone(), (0..9).map(f64::from).collect::<Vec<_>>())).unwrap();
+//! let enc = m.encode(&EncodingOptions::default()).unwrap();
+//! assert_eq!(enc.model.stats().binaries, 3); // ceil(log2(8)) for 8 segments
+//! assert!(enc.model.lower().is_ok());
+//! ```
+
+mod gray;
+mod indicator;
+mod members;
+mod sos;
+
+use std::collections::{BTreeMap, HashSet};
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+pub use gray::bits_for;
+
+use crate::constraint::{Constraint, GridSos2, PiecewiseLinear};
+use crate::error::{constraint_place, ModelError};
+use crate::var::VarDef;
+use crate::{LinExpr, Model, Var};
+
+use members::MemberBounds;
+
+/// How an SOS set (and the SOS2 sets inside grids and piecewise-linear
+/// functions) is turned into binaries.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SosEncoding {
+    /// Logarithmic: SOS1 with `ceil(log2 n)` binaries (binary codes), SOS2 with
+    /// `ceil(log2(n-1))` binaries (Gray codes), two rows per binary.
+    #[default]
+    Logarithmic,
+    /// One binary per member (SOS1, one-hot) or per segment (SOS2).
+    Linear,
+}
+
+/// Options of the encoding pass: a model-wide default and per-constraint choices.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct EncodingOptions {
+    /// The encoding of every SOS set, grid and piecewise-linear function not overridden.
+    pub sos: SosEncoding,
+    /// Per-constraint choices, by constraint index.
+    pub overrides: BTreeMap<usize, SosEncoding>,
+}
+
+impl EncodingOptions {
+    /// The encoding chosen for the constraint at `index`.
+    pub fn for_constraint(&self, index: usize) -> SosEncoding {
+        self.overrides.get(&index).copied().unwrap_or(self.sos)
+    }
+}
+
+/// Why a model could not be encoded.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum EncodeError {
+    /// An SOS member that is not a convex weight has an infinite bound.
+    #[error("{place}: SOS member `{var}` needs finite bounds (it is not one of a set of convex weights summing to 1)")]
+    UnboundedSosMember {
+        /// The SOS constraint.
+        place: String,
+        /// The member's name.
+        var: String,
+    },
+    /// An indicator row whose big-M needs a bound that is infinite.
+    #[error("{place}: big-M for the indicator row needs a finite {side} bound on `{var}`")]
+    UnboundedIndicator {
+        /// The indicator constraint.
+        place: String,
+        /// The variable.
+        var: String,
+        /// `lower` or `upper`.
+        side: &'static str,
+    },
+    /// The model is invalid.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+}
+
+/// An encoded model and the map back to the original.
+#[derive(Clone, Debug)]
+pub struct Encoded {
+    /// The encoded model: only rows, cones, explicit big-M rows, bounds and integrality.
+    pub model: Model,
+    /// Number of original variables (the first ones of `model`).
+    pub original_vars: usize,
+    /// For every constraint of `model`, the index of the original constraint it comes from.
+    pub origin: Vec<usize>,
+}
+
+impl Encoded {
+    /// Values of the original variables from values of the encoded model's.
+    pub fn lift(&self, values: &[f64]) -> Vec<f64> {
+        values[..self.original_vars.min(values.len())].to_vec()
+    }
+
+    /// The handle in the encoded model of an original variable.
+    pub fn var(&self, original: Var) -> Option<Var> {
+        (original.index() < self.original_vars)
+            .then(|| self.model.var_at(original.index()))
+            .flatten()
+    }
+}
+
+/// The state of one run of the pass.
+pub(crate) struct Encoder<'a> {
+    pub(crate) out: Model,
+    pub(crate) origin: Vec<usize>,
+    source: &'a Model,
+    convex_sets: HashSet<Vec<usize>>,
+    /// Index and label (`name` or `c<index>`) of the constraint being encoded.
+    pub(crate) current: (usize, String),
+}
+
+impl<'a> Encoder<'a> {
+    /// Adds a constraint of the encoded model that comes from the current original one.
+    pub(crate) fn push(&mut self, c: impl Into<Constraint>) -> Result<(), ModelError> {
+        self.out.add(c)?;
+        self.origin.push(self.current.0);
+        Ok(())
+    }
+
+    /// Adds an auxiliary variable named after the current constraint when the name is free.
+    pub(crate) fn aux(&mut self, def: VarDef, suffix: &str) -> Result<Var, ModelError> {
+        let name = format!("{}.{suffix}", self.current.1);
+        if self.out.var_by_name(&name).is_none() {
+            self.out.add_var(def.named(name))
+        } else {
+            self.out.add_var(def)
+        }
+    }
+
+    pub(crate) fn place(&self) -> String {
+        constraint_place(self.current.0, self.source.constraint_name(self.current.0))
+    }
+
+    /// How the members of a set are bounded: convex weights, or finite bounds.
+    pub(crate) fn member_bounds(&self, members: &[Var]) -> Result<MemberBounds, EncodeError> {
+        let mut key: Vec<usize> = members.iter().map(|v| v.index()).collect();
+        key.sort_unstable();
+        let nonnegative = members.iter().all(|&v| self.out.vars[v.index()].lower >= 0.0);
+        if nonnegative && self.convex_sets.contains(&key) {
+            return Ok(MemberBounds::Convex);
+        }
+        let mut bounds = Vec::with_capacity(members.len());
+        for &v in members {
+            let d = &self.out.vars[v.index()];
+            if !(d.lower.is_finite() && d.upper.is_finite()) {
+                return Err(EncodeError::UnboundedSosMember {
+                    place: self.place(),
+                    var: self.out.var_name(v).to_string(),
+                });
+            }
+            bounds.push((d.lower, d.upper));
+        }
+        Ok(MemberBounds::Bounded(bounds))
+    }
+}
+
+impl Model {
+    /// Runs the encoding pass (see the module documentation of [`Encoded`]).
+    pub fn encode(&self, options: &EncodingOptions) -> Result<Encoded, EncodeError> {
+        let mut out = Model::new();
+        for def in &self.vars {
+            out.add_var(def.clone())?;
+        }
+        let mut enc = Encoder {
+            out,
+            origin: Vec::with_capacity(self.constraints.len()),
+            source: self,
+            convex_sets: convex_sets(self),
+            current: (0, String::new()),
+        };
+        let id = enc.out.id;
+        for (index, c) in self.constraints.iter().enumerate() {
+            let mut c = c.clone();
+            for v in c.vars_mut() {
+                v.model = id;
+            }
+            let name = self.constraint_names[index].clone();
+            enc.current = (index, name.clone().unwrap_or_else(|| format!("c{index}")));
+            let encoding = options.for_constraint(index);
+            match c {
+                Constraint::Linear(_)
+                | Constraint::BigM(_)
+                | Constraint::SecondOrderCone(_)
+                | Constraint::RotatedCone(_) => {
+                    match name {
+                        Some(n) => enc.out.add_named(n, c)?,
+                        None => enc.out.add(c)?,
+                    };
+                    enc.origin.push(index);
+                }
+                Constraint::Sos1(s) => {
+                    let members = s.ordered();
+                    let bounds = enc.member_bounds(&members)?;
+                    sos::encode_sos1(&mut enc, &members, &bounds, encoding)?;
+                }
+                Constraint::Sos2(s) => {
+                    let members = s.ordered();
+                    let bounds = enc.member_bounds(&members)?;
+                    sos::encode_sos2(&mut enc, &members, &bounds, encoding)?;
+                }
+                Constraint::Grid(g) => encode_grid(&mut enc, &g, encoding)?,
+                Constraint::PiecewiseLinear(p) => encode_piecewise(&mut enc, &p, encoding)?,
+                Constraint::Indicator(i) => indicator::encode_indicator(&mut enc, &i)?,
+            }
+        }
+        let mut objective = self.objective.clone();
+        for v in objective.vars_mut() {
+            v.model = id;
+        }
+        enc.out.set_objective(self.sense, objective)?;
+        Ok(Encoded {
+            model: enc.out,
+            original_vars: self.vars.len(),
+            origin: enc.origin,
+        })
+    }
+}
+
+/// The sets of variables that some equality row sums to exactly 1 with unit coefficients.
+fn convex_sets(model: &Model) -> HashSet<Vec<usize>> {
+    let mut sets = HashSet::new();
+    for c in &model.constraints {
+        if let Constraint::Linear(r) = c {
+            if r.lower != r.upper || r.upper - r.expr.constant() != 1.0 {
+                continue;
+            }
+            let terms = r.expr.merged_terms();
+            if terms.len() >= 2 && terms.iter().all(|(_, a)| *a == 1.0) {
+                sets.insert(terms.iter().map(|(v, _)| v.index()).collect());
+            }
+        }
+    }
+    sets
+}
+
+/// A grid: `sum w = 1`, explicit marginal variables per axis (one row each),
+/// and one SOS2 of convex weights per axis marginal.
+fn encode_grid(enc: &mut Encoder<'_>, g: &GridSos2, encoding: SosEncoding) -> Result<(), EncodeError> {
+    enc.push(g.weights.iter().sum::<LinExpr>().equals(1.0))?;
+    if g.axes.len() == 1 {
+        return sos::encode_sos2(enc, &g.weights, &MemberBounds::Convex, encoding);
+    }
+    for (axis, points) in g.axes.iter().enumerate() {
+        let mut sums = vec![LinExpr::new(); points.len()];
+        for (flat, &w) in g.weights.iter().enumerate() {
+            sums[g.multi_index(flat)[axis]].add_term(w, 1.0);
+        }
+        let mut marginal = Vec::with_capacity(points.len());
+        for (j, sum) in sums.into_iter().enumerate() {
+            let mu = enc.aux(VarDef::continuous().bounds(0.0, 1.0), &format!("mu{axis}[{j}]"))?;
+            enc.push(sum.equals(mu))?;
+            marginal.push(mu);
+        }
+        sos::encode_sos2(enc, &marginal, &MemberBounds::Convex, encoding)?;
+    }
+    Ok(())
+}
+
+/// `y = f(x)`: convex weights on the breakpoints, `x` and `y` their
+/// interpolation, and an SOS2 on the weights.
+fn encode_piecewise(enc: &mut Encoder<'_>, p: &PiecewiseLinear, encoding: SosEncoding) -> Result<(), EncodeError> {
+    let mut lambda = Vec::with_capacity(p.xs.len());
+    for i in 0..p.xs.len() {
+        lambda.push(enc.aux(VarDef::continuous().bounds(0.0, 1.0), &format!("lambda[{i}]"))?);
+    }
+    enc.push(lambda.iter().sum::<LinExpr>().equals(1.0))?;
+    let x: LinExpr = lambda.iter().zip(&p.xs).map(|(&l, &a)| (l, a)).collect();
+    enc.push(p.x.clone().equals(x))?;
+    let y: LinExpr = lambda.iter().zip(&p.ys).map(|(&l, &a)| (l, a)).collect();
+    enc.push(p.y.clone().equals(y))?;
+    sos::encode_sos2(enc, &lambda, &MemberBounds::Convex, encoding)
+}
