@@ -19,9 +19,18 @@ fn portfolio() -> Result<(), SolveError> {
         .collect::<Result<_, _>>()?;
     let risk = m.add_var(mixcone::VarDef::continuous().lower(0.0).named("risk"))?;
     m.add_named("budget", w.iter().sum::<LinExpr>().equals(1.0))?;
-    let ret: LinExpr = w.iter().zip(expected_return).map(|(&v, r)| (v, r)).collect();
+    let ret: LinExpr = w
+        .iter()
+        .zip(expected_return)
+        .map(|(&v, r)| (v, r))
+        .collect();
     m.add_named("target return", ret.geq(0.06))?;
-    let rows = factor.iter().map(|row| w.iter().zip(row).map(|(&v, &c)| (v, c)).collect::<LinExpr>());
+    let rows = factor.iter().map(|row| {
+        w.iter()
+            .zip(row)
+            .map(|(&v, &c)| (v, c))
+            .collect::<LinExpr>()
+    });
     m.add_named("risk cone", Constraint::soc(risk, rows))?;
     m.minimize(risk)?;
 
@@ -29,9 +38,17 @@ fn portfolio() -> Result<(), SolveError> {
     println!("portfolio (SOCP) -> {} by {}", sol.status, sol.backend);
     if sol.status == Status::Optimal {
         for &v in &w {
-            println!("  {:<7} {:6.3}", m.var_name(v), sol.value(v).unwrap_or(f64::NAN));
+            println!(
+                "  {:<7} {:6.3}",
+                m.var_name(v),
+                sol.value(v).unwrap_or(f64::NAN)
+            );
         }
-        println!("  risk    {:6.4}  (checked against the model: {})", sol.objective.unwrap_or(f64::NAN), feasible_text(&sol));
+        println!(
+            "  risk    {:6.4}  (checked against the model: {})",
+            sol.objective.unwrap_or(f64::NAN),
+            feasible_text(&sol)
+        );
     }
     Ok(())
 }
@@ -48,7 +65,10 @@ fn projection() -> Result<(), SolveError> {
     m.add(Constraint::soc(d, [x - 3.0, y - 4.0]))?;
     m.minimize(d)?;
     let sol = m.solve()?;
-    println!("projection (SOCP with a rotated cone) -> {} by {}", sol.status, sol.backend);
+    println!(
+        "projection (SOCP with a rotated cone) -> {} by {}",
+        sol.status, sol.backend
+    );
     if let (Some(px), Some(py)) = (sol.value(x), sol.value(y)) {
         println!(
             "  point ({px:.4}, {py:.4}), distance {:.4}  (checked: {})",

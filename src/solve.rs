@@ -86,7 +86,10 @@ impl Default for Registry {
     /// The default registry: Clarabel for LP and SOCP, HiGHS for MILP.
     fn default() -> Self {
         Registry {
-            backends: vec![Box::new(ClarabelBackend::default()), Box::new(HighsBackend::default())],
+            backends: vec![
+                Box::new(ClarabelBackend::default()),
+                Box::new(HighsBackend::default()),
+            ],
         }
     }
 }
@@ -142,8 +145,16 @@ impl Model {
     }
 
     /// Solves with the first backend of `registry` that can take the (encoded) model.
-    pub fn solve_in(&self, registry: &Registry, options: &SolveOptions) -> Result<ModelSolution, SolveError> {
-        self.solve_encoded(|form| registry.choose(form), options, &EncodingOptions::default())
+    pub fn solve_in(
+        &self,
+        registry: &Registry,
+        options: &SolveOptions,
+    ) -> Result<ModelSolution, SolveError> {
+        self.solve_encoded(
+            |form| registry.choose(form),
+            options,
+            &EncodingOptions::default(),
+        )
     }
 
     /// Solves with one given backend: swapping a backend is this one call.
@@ -157,7 +168,11 @@ impl Model {
     /// let sol = m.solve_with(&ClarabelBackend::default(), &SolveOptions::default()).unwrap();
     /// assert!((sol.value(x).unwrap() - 1.0).abs() < 1e-6);
     /// ```
-    pub fn solve_with(&self, backend: &dyn Backend, options: &SolveOptions) -> Result<ModelSolution, SolveError> {
+    pub fn solve_with(
+        &self,
+        backend: &dyn Backend,
+        options: &SolveOptions,
+    ) -> Result<ModelSolution, SolveError> {
         self.solve_with_encoding(backend, options, &EncodingOptions::default())
     }
 
@@ -211,7 +226,11 @@ impl Model {
         }
         Ok(ModelSolution {
             status,
-            objective: if status == Status::Unbounded { None } else { objective },
+            objective: if status == Status::Unbounded {
+                None
+            } else {
+                objective
+            },
             bound: raw.bound,
             values,
             nodes: raw.nodes,

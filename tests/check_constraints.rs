@@ -21,12 +21,30 @@ fn bounds_integrality_and_non_finite_values() {
     let _x = m.continuous(-1.0, 2.0).unwrap();
     let _n = m.integer(0.0, 10.0).unwrap();
     assert!(feasible(&m, &[2.0, 3.0]));
-    assert_eq!(only_violation(&m, &[-1.5, 3.0]), (ViolationKind::LowerBound, 0.5));
-    assert_eq!(only_violation(&m, &[2.25, 3.0]), (ViolationKind::UpperBound, 0.25));
-    assert_eq!(only_violation(&m, &[0.0, 3.5]), (ViolationKind::Integrality, 0.5));
-    assert_eq!(only_violation(&m, &[f64::NAN, 3.0]).0, ViolationKind::NonFinite);
+    assert_eq!(
+        only_violation(&m, &[-1.5, 3.0]),
+        (ViolationKind::LowerBound, 0.5)
+    );
+    assert_eq!(
+        only_violation(&m, &[2.25, 3.0]),
+        (ViolationKind::UpperBound, 0.25)
+    );
+    assert_eq!(
+        only_violation(&m, &[0.0, 3.5]),
+        (ViolationKind::Integrality, 0.5)
+    );
+    assert_eq!(
+        only_violation(&m, &[f64::NAN, 3.0]).0,
+        ViolationKind::NonFinite
+    );
     let report = m.check(&[0.0, 3.5], TOL).unwrap();
-    assert_eq!(report.violations[0].place, Place::Variable { index: 1, name: "x1".into() });
+    assert_eq!(
+        report.violations[0].place,
+        Place::Variable {
+            index: 1,
+            name: "x1".into()
+        }
+    );
 }
 
 #[test]
@@ -63,7 +81,8 @@ fn second_order_cone() {
     let x = m.continuous(-10.0, 10.0).unwrap();
     let y = m.continuous(-10.0, 10.0).unwrap();
     // ||(x - 1, y)|| <= t + 1
-    m.add(Constraint::soc(t + 1.0, [x - 1.0, y.into()])).unwrap();
+    m.add(Constraint::soc(t + 1.0, [x - 1.0, y.into()]))
+        .unwrap();
     assert!(feasible(&m, &[4.0, 4.0, 4.0])); // ||(3, 4)|| = 5 <= 5
     let (kind, amount) = only_violation(&m, &[3.0, 4.0, 4.0]);
     assert_eq!(kind, ViolationKind::Cone);
@@ -81,15 +100,21 @@ fn rotated_cone() {
     assert!(feasible(&m, &[0.0, 3.0, 0.0]));
     assert_eq!(only_violation(&m, &[1.0, 1.0, 2.0]).0, ViolationKind::Cone);
     // both factors negative: w^2 <= 2uv holds numerically but u, v >= 0 does not
-    assert_eq!(only_violation(&m, &[-1.0, -1.0, 0.0]).0, ViolationKind::Cone);
+    assert_eq!(
+        only_violation(&m, &[-1.0, -1.0, 0.0]).0,
+        ViolationKind::Cone
+    );
 }
 
 #[test]
 fn sos1_and_sos2_follow_the_weight_order() {
     let mut m = Model::new();
-    let v = m.add_vars(4, mixcone::VarDef::continuous().bounds(0.0, 1.0)).unwrap();
+    let v = m
+        .add_vars(4, mixcone::VarDef::continuous().bounds(0.0, 1.0))
+        .unwrap();
     // weight order: v2, v0, v3, v1
-    m.add(Constraint::sos2(v.clone(), vec![2.0, 4.0, 1.0, 3.0])).unwrap();
+    m.add(Constraint::sos2(v.clone(), vec![2.0, 4.0, 1.0, 3.0]))
+        .unwrap();
     assert!(feasible(&m, &[0.5, 0.0, 0.5, 0.0])); // v2, v0 adjacent
     assert!(feasible(&m, &[0.5, 0.0, 0.0, 0.5])); // v0, v3 adjacent
     let (kind, amount) = only_violation(&m, &[0.5, 0.5, 0.0, 0.0]); // v0, v1 not adjacent
@@ -97,7 +122,9 @@ fn sos1_and_sos2_follow_the_weight_order() {
     assert!((amount - 0.5).abs() < 1e-12);
 
     let mut m1 = Model::new();
-    let w = m1.add_vars(3, mixcone::VarDef::continuous().bounds(-1.0, 1.0)).unwrap();
+    let w = m1
+        .add_vars(3, mixcone::VarDef::continuous().bounds(-1.0, 1.0))
+        .unwrap();
     m1.add(Constraint::sos1(w, vec![1.0, 2.0, 3.0])).unwrap();
     assert!(feasible(&m1, &[0.0, -0.7, 0.0]));
     let (kind, amount) = only_violation(&m1, &[0.2, -0.7, 0.0]);
@@ -115,8 +142,14 @@ fn indicators_bind_only_when_on() {
     m.add(Constraint::indicator(c, false, x.geq(5.0))).unwrap();
     assert!(feasible(&m, &[6.0, 0.0, 0.0])); // b off, c = 0 => x >= 5 holds
     assert!(feasible(&m, &[1.0, 1.0, 1.0])); // b on => x <= 2 holds, c = 1 => free
-    assert_eq!(only_violation(&m, &[3.0, 1.0, 1.0]), (ViolationKind::Indicator, 1.0));
-    assert_eq!(only_violation(&m, &[1.0, 1.0, 0.0]), (ViolationKind::Indicator, 4.0));
+    assert_eq!(
+        only_violation(&m, &[3.0, 1.0, 1.0]),
+        (ViolationKind::Indicator, 1.0)
+    );
+    assert_eq!(
+        only_violation(&m, &[1.0, 1.0, 0.0]),
+        (ViolationKind::Indicator, 4.0)
+    );
 }
 
 #[test]
@@ -135,7 +168,9 @@ fn explicit_big_m_rows() {
 #[test]
 fn grids_of_convex_weights() {
     let mut m = Model::new();
-    let g = m.add_grid(vec![vec![0.0, 1.0, 2.0], vec![0.0, 1.0, 2.0]]).unwrap();
+    let g = m
+        .add_grid(vec![vec![0.0, 1.0, 2.0], vec![0.0, 1.0, 2.0]])
+        .unwrap();
     let n = m.num_vars();
     let point = |entries: &[([usize; 2], f64)]| {
         let mut v = vec![0.0; n];
@@ -145,7 +180,12 @@ fn grids_of_convex_weights() {
         v
     };
     // the four corners of one cell
-    let cell = point(&[([1, 1], 0.25), ([1, 2], 0.25), ([2, 1], 0.25), ([2, 2], 0.25)]);
+    let cell = point(&[
+        ([1, 1], 0.25),
+        ([1, 2], 0.25),
+        ([2, 1], 0.25),
+        ([2, 2], 0.25),
+    ]);
     assert!(feasible(&m, &cell));
     // weights on two non-adjacent rows of axis 0
     let spread = point(&[([0, 0], 0.5), ([2, 0], 0.5)]);
@@ -164,7 +204,9 @@ fn grids_of_convex_weights() {
 fn piecewise_linear_functions() {
     let mut m = Model::new();
     let x = m.continuous(-5.0, 5.0).unwrap();
-    let y = m.add_piecewise_linear(x, &[0.0, 1.0, 3.0], &[0.0, 2.0, 0.0]).unwrap();
+    let y = m
+        .add_piecewise_linear(x, &[0.0, 1.0, 3.0], &[0.0, 2.0, 0.0])
+        .unwrap();
     assert_eq!(m.var_def(y).unwrap().lower, 0.0);
     assert_eq!(m.var_def(y).unwrap().upper, 2.0);
     assert!(feasible(&m, &[0.5, 1.0]));
@@ -173,5 +215,8 @@ fn piecewise_linear_functions() {
     assert_eq!(kind, ViolationKind::PiecewiseLinear);
     assert!((amount - 0.5).abs() < 1e-12);
     // outside the breakpoints
-    assert_eq!(only_violation(&m, &[4.0, 0.0]), (ViolationKind::PiecewiseLinear, 1.0));
+    assert_eq!(
+        only_violation(&m, &[4.0, 0.0]),
+        (ViolationKind::PiecewiseLinear, 1.0)
+    );
 }

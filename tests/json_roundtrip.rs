@@ -3,23 +3,36 @@
 use mixcone::{Constraint, LinExpr, Model, Var, VarDef};
 use proptest::prelude::*;
 
+/// One constraint of a recipe: kind, terms, constant, width, named.
+type ConstraintRecipe = (u8, Vec<(usize, f64)>, f64, f64, bool);
+
 /// A recipe for a random model, turned into a model by `build`.
 #[derive(Clone, Debug)]
 struct Recipe {
     vars: Vec<(u8, f64, f64, bool)>,
-    constraints: Vec<(u8, Vec<(usize, f64)>, f64, f64, bool)>,
+    constraints: Vec<ConstraintRecipe>,
     objective: Vec<(usize, f64)>,
     maximize: bool,
 }
 
 fn bound() -> impl Strategy<Value = f64> {
-    prop_oneof![Just(f64::NEG_INFINITY), Just(f64::INFINITY), -100.0..100.0f64]
+    prop_oneof![
+        Just(f64::NEG_INFINITY),
+        Just(f64::INFINITY),
+        -100.0..100.0f64
+    ]
 }
 
 fn recipe() -> impl Strategy<Value = Recipe> {
     let var = (0u8..3, bound(), bound(), any::<bool>());
     let terms = prop::collection::vec((0usize..64, -10.0..10.0f64), 1..6);
-    let constraint = (0u8..9, terms.clone(), -5.0..5.0f64, 0.0..5.0f64, any::<bool>());
+    let constraint = (
+        0u8..9,
+        terms.clone(),
+        -5.0..5.0f64,
+        0.0..5.0f64,
+        any::<bool>(),
+    );
     (
         prop::collection::vec(var, 3..12),
         prop::collection::vec(constraint, 0..12),
@@ -57,7 +70,10 @@ fn build(r: &Recipe) -> Model {
         e.add_constant(c);
         e
     };
-    let binaries: Vec<Var> = m.vars().filter(|&v| m.var_def(v).unwrap().kind == mixcone::VarKind::Binary).collect();
+    let binaries: Vec<Var> = m
+        .vars()
+        .filter(|&v| m.var_def(v).unwrap().kind == mixcone::VarKind::Binary)
+        .collect();
     for (j, (kind, terms, c, width, named)) in r.constraints.iter().enumerate() {
         let e = expr(terms, *c);
         let distinct: Vec<Var> = {
@@ -70,15 +86,26 @@ fn build(r: &Recipe) -> Model {
         let c: Constraint = match kind {
             0 => e.leq(*width).into(),
             1 => e.between(-*width, *width).into(),
-            2 => Constraint::soc(e.clone() + *width, [e.clone() * 0.5, LinExpr::from(handles[0])]),
+            2 => Constraint::soc(
+                e.clone() + *width,
+                [e.clone() * 0.5, LinExpr::from(handles[0])],
+            ),
             3 => Constraint::rotated_soc(e.clone(), LinExpr::from(handles[1 % n]), [e * 2.0]),
             4 => Constraint::sos1(distinct, weights),
             5 => Constraint::sos2(distinct, weights),
-            6 if !binaries.is_empty() => Constraint::indicator(binaries[j % binaries.len()], *named, e.geq(*c)),
-            7 if !binaries.is_empty() => Constraint::big_m(binaries[j % binaries.len()], !*named, e.leq(0.0), *width),
+            6 if !binaries.is_empty() => {
+                Constraint::indicator(binaries[j % binaries.len()], *named, e.geq(*c))
+            }
+            7 if !binaries.is_empty() => {
+                Constraint::big_m(binaries[j % binaries.len()], !*named, e.leq(0.0), *width)
+            }
             _ => e.equals(*c).into(),
         };
-        let _ = if *named { m.add_named(format!("c{j}"), c) } else { m.add(c) };
+        let _ = if *named {
+            m.add_named(format!("c{j}"), c)
+        } else {
+            m.add(c)
+        };
     }
     if r.constraints.len() % 3 == 1 {
         let _ = m.add_grid(vec![vec![0.0, 1.0, 2.5], vec![-1.0, 1.0]]);

@@ -70,14 +70,27 @@ fn cones_and_rotated_cones() {
     assert_eq!(
         cones.blocks,
         vec![
-            ConeBlock { kind: ConeKind::SecondOrder, dim: 3 },
-            ConeBlock { kind: ConeKind::RotatedSecondOrder, dim: 3 }
+            ConeBlock {
+                kind: ConeKind::SecondOrder,
+                dim: 3
+            },
+            ConeBlock {
+                kind: ConeKind::RotatedSecondOrder,
+                dim: 3
+            }
         ]
     );
     let g = CscMatrix::from_triplets(
         6,
         3,
-        &[(0, 0, 1.0), (1, 1, 1.0), (2, 2, 2.0), (3, 0, 1.0), (4, 2, 1.0), (5, 1, 1.0)],
+        &[
+            (0, 0, 1.0),
+            (1, 1, 1.0),
+            (2, 2, 2.0),
+            (3, 0, 1.0),
+            (4, 2, 1.0),
+            (5, 1, 1.0),
+        ],
     )
     .unwrap();
     assert_eq!(cones.matrix, g);
@@ -92,7 +105,8 @@ fn explicit_big_m_rows_become_linear_rows() {
     let x = m.continuous(0.0, 10.0).unwrap();
     let b = m.binary().unwrap();
     // b = 1 => 1 <= x <= 2, relaxed by 5: x + 5b <= 7 and x - 5b >= -4
-    m.add(Constraint::big_m(b, true, x.between(1.0, 2.0), 5.0)).unwrap();
+    m.add(Constraint::big_m(b, true, x.between(1.0, 2.0), 5.0))
+        .unwrap();
     // b = 0 => x <= 3, relaxed by 4: x - 4b <= 3
     m.add(Constraint::big_m(b, false, x.leq(3.0), 4.0)).unwrap();
     let low = m.lower().unwrap();
@@ -110,11 +124,18 @@ fn explicit_big_m_rows_become_linear_rows() {
 #[test]
 fn symbolic_constraints_need_encoding() {
     let mut m = Model::new();
-    let v = m.add_vars(3, VarDef::continuous().bounds(0.0, 1.0)).unwrap();
+    let v = m
+        .add_vars(3, VarDef::continuous().bounds(0.0, 1.0))
+        .unwrap();
     m.add(v[0].leq(1.0)).unwrap();
-    m.add_named("pick", Constraint::sos1(v, vec![1.0, 2.0, 3.0])).unwrap();
+    m.add_named("pick", Constraint::sos1(v, vec![1.0, 2.0, 3.0]))
+        .unwrap();
     match m.lower() {
-        Err(LowerError::NeedsEncoding { index: 1, name, kind: "sos1" }) => assert_eq!(name, " (pick)"),
+        Err(LowerError::NeedsEncoding {
+            index: 1,
+            name,
+            kind: "sos1",
+        }) => assert_eq!(name, " (pick)"),
         other => panic!("unexpected {other:?}"),
     }
 }

@@ -13,7 +13,9 @@ fn model3() -> (Model, [mixcone::Var; 3]) {
 #[test]
 fn nan_and_infinite_coefficients_are_refused() {
     let (mut m, [x, y, _]) = model3();
-    let e = m.add((LinExpr::from(x) * f64::NAN + y).leq(1.0)).unwrap_err();
+    let e = m
+        .add((LinExpr::from(x) * f64::NAN + y).leq(1.0))
+        .unwrap_err();
     assert!(matches!(e, ModelError::NonFinite { .. }), "{e}");
     let e = m.add((f64::INFINITY * x).leq(1.0)).unwrap_err();
     assert!(matches!(e, ModelError::NonFinite { .. }), "{e}");
@@ -22,7 +24,10 @@ fn nan_and_infinite_coefficients_are_refused() {
     let e = m.add(x.leq(f64::NAN)).unwrap_err();
     assert!(matches!(e, ModelError::NonFinite { .. }), "{e}");
     let e = m.minimize(x * f64::NAN).unwrap_err();
-    assert!(matches!(e, ModelError::NonFinite { ref place, .. } if place == "objective"), "{e}");
+    assert!(
+        matches!(e, ModelError::NonFinite { ref place, .. } if place == "objective"),
+        "{e}"
+    );
     let e = m.continuous(f64::NAN, 1.0).unwrap_err();
     assert!(matches!(e, ModelError::NonFinite { .. }), "{e}");
     assert_eq!(m.num_constraints(), 0);
@@ -32,10 +37,13 @@ fn nan_and_infinite_coefficients_are_refused() {
 #[test]
 fn infinite_row_bounds_are_allowed_but_must_be_ordered() {
     let (mut m, [x, _, _]) = model3();
-    m.add(LinExpr::from(x).between(f64::NEG_INFINITY, f64::INFINITY)).unwrap();
+    m.add(LinExpr::from(x).between(f64::NEG_INFINITY, f64::INFINITY))
+        .unwrap();
     let e = m.add(LinExpr::from(x).between(2.0, 1.0)).unwrap_err();
     assert!(matches!(e, ModelError::InvalidBounds { .. }), "{e}");
-    let e = m.add(LinExpr::from(x).between(f64::INFINITY, f64::INFINITY)).unwrap_err();
+    let e = m
+        .add(LinExpr::from(x).between(f64::INFINITY, f64::INFINITY))
+        .unwrap_err();
     assert!(matches!(e, ModelError::InvalidBounds { .. }), "{e}");
 }
 
@@ -43,7 +51,9 @@ fn infinite_row_bounds_are_allowed_but_must_be_ordered() {
 fn bad_variable_bounds() {
     let mut m = Model::new();
     let e = m.continuous(2.0, 1.0).unwrap_err();
-    assert!(matches!(e, ModelError::InvalidBounds { lower, upper, .. } if lower == 2.0 && upper == 1.0));
+    assert!(
+        matches!(e, ModelError::InvalidBounds { lower, upper, .. } if lower == 2.0 && upper == 1.0)
+    );
     let e = m.continuous(f64::INFINITY, f64::INFINITY).unwrap_err();
     assert!(matches!(e, ModelError::InvalidBounds { .. }));
     let e = m.add_var(VarDef::binary().bounds(0.0, 2.0)).unwrap_err();
@@ -55,7 +65,11 @@ fn bad_variable_bounds() {
     let x = m.continuous(0.0, 1.0).unwrap();
     let e = m.set_bounds(x, 3.0, 2.0).unwrap_err();
     assert!(matches!(e, ModelError::InvalidBounds { .. }));
-    assert_eq!(m.var_def(x).unwrap().upper, 1.0, "a refused change leaves the bounds alone");
+    assert_eq!(
+        m.var_def(x).unwrap().upper,
+        1.0,
+        "a refused change leaves the bounds alone"
+    );
     assert_eq!(m.num_vars(), 2);
 }
 
@@ -63,14 +77,29 @@ fn bad_variable_bounds() {
 fn sos_sets_need_two_distinct_members_with_distinct_weights() {
     let (mut m, [x, y, _]) = model3();
     let e = m.add(Constraint::sos2(vec![x], vec![1.0])).unwrap_err();
-    assert!(matches!(e, ModelError::SosTooSmall { members: 1, .. }), "{e}");
-    let e = m.add(Constraint::sos1(vec![x, x], vec![1.0, 2.0])).unwrap_err();
-    assert!(matches!(e, ModelError::SosRepeatedMember { ref var, .. } if var == "x0"), "{e}");
-    let e = m.add(Constraint::sos2(vec![x, y], vec![1.0, 1.0])).unwrap_err();
-    assert!(matches!(e, ModelError::SosRepeatedWeight { weight, .. } if weight == 1.0), "{e}");
+    assert!(
+        matches!(e, ModelError::SosTooSmall { members: 1, .. }),
+        "{e}"
+    );
+    let e = m
+        .add(Constraint::sos1(vec![x, x], vec![1.0, 2.0]))
+        .unwrap_err();
+    assert!(
+        matches!(e, ModelError::SosRepeatedMember { ref var, .. } if var == "x0"),
+        "{e}"
+    );
+    let e = m
+        .add(Constraint::sos2(vec![x, y], vec![1.0, 1.0]))
+        .unwrap_err();
+    assert!(
+        matches!(e, ModelError::SosRepeatedWeight { weight, .. } if weight == 1.0),
+        "{e}"
+    );
     let e = m.add(Constraint::sos2(vec![x, y], vec![1.0])).unwrap_err();
     assert!(matches!(e, ModelError::DimensionMismatch { .. }), "{e}");
-    let e = m.add(Constraint::sos2(vec![x, y], vec![1.0, f64::NAN])).unwrap_err();
+    let e = m
+        .add(Constraint::sos2(vec![x, y], vec![1.0, f64::NAN]))
+        .unwrap_err();
     assert!(matches!(e, ModelError::NonFinite { .. }), "{e}");
     assert_eq!(m.num_constraints(), 0);
 }
@@ -80,9 +109,12 @@ fn cones_need_arguments_of_matching_sizes() {
     let (mut m, [x, y, _]) = model3();
     let e = m.add(Constraint::soc(x, Vec::new())).unwrap_err();
     assert!(matches!(e, ModelError::Empty { .. }), "{e}");
-    let e = m.add(Constraint::rotated_soc(x, y, Vec::new())).unwrap_err();
+    let e = m
+        .add(Constraint::rotated_soc(x, y, Vec::new()))
+        .unwrap_err();
     assert!(matches!(e, ModelError::Empty { .. }), "{e}");
-    let e = Constraint::soc_affine(&[vec![1.0, 0.0]], &[0.0, 1.0], &[1.0, 0.0], 0.0, &[x, y]).unwrap_err();
+    let e = Constraint::soc_affine(&[vec![1.0, 0.0]], &[0.0, 1.0], &[1.0, 0.0], 0.0, &[x, y])
+        .unwrap_err();
     assert!(matches!(e, ModelError::DimensionMismatch { .. }), "{e}");
     let e = Constraint::soc_affine(&[vec![1.0]], &[0.0], &[1.0, 0.0], 0.0, &[x, y]).unwrap_err();
     assert!(matches!(e, ModelError::DimensionMismatch { .. }), "{e}");
@@ -95,13 +127,24 @@ fn cones_need_arguments_of_matching_sizes() {
 #[test]
 fn indicators_need_a_binary() {
     let (mut m, [x, y, b]) = model3();
-    let e = m.add(Constraint::indicator(x, true, y.leq(0.5))).unwrap_err();
-    assert!(matches!(e, ModelError::IndicatorNotBinary { ref var, .. } if var == "x0"), "{e}");
-    let e = m.add(Constraint::big_m(y, true, x.leq(0.5), 2.0)).unwrap_err();
+    let e = m
+        .add(Constraint::indicator(x, true, y.leq(0.5)))
+        .unwrap_err();
+    assert!(
+        matches!(e, ModelError::IndicatorNotBinary { ref var, .. } if var == "x0"),
+        "{e}"
+    );
+    let e = m
+        .add(Constraint::big_m(y, true, x.leq(0.5), 2.0))
+        .unwrap_err();
     assert!(matches!(e, ModelError::IndicatorNotBinary { .. }), "{e}");
-    let e = m.add(Constraint::big_m(b, true, x.leq(0.5), -1.0)).unwrap_err();
+    let e = m
+        .add(Constraint::big_m(b, true, x.leq(0.5), -1.0))
+        .unwrap_err();
     assert!(matches!(e, ModelError::InvalidBigM { .. }), "{e}");
-    let e = m.add(Constraint::big_m(b, true, x.leq(0.5), f64::INFINITY)).unwrap_err();
+    let e = m
+        .add(Constraint::big_m(b, true, x.leq(0.5), f64::INFINITY))
+        .unwrap_err();
     assert!(matches!(e, ModelError::InvalidBigM { .. }), "{e}");
     m.add(Constraint::indicator(b, false, y.leq(0.5))).unwrap();
 }
@@ -126,10 +169,20 @@ fn foreign_handles_are_refused_everywhere() {
         assert!(matches!(e, ModelError::ForeignVar { .. }), "{e}");
     }
     assert!(matches!(m.minimize(z), Err(ModelError::ForeignVar { .. })));
-    assert!(matches!(m.set_bounds(z, 0.0, 1.0), Err(ModelError::ForeignVar { .. })));
-    assert!(matches!(m.add_piecewise_linear(z, &[0.0, 1.0], &[0.0, 1.0]), Err(ModelError::ForeignVar { .. })));
+    assert!(matches!(
+        m.set_bounds(z, 0.0, 1.0),
+        Err(ModelError::ForeignVar { .. })
+    ));
+    assert!(matches!(
+        m.add_piecewise_linear(z, &[0.0, 1.0], &[0.0, 1.0]),
+        Err(ModelError::ForeignVar { .. })
+    ));
     assert_eq!(m.num_constraints(), 0);
-    assert_eq!(m.num_vars(), 3, "a refused piecewise-linear function adds no variable");
+    assert_eq!(
+        m.num_vars(),
+        3,
+        "a refused piecewise-linear function adds no variable"
+    );
     assert_eq!(m.var_name(z), "<foreign>");
 }
 
@@ -155,15 +208,27 @@ fn grids_and_piecewise_functions_need_increasing_breakpoints() {
     let (mut m, [x, _, _]) = model3();
     let e = m.add_grid(vec![]).unwrap_err();
     assert!(matches!(e, ModelError::Empty { .. }), "{e}");
-    let e = m.add_grid(vec![vec![0.0, 1.0], vec![1.0, 1.0]]).unwrap_err();
-    assert!(matches!(e, ModelError::NotIncreasing { index: 1, .. }), "{e}");
+    let e = m
+        .add_grid(vec![vec![0.0, 1.0], vec![1.0, 1.0]])
+        .unwrap_err();
+    assert!(
+        matches!(e, ModelError::NotIncreasing { index: 1, .. }),
+        "{e}"
+    );
     let e = m.add_grid(vec![vec![0.0]]).unwrap_err();
     assert!(matches!(e, ModelError::SosTooSmall { .. }), "{e}");
     let e = m.add_piecewise_linear(x, &[0.0, 1.0], &[0.0]).unwrap_err();
     assert!(matches!(e, ModelError::DimensionMismatch { .. }), "{e}");
-    let e = m.add_piecewise_linear(x, &[0.0, 2.0, 1.0], &[0.0, 1.0, 2.0]).unwrap_err();
-    assert!(matches!(e, ModelError::NotIncreasing { index: 2, .. }), "{e}");
-    let e = m.add_piecewise_linear(x, &[0.0, 1.0], &[0.0, f64::INFINITY]).unwrap_err();
+    let e = m
+        .add_piecewise_linear(x, &[0.0, 2.0, 1.0], &[0.0, 1.0, 2.0])
+        .unwrap_err();
+    assert!(
+        matches!(e, ModelError::NotIncreasing { index: 2, .. }),
+        "{e}"
+    );
+    let e = m
+        .add_piecewise_linear(x, &[0.0, 1.0], &[0.0, f64::INFINITY])
+        .unwrap_err();
     assert!(matches!(e, ModelError::NonFinite { .. }), "{e}");
     assert_eq!(m.num_vars(), 3);
     assert_eq!(m.num_constraints(), 0);
@@ -174,16 +239,23 @@ fn check_refuses_a_value_vector_of_the_wrong_length() {
     let (m, _) = model3();
     assert_eq!(
         m.check(&[0.0, 0.0], 1e-9).unwrap_err(),
-        ModelError::ValueCount { expected: 3, found: 2 }
+        ModelError::ValueCount {
+            expected: 3,
+            found: 2
+        }
     );
 }
 
 #[test]
 fn malformed_json_names_the_line() {
-    let e = Model::from_json("{\n  \"schema\": \"mixcone-model\",\n  \"version\": 1,\n  oops\n}").unwrap_err();
+    let e = Model::from_json("{\n  \"schema\": \"mixcone-model\",\n  \"version\": 1,\n  oops\n}")
+        .unwrap_err();
     assert!(matches!(e, ModelError::Json { line: 4, .. }), "{e}");
     let e = Model::from_json(r#"{"schema": "mixcone-model", "version": 99}"#).unwrap_err();
-    assert!(matches!(e, ModelError::SchemaVersion { version: 99, .. }), "{e}");
+    assert!(
+        matches!(e, ModelError::SchemaVersion { version: 99, .. }),
+        "{e}"
+    );
     let e = Model::from_json(r#"{"schema": "other", "version": 1}"#).unwrap_err();
     assert!(matches!(e, ModelError::SchemaVersion { .. }), "{e}");
 }
@@ -199,10 +271,20 @@ fn json_with_bad_content_gets_the_api_errors() {
     assert!(matches!(e, ModelError::ForeignVar { index: 5, .. }), "{e}");
     let bad_bounds = r#"{"schema": "mixcone-model", "version": 1,
         "variables": [{"kind": "binary", "lower": 0.0, "upper": 3.0, "name": "b"}]}"#;
-    assert!(matches!(Model::from_json(bad_bounds), Err(ModelError::BinaryBounds { .. })));
+    assert!(matches!(
+        Model::from_json(bad_bounds),
+        Err(ModelError::BinaryBounds { .. })
+    ));
     let bad_inf = r#"{"schema": "mixcone-model", "version": 1,
         "variables": [{"kind": "continuous", "lower": "minus lots", "upper": 3.0, "name": "b"}]}"#;
-    assert!(matches!(Model::from_json(bad_inf), Err(ModelError::Json { .. })));
-    let dup = format!(r#"{{"schema": "mixcone-model", "version": 1, "variables": [{var}, {var}]}}"#);
-    assert_eq!(Model::from_json(&dup).unwrap_err(), ModelError::DuplicateName("x".into()));
+    assert!(matches!(
+        Model::from_json(bad_inf),
+        Err(ModelError::Json { .. })
+    ));
+    let dup =
+        format!(r#"{{"schema": "mixcone-model", "version": 1, "variables": [{var}, {var}]}}"#);
+    assert_eq!(
+        Model::from_json(&dup).unwrap_err(),
+        ModelError::DuplicateName("x".into())
+    );
 }

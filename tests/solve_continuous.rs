@@ -55,7 +55,11 @@ fn rotated_cone_geometric_mean() {
     m.maximize(w).unwrap();
     let s = m.solve().unwrap();
     assert_eq!(s.status, Status::Optimal);
-    assert!(close(s.objective.unwrap(), 2f64.sqrt()), "{:?}", s.objective);
+    assert!(
+        close(s.objective.unwrap(), 2f64.sqrt()),
+        "{:?}",
+        s.objective
+    );
 }
 
 #[test]
@@ -121,7 +125,11 @@ fn integer_models_need_an_integer_backend() {
     // the default registry has no integer backend yet
     match e {
         Err(SolveError::NoBackend { capability, .. }) => assert_eq!(capability, "integer"),
-        Ok(s) => assert_eq!(s.status, Status::Optimal, "a registry that took it must solve it"),
+        Ok(s) => assert_eq!(
+            s.status,
+            Status::Optimal,
+            "a registry that took it must solve it"
+        ),
         Err(other) => panic!("{other}"),
     }
 }

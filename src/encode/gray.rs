@@ -51,8 +51,12 @@ pub fn sos2_vertex_sets(n: usize) -> (Vec<Vec<usize>>, Vec<Vec<usize>>) {
 /// `j`, the members with bit `j` set and those with it clear.
 pub fn sos1_member_sets(n: usize) -> (Vec<Vec<usize>>, Vec<Vec<usize>>) {
     let k = bits_for(n);
-    let left = (0..k).map(|j| (0..n).filter(|i| i >> j & 1 == 1).collect()).collect();
-    let right = (0..k).map(|j| (0..n).filter(|i| i >> j & 1 == 0).collect()).collect();
+    let left = (0..k)
+        .map(|j| (0..n).filter(|i| i >> j & 1 == 1).collect())
+        .collect();
+    let right = (0..k)
+        .map(|j| (0..n).filter(|i| i >> j & 1 == 0).collect())
+        .collect();
     (left, right)
 }
 
@@ -62,7 +66,17 @@ mod tests {
 
     #[test]
     fn bit_counts() {
-        let expect = [(1, 0), (2, 1), (3, 2), (4, 2), (5, 3), (8, 3), (9, 4), (32, 5), (33, 6)];
+        let expect = [
+            (1, 0),
+            (2, 1),
+            (3, 2),
+            (4, 2),
+            (5, 3),
+            (8, 3),
+            (9, 4),
+            (32, 5),
+            (33, 6),
+        ];
         for (n, k) in expect {
             assert_eq!(bits_for(n), k, "n = {n}");
         }

@@ -7,7 +7,11 @@ use super::{EncodeError, Encoder};
 
 /// The range `[lo, hi]` of `expr` over the variable bounds, or the first
 /// variable whose needed bound is infinite with the side that is needed.
-fn expr_range(enc: &Encoder<'_>, expr: &LinExpr, need_hi: bool) -> Result<f64, (usize, &'static str)> {
+fn expr_range(
+    enc: &Encoder<'_>,
+    expr: &LinExpr,
+    need_hi: bool,
+) -> Result<f64, (usize, &'static str)> {
     let mut total = expr.constant();
     for (v, a) in expr.merged_terms() {
         let d = &enc.out.vars[v.index()];
@@ -28,11 +32,15 @@ fn expr_range(enc: &Encoder<'_>, expr: &LinExpr, need_hi: bool) -> Result<f64, (
 /// can violate needs no row.
 pub(crate) fn encode_indicator(enc: &mut Encoder<'_>, ind: &Indicator) -> Result<(), EncodeError> {
     let row = &ind.row;
-    let fail = |enc: &Encoder<'_>, (var, side): (usize, &'static str)| EncodeError::UnboundedIndicator {
-        place: enc.place(),
-        var: enc.out.var_name(enc.out.var_at(var).expect("index of a model variable")).to_string(),
-        side,
-    };
+    let fail =
+        |enc: &Encoder<'_>, (var, side): (usize, &'static str)| EncodeError::UnboundedIndicator {
+            place: enc.place(),
+            var: enc
+                .out
+                .var_name(enc.out.var_at(var).expect("index of a model variable"))
+                .to_string(),
+            side,
+        };
     if row.upper.is_finite() {
         let hi = expr_range(enc, &row.expr, true).map_err(|e| fail(enc, e))?;
         let m = hi - row.upper;

@@ -153,7 +153,9 @@ impl<'a> Encoder<'a> {
     pub(crate) fn member_bounds(&self, members: &[Var]) -> Result<MemberBounds, EncodeError> {
         let mut key: Vec<usize> = members.iter().map(|v| v.index()).collect();
         key.sort_unstable();
-        let nonnegative = members.iter().all(|&v| self.out.vars[v.index()].lower >= 0.0);
+        let nonnegative = members
+            .iter()
+            .all(|&v| self.out.vars[v.index()].lower >= 0.0);
         if nonnegative && self.convex_sets.contains(&key) {
             return Ok(MemberBounds::Convex);
         }
@@ -253,7 +255,11 @@ fn convex_sets(model: &Model) -> HashSet<Vec<usize>> {
 
 /// A grid: `sum w = 1`, explicit marginal variables per axis (one row each),
 /// and one SOS2 of convex weights per axis marginal.
-fn encode_grid(enc: &mut Encoder<'_>, g: &GridSos2, encoding: SosEncoding) -> Result<(), EncodeError> {
+fn encode_grid(
+    enc: &mut Encoder<'_>,
+    g: &GridSos2,
+    encoding: SosEncoding,
+) -> Result<(), EncodeError> {
     enc.push(g.weights.iter().sum::<LinExpr>().equals(1.0))?;
     if g.axes.len() == 1 {
         return sos::encode_sos2(enc, &g.weights, &MemberBounds::Convex, encoding);
@@ -265,7 +271,10 @@ fn encode_grid(enc: &mut Encoder<'_>, g: &GridSos2, encoding: SosEncoding) -> Re
         }
         let mut marginal = Vec::with_capacity(points.len());
         for (j, sum) in sums.into_iter().enumerate() {
-            let mu = enc.aux(VarDef::continuous().bounds(0.0, 1.0), &format!("mu{axis}[{j}]"))?;
+            let mu = enc.aux(
+                VarDef::continuous().bounds(0.0, 1.0),
+                &format!("mu{axis}[{j}]"),
+            )?;
             enc.push(sum.equals(mu))?;
             marginal.push(mu);
         }
@@ -276,10 +285,17 @@ fn encode_grid(enc: &mut Encoder<'_>, g: &GridSos2, encoding: SosEncoding) -> Re
 
 /// `y = f(x)`: convex weights on the breakpoints, `x` and `y` their
 /// interpolation, and an SOS2 on the weights.
-fn encode_piecewise(enc: &mut Encoder<'_>, p: &PiecewiseLinear, encoding: SosEncoding) -> Result<(), EncodeError> {
+fn encode_piecewise(
+    enc: &mut Encoder<'_>,
+    p: &PiecewiseLinear,
+    encoding: SosEncoding,
+) -> Result<(), EncodeError> {
     let mut lambda = Vec::with_capacity(p.xs.len());
     for i in 0..p.xs.len() {
-        lambda.push(enc.aux(VarDef::continuous().bounds(0.0, 1.0), &format!("lambda[{i}]"))?);
+        lambda.push(enc.aux(
+            VarDef::continuous().bounds(0.0, 1.0),
+            &format!("lambda[{i}]"),
+        )?);
     }
     enc.push(lambda.iter().sum::<LinExpr>().equals(1.0))?;
     let x: LinExpr = lambda.iter().zip(&p.xs).map(|(&l, &a)| (l, a)).collect();

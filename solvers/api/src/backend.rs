@@ -33,10 +33,14 @@ impl Capabilities {
 
     /// The names of the capabilities that are set, joined by ` + ` (`continuous linear` when none).
     pub fn describe(&self) -> String {
-        let names: Vec<&str> = [(self.integer, "integer"), (self.soc, "soc"), (self.rsoc, "rsoc")]
-            .into_iter()
-            .filter_map(|(on, n)| on.then_some(n))
-            .collect();
+        let names: Vec<&str> = [
+            (self.integer, "integer"),
+            (self.soc, "soc"),
+            (self.rsoc, "rsoc"),
+        ]
+        .into_iter()
+        .filter_map(|(on, n)| on.then_some(n))
+        .collect();
         if names.is_empty() {
             "continuous linear".to_string()
         } else {

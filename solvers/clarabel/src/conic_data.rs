@@ -83,8 +83,8 @@ impl ConicData {
             // s = b - A x = G x + h  =>  A = -G, b = h.
             match block.kind {
                 ConeKind::SecondOrder => {
-                    for i in start..start + block.dim {
-                        soc.push(g(i).map(|(c, v)| (c, -v)), h[i]);
+                    for (i, &hi) in h.iter().enumerate().skip(start).take(block.dim) {
+                        soc.push(g(i).map(|(c, v)| (c, -v)), hi);
                     }
                 }
                 ConeKind::RotatedSecondOrder => {
@@ -95,8 +95,8 @@ impl ConicData {
                         .map(|(c, x)| (c, -s * x))
                         .chain(g(v).map(|(c, x)| (c, s * x)));
                     soc.push(minus, s * (h[u] - h[v]));
-                    for i in start + 2..start + block.dim {
-                        soc.push(g(i).map(|(c, x)| (c, -x)), h[i]);
+                    for (i, &hi) in h.iter().enumerate().skip(start + 2).take(block.dim - 2) {
+                        soc.push(g(i).map(|(c, x)| (c, -x)), hi);
                     }
                 }
             }

@@ -29,7 +29,9 @@
 use std::time::Instant;
 
 use highs::{ColProblem, HighsModelStatus, HighsOptionValue, HighsSolutionStatus, Row};
-use mixcone_api::{Backend, BackendError, Capabilities, Sense, Solution, SolveOptions, StandardForm, Status};
+use mixcone_api::{
+    Backend, BackendError, Capabilities, Sense, Solution, SolveOptions, StandardForm, Status,
+};
 
 /// The HiGHS solver as a mixcone backend.
 #[derive(Clone, Debug, Default)]
@@ -49,13 +51,22 @@ struct Run {
 }
 
 impl HighsBackend {
-    fn run(&self, form: &StandardForm, zero_objective: bool, options: &SolveOptions) -> Result<Run, BackendError> {
+    fn run(
+        &self,
+        form: &StandardForm,
+        zero_objective: bool,
+        options: &SolveOptions,
+    ) -> Result<Run, BackendError> {
         let mut problem = ColProblem::default();
         let rows: Vec<Row> = (0..form.num_rows())
             .map(|i| problem.add_row(form.row_lower[i]..=form.row_upper[i]))
             .collect();
         for j in 0..form.num_cols() {
-            let cost = if zero_objective { 0.0 } else { form.objective[j] };
+            let cost = if zero_objective {
+                0.0
+            } else {
+                form.objective[j]
+            };
             let entries = if form.rows.ncols == form.num_cols() {
                 form.rows.colptr[j]..form.rows.colptr[j + 1]
             } else {
@@ -85,7 +96,11 @@ impl HighsBackend {
         self.option(&mut model, "mip_rel_gap", options.rel_gap)?;
         self.option(&mut model, "mip_abs_gap", options.abs_gap)?;
         if let Some(n) = options.node_limit {
-            self.option(&mut model, "mip_max_nodes", i32::try_from(n).unwrap_or(i32::MAX))?;
+            self.option(
+                &mut model,
+                "mip_max_nodes",
+                i32::try_from(n).unwrap_or(i32::MAX),
+            )?;
         }
         if let Some(t) = self.threads {
             self.option(&mut model, "threads", i32::try_from(t.max(1)).unwrap_or(1))?;
@@ -94,11 +109,17 @@ impl HighsBackend {
             .try_solve()
             .map_err(|e| self.error(format!("HiGHS failed: {e:?}")))?;
         let status = solved.status();
-        let has_point = matches!(solved.primal_solution_status(), HighsSolutionStatus::Feasible);
+        let has_point = matches!(
+            solved.primal_solution_status(),
+            HighsSolutionStatus::Feasible
+        );
         let x = has_point.then(|| solved.get_solution().columns().to_vec());
         let mip = form.has_integers();
         let dual_bound = if mip {
-            solved.double_info_value(c"mip_dual_bound").ok().filter(|b| b.is_finite())
+            solved
+                .double_info_value(c"mip_dual_bound")
+                .ok()
+                .filter(|b| b.is_finite())
         } else {
             None
         };
@@ -117,7 +138,12 @@ impl HighsBackend {
         })
     }
 
-    fn option<V: HighsOptionValue>(&self, model: &mut highs::Model, name: &str, value: V) -> Result<(), BackendError> {
+    fn option<V: HighsOptionValue>(
+        &self,
+        model: &mut highs::Model,
+        name: &str,
+        value: V,
+    ) -> Result<(), BackendError> {
         model
             .try_set_option(name, value)
             .map_err(|_| self.error(format!("HiGHS rejected the option {name}")))
@@ -151,8 +177,13 @@ impl Backend for HighsBackend {
         let mut solution = Solution::with_status(Status::NumericalError);
         if form.num_cols() == 0 {
             // HiGHS reports an empty model as such; the answer is the constant.
-            let feasible = (0..form.num_rows()).all(|i| form.row_lower[i] <= 0.0 && 0.0 <= form.row_upper[i]);
-            solution.status = if feasible { Status::Optimal } else { Status::Infeasible };
+            let feasible =
+                (0..form.num_rows()).all(|i| form.row_lower[i] <= 0.0 && 0.0 <= form.row_upper[i]);
+            solution.status = if feasible {
+                Status::Optimal
+            } else {
+                Status::Infeasible
+            };
             if feasible {
                 solution.objective = Some(form.objective_constant);
                 solution.bound = solution.objective;
@@ -188,9 +219,8 @@ impl Backend for HighsBackend {
             other => {
                 solution.status = match other {
                     HighsModelStatus::ReachedTimeLimit => Status::TimeLimit,
-                    HighsModelStatus::ReachedIterationLimit | HighsModelStatus::ReachedSolutionLimit => {
-                        Status::NodeLimit
-                    }
+                    HighsModelStatus::ReachedIterationLimit
+                    | HighsModelStatus::ReachedSolutionLimit => Status::NodeLimit,
                     _ => Status::NumericalError,
                 };
                 if run.x.is_some() {
