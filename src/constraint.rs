@@ -107,6 +107,36 @@ pub struct BigMRow {
     pub m: f64,
 }
 
+impl BigMRow {
+    /// The linear rows this big-M row stands for, one per finite side of `row`:
+    /// with `off = 1 - b` (active = 1) or `off = b` (active = 0),
+    /// `expr <= upper + m off` and `expr >= lower - m off`.
+    pub fn rows(&self) -> Vec<LinearRow> {
+        // m * off = m - m b (active) or m b (inactive)
+        let slack = if self.active {
+            LinExpr::from_constant(self.m) - self.binary * self.m
+        } else {
+            self.binary * self.m
+        };
+        let mut out = Vec::with_capacity(2);
+        if self.row.upper.is_finite() {
+            out.push(LinearRow::new(
+                self.row.expr.clone() - slack.clone(),
+                f64::NEG_INFINITY,
+                self.row.upper,
+            ));
+        }
+        if self.row.lower.is_finite() {
+            out.push(LinearRow::new(
+                self.row.expr.clone() + slack,
+                self.row.lower,
+                f64::INFINITY,
+            ));
+        }
+        out
+    }
+}
+
 /// A d-dimensional grid of convex weights (the seed paper's Eqs. 1 and 3):
 /// `w >= 0`, `sum w = 1`, and on every axis the marginal weights
 /// `mu_k[j] = sum of w over grid points whose k-th index is j` form an SOS2.

@@ -34,6 +34,7 @@ mod encode;
 mod error;
 mod expr;
 mod grid;
+pub mod io;
 mod lower;
 mod model;
 pub mod schema;

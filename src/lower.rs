@@ -58,19 +58,8 @@ impl Rows {
     }
 
     fn push_big_m(&mut self, b: &BigMRow, origin: usize) {
-        // off = 1 - bin (active = 1) or bin (active = 0); slack = m * off.
-        let mut terms = b.row.expr.merged_terms();
-        let c = b.row.expr.constant();
-        let (coef, fixed) = if b.active { (b.m, -b.m) } else { (-b.m, 0.0) };
-        // expr - slack <= upper  <=>  expr + coef*bin <= upper - fixed ... written per side.
-        if b.row.upper.is_finite() {
-            terms.push((b.binary, coef));
-            self.push(&terms, c + fixed, f64::NEG_INFINITY, b.row.upper, origin);
-            terms.pop();
-        }
-        if b.row.lower.is_finite() {
-            terms.push((b.binary, -coef));
-            self.push(&terms, c - fixed, b.row.lower, f64::INFINITY, origin);
+        for row in b.rows() {
+            self.push_row(&row, origin);
         }
     }
 }

@@ -24,7 +24,7 @@ use crate::Model;
 pub struct ModelStats {
     /// All variables.
     pub variables: usize,
-    /// Binary variables.
+    /// Binary variables, counting integer variables with bounds within [0, 1].
     pub binaries: usize,
     /// General integer variables (binaries excluded).
     pub integers: usize,
@@ -78,6 +78,7 @@ impl Model {
         for d in &self.vars {
             match d.kind {
                 VarKind::Binary => s.binaries += 1,
+                VarKind::Integer if d.lower >= 0.0 && d.upper <= 1.0 => s.binaries += 1,
                 VarKind::Integer => s.integers += 1,
                 VarKind::Continuous => {}
             }

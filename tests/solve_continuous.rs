@@ -117,19 +117,25 @@ fn empty_model_and_constant_objective() {
 }
 
 #[test]
-fn integer_models_need_an_integer_backend() {
+fn milp_goes_to_highs_and_misocp_names_what_is_missing() {
     let mut m = Model::new();
     let b = m.binary().unwrap();
-    m.maximize(b).unwrap();
-    let e = m.solve_in(&Registry::default(), &SolveOptions::default());
-    // the default registry has no integer backend yet
-    match e {
-        Err(SolveError::NoBackend { capability, .. }) => assert_eq!(capability, "integer"),
-        Ok(s) => assert_eq!(
-            s.status,
-            Status::Optimal,
-            "a registry that took it must solve it"
-        ),
-        Err(other) => panic!("{other}"),
+    let x = m.continuous(0.0, 1.0).unwrap();
+    m.add((x + b).leq(1.5)).unwrap();
+    m.maximize(x + 2.0 * b).unwrap();
+    let s = m.solve().unwrap();
+    assert_eq!(s.status, Status::Optimal);
+    assert_eq!(s.backend, "highs");
+    assert!(close(s.objective.unwrap(), 2.5));
+
+    m.add(Constraint::soc(1.0, [x.into()])).unwrap();
+    match m.solve_in(&Registry::default(), &SolveOptions::default()) {
+        Err(SolveError::NoBackend {
+            needs, refusals, ..
+        }) => {
+            assert_eq!(needs, "integer + soc");
+            assert_eq!(refusals, "clarabel lacks integer; highs lacks soc");
+        }
+        other => panic!("expected NoBackend, got {other:?}"),
     }
 }

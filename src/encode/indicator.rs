@@ -5,19 +5,20 @@ use crate::LinExpr;
 
 use super::{EncodeError, Encoder};
 
-/// The range `[lo, hi]` of `expr` over the variable bounds, or the first
+/// The largest (`need_hi`) or smallest value of `expr` over the variable
+/// bounds (stated, or implied by the rows where a stated one is infinite), or the first
 /// variable whose needed bound is infinite with the side that is needed.
 fn expr_range(
-    enc: &Encoder<'_>,
+    enc: &mut Encoder<'_>,
     expr: &LinExpr,
     need_hi: bool,
 ) -> Result<f64, (usize, &'static str)> {
     let mut total = expr.constant();
     for (v, a) in expr.merged_terms() {
-        let d = &enc.out.vars[v.index()];
+        let (lower, upper) = enc.bounds(v.index());
         // the end of the interval of a*x that pushes the sum up (need_hi) or down
         let use_upper = (a > 0.0) == need_hi;
-        let bound = if use_upper { d.upper } else { d.lower };
+        let bound = if use_upper { upper } else { lower };
         if !bound.is_finite() {
             return Err((v.index(), if use_upper { "upper" } else { "lower" }));
         }

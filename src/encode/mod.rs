@@ -18,6 +18,7 @@
 //! ```
 
 mod gray;
+mod implied;
 mod indicator;
 mod members;
 mod sos;
@@ -57,6 +58,10 @@ pub struct EncodingOptions {
     pub sos: SosEncoding,
     /// Per-constraint choices, by constraint index.
     pub overrides: BTreeMap<usize, SosEncoding>,
+    /// Keep SOS sets as SOS constraints (and state grids and piecewise-linear
+    /// functions with SOS2 sets) instead of binaries: for formats and solvers
+    /// that take SOS natively (MPS).
+    pub keep_sos: bool,
 }
 
 impl EncodingOptions {
@@ -69,16 +74,16 @@ impl EncodingOptions {
 /// Why a model could not be encoded.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum EncodeError {
-    /// An SOS member that is not a convex weight has an infinite bound.
-    #[error("{place}: SOS member `{var}` needs finite bounds (it is not one of a set of convex weights summing to 1)")]
+    /// An SOS member that is not a convex weight has an infinite bound, stated and implied by the rows.
+    #[error("{place}: SOS member `{var}` needs finite bounds (it is not one of a set of convex weights summing to 1, and the rows imply no finite bound)")]
     UnboundedSosMember {
         /// The SOS constraint.
         place: String,
         /// The member's name.
         var: String,
     },
-    /// An indicator row whose big-M needs a bound that is infinite.
-    #[error("{place}: big-M for the indicator row needs a finite {side} bound on `{var}`")]
+    /// An indicator row whose big-M needs a bound that is infinite, stated and implied by the rows.
+    #[error("{place}: big-M for the indicator row needs a finite {side} bound on `{var}` (none is stated or implied by the rows)")]
     UnboundedIndicator {
         /// The indicator constraint.
         place: String,
@@ -125,6 +130,12 @@ pub(crate) struct Encoder<'a> {
     convex_sets: HashSet<Vec<usize>>,
     /// Index and label (`name` or `c<index>`) of the constraint being encoded.
     pub(crate) current: (usize, String),
+    /// Bounds implied by the rows, computed when first needed.
+    implied: Option<Vec<(f64, f64)>>,
+    /// The LP relaxation for bounds that propagation cannot find, built when first needed.
+    relaxation: Option<Option<implied::LpRelaxation>>,
+    /// State SOS2 sets of grids and piecewise-linear functions as SOS constraints.
+    pub(crate) keep_sos: bool,
 }
 
 impl<'a> Encoder<'a> {
@@ -149,8 +160,36 @@ impl<'a> Encoder<'a> {
         constraint_place(self.current.0, self.source.constraint_name(self.current.0))
     }
 
+    /// The bounds of an original variable: as stated; where a stated bound is
+    /// infinite, tightened by propagation over the rows; where still infinite,
+    /// by minimising and maximising the variable over the LP relaxation of the rows.
+    pub(crate) fn bounds(&mut self, index: usize) -> (f64, f64) {
+        let d = &self.out.vars[index];
+        if d.lower.is_finite() && d.upper.is_finite() {
+            return (d.lower, d.upper);
+        }
+        let source = self.source;
+        let implied = self
+            .implied
+            .get_or_insert_with(|| implied::implied_bounds(source));
+        let (lo, up) = implied[index];
+        if lo.is_finite() && up.is_finite() {
+            return (lo, up);
+        }
+        let relaxation = self
+            .relaxation
+            .get_or_insert_with(|| implied::LpRelaxation::new(source));
+        let Some(lp) = relaxation else {
+            return (lo, up);
+        };
+        let (l2, u2) = lp.bounds(index);
+        let tightened = (lo.max(l2), up.min(u2));
+        implied[index] = tightened;
+        tightened
+    }
+
     /// How the members of a set are bounded: convex weights, or finite bounds.
-    pub(crate) fn member_bounds(&self, members: &[Var]) -> Result<MemberBounds, EncodeError> {
+    pub(crate) fn member_bounds(&mut self, members: &[Var]) -> Result<MemberBounds, EncodeError> {
         let mut key: Vec<usize> = members.iter().map(|v| v.index()).collect();
         key.sort_unstable();
         let nonnegative = members
@@ -161,14 +200,14 @@ impl<'a> Encoder<'a> {
         }
         let mut bounds = Vec::with_capacity(members.len());
         for &v in members {
-            let d = &self.out.vars[v.index()];
-            if !(d.lower.is_finite() && d.upper.is_finite()) {
+            let (lower, upper) = self.bounds(v.index());
+            if !(lower.is_finite() && upper.is_finite()) {
                 return Err(EncodeError::UnboundedSosMember {
                     place: self.place(),
                     var: self.out.var_name(v).to_string(),
                 });
             }
-            bounds.push((d.lower, d.upper));
+            bounds.push((lower, upper));
         }
         Ok(MemberBounds::Bounded(bounds))
     }
@@ -187,6 +226,9 @@ impl Model {
             source: self,
             convex_sets: convex_sets(self),
             current: (0, String::new()),
+            implied: None,
+            relaxation: None,
+            keep_sos: options.keep_sos,
         };
         let id = enc.out.id;
         for (index, c) in self.constraints.iter().enumerate() {
@@ -202,6 +244,13 @@ impl Model {
                 | Constraint::BigM(_)
                 | Constraint::SecondOrderCone(_)
                 | Constraint::RotatedCone(_) => {
+                    match name {
+                        Some(n) => enc.out.add_named(n, c)?,
+                        None => enc.out.add(c)?,
+                    };
+                    enc.origin.push(index);
+                }
+                Constraint::Sos1(_) | Constraint::Sos2(_) if options.keep_sos => {
                     match name {
                         Some(n) => enc.out.add_named(n, c)?,
                         None => enc.out.add(c)?,

@@ -16,6 +16,11 @@ pub(crate) fn encode_sos2(
     encoding: SosEncoding,
 ) -> Result<(), EncodeError> {
     let n = members.len();
+    if enc.keep_sos {
+        let weights: Vec<f64> = (0..n).map(|i| i as f64).collect();
+        enc.push(crate::Constraint::sos2(members.to_vec(), weights))?;
+        return Ok(());
+    }
     match encoding {
         SosEncoding::Logarithmic => {
             let (left, right) = sos2_vertex_sets(n);
