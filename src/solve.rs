@@ -157,6 +157,16 @@ impl Model {
         )
     }
 
+    /// Like [`Model::solve_in`], with the given choice of encodings.
+    pub fn solve_in_with_encoding(
+        &self,
+        registry: &Registry,
+        options: &SolveOptions,
+        encoding: &EncodingOptions,
+    ) -> Result<ModelSolution, SolveError> {
+        self.solve_encoded(|form| registry.choose(form), options, encoding)
+    }
+
     /// Solves with one given backend: swapping a backend is this one call.
     ///
     /// ```

@@ -1,0 +1,220 @@
+//! `mixcone`: solve, convert and count model files (.json, .cbf, .mps).
+//!
+//! Exit codes: 0 when a solve ends with a proof (optimal, infeasible,
+//! unbounded) or another command succeeds; 1 on a limit or numerical trouble
+//! without proof; 2 on bad input or usage, with a one-line message naming the
+//! file and, for a parse error, the line.
+
+mod report;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use mixcone::io::{read_model, write_model};
+use mixcone::{Backend, EncodingOptions, Model, SolveOptions, SosEncoding};
+
+#[derive(Parser)]
+#[command(
+    name = "mixcone",
+    version,
+    about = "Mixed-integer conic models: solve, convert, count"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Solve a model file and print status, objective, bound, nodes and seconds.
+    Solve {
+        /// The model (.json, .cbf or .mps).
+        file: PathBuf,
+        /// Which backend solves it.
+        #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+        backend: BackendChoice,
+        /// How SOS sets, grids and piecewise-linear functions become binaries.
+        #[arg(long, value_enum, default_value_t = EncodingChoice::Log)]
+        sos_encoding: EncodingChoice,
+        /// Wall-clock limit in seconds.
+        #[arg(long)]
+        time_limit: Option<f64>,
+        /// Relative optimality gap.
+        #[arg(long)]
+        gap: Option<f64>,
+        /// Print one JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+        /// No progress on stderr.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Convert a model file to another format (by the output's extension).
+    Convert {
+        /// The input model.
+        input: PathBuf,
+        /// The output file.
+        output: PathBuf,
+        /// Encoding for formats that cannot hold SOS sets (CBF).
+        #[arg(long, value_enum, default_value_t = EncodingChoice::Log)]
+        sos_encoding: EncodingChoice,
+    },
+    /// Count variables, binaries, integers, rows, cones and SOS sets before and after encoding.
+    Stats {
+        /// The model.
+        file: PathBuf,
+        /// The encoding whose result is counted.
+        #[arg(long, value_enum, default_value_t = EncodingChoice::Log)]
+        sos_encoding: EncodingChoice,
+        /// Print one JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// The backends the `--backend` flag names.
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug)]
+#[value(rename_all = "snake_case")]
+enum BackendChoice {
+    /// Chosen by the model's attributes.
+    Auto,
+    /// Branch-and-bound over conic relaxations.
+    Bnb,
+    /// Outer approximation over a MILP master.
+    Oa,
+    /// Clarabel (LP, SOCP).
+    Clarabel,
+    /// HiGHS (LP, MILP).
+    Highs,
+    /// good_lp's default MILP solver.
+    GoodLp,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug)]
+enum EncodingChoice {
+    /// Logarithmic (Gray-code) encodings.
+    Log,
+    /// One binary per member or segment.
+    Linear,
+}
+
+impl EncodingChoice {
+    fn options(self) -> EncodingOptions {
+        EncodingOptions {
+            sos: match self {
+                EncodingChoice::Log => SosEncoding::Logarithmic,
+                EncodingChoice::Linear => SosEncoding::Linear,
+            },
+            ..Default::default()
+        }
+    }
+}
+
+/// A failure that ends the command with exit code 2 and a one-line message.
+struct Fatal(String);
+
+impl<E: std::fmt::Display> From<E> for Fatal {
+    fn from(e: E) -> Self {
+        Fatal(e.to_string())
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(code) => code,
+        Err(Fatal(message)) => {
+            eprintln!("mixcone: {}", message.replace('\n', " "));
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<ExitCode, Fatal> {
+    match cli.command {
+        Command::Solve {
+            file,
+            backend,
+            sos_encoding,
+            time_limit,
+            gap,
+            json,
+            quiet,
+        } => {
+            let model = read_model(&file)?;
+            let mut options = SolveOptions {
+                time_limit,
+                ..Default::default()
+            };
+            if let Some(g) = gap {
+                if !(g >= 0.0 && g.is_finite()) {
+                    return Err(Fatal(format!(
+                        "--gap must be a nonnegative number, got {g}"
+                    )));
+                }
+                options.rel_gap = g;
+            }
+            if let Some(t) = time_limit {
+                if !(t >= 0.0) {
+                    return Err(Fatal(format!("--time-limit must be nonnegative, got {t}")));
+                }
+            }
+            let _ = quiet; // no backend reports progress yet
+            let sol = solve(&model, backend, &options, &sos_encoding.options())
+                .map_err(|e| Fatal(format!("{}: {e}", file.display())))?;
+            report::print_solution(&model, &sol, json);
+            Ok(ExitCode::from(if sol.status.is_definitive() {
+                0
+            } else {
+                1
+            }))
+        }
+        Command::Convert {
+            input,
+            output,
+            sos_encoding,
+        } => {
+            let model = read_model(&input)?;
+            write_model(&model, &output, &sos_encoding.options())?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Stats {
+            file,
+            sos_encoding,
+            json,
+        } => {
+            let model = read_model(&file)?;
+            let encoded = model
+                .encode(&sos_encoding.options())
+                .map_err(|e| Fatal(format!("{}: {e}", file.display())))?;
+            report::print_stats(&model.stats(), &encoded.model.stats(), json);
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+fn solve(
+    model: &Model,
+    choice: BackendChoice,
+    options: &SolveOptions,
+    encoding: &EncodingOptions,
+) -> Result<mixcone::ModelSolution, String> {
+    let backend: Box<dyn Backend> = match choice {
+        BackendChoice::Auto => {
+            return model
+                .solve_in_with_encoding(&mixcone::Registry::default(), options, encoding)
+                .map_err(|e| e.to_string())
+        }
+        BackendChoice::Clarabel => Box::new(mixcone_clarabel::ClarabelBackend::default()),
+        BackendChoice::Highs => Box::new(mixcone_highs::HighsBackend::default()),
+        other => {
+            return Err(format!(
+                "the {other:?} backend is not part of this build yet"
+            ))
+        }
+    };
+    model
+        .solve_with_encoding(backend.as_ref(), options, encoding)
+        .map_err(|e| e.to_string())
+}

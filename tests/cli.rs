@@ -1,0 +1,180 @@
+//! The `mixcone` command: JSON keys, exit codes, conversions.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use serde_json::Value;
+
+fn mixcone(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mixcone"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn instance(path: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/instances")
+        .join(path)
+        .display()
+        .to_string()
+}
+
+fn temp(name: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("mixcone-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name).display().to_string()
+}
+
+#[test]
+fn solve_json_has_the_contract_keys_and_exit_zero() {
+    let (code, out, _) = mixcone(&["solve", &instance("sos/ex1sos.mps"), "--json"]);
+    assert_eq!(code, 0);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    for key in [
+        "status",
+        "objective",
+        "bound",
+        "nodes",
+        "seconds",
+        "backend",
+        "values",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["status"], "optimal");
+    assert!((v["objective"].as_f64().unwrap() + 9.0).abs() < 1e-6);
+    assert_eq!(v["values"]["x3"].as_f64().map(f64::round), Some(3.0));
+}
+
+#[test]
+fn both_encodings_and_backends_by_flag() {
+    for enc in ["log", "linear"] {
+        let (code, out, err) = mixcone(&[
+            "solve",
+            &instance("sos/pcu_0.1.mps"),
+            "--sos-encoding",
+            enc,
+            "--backend",
+            "highs",
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: Value = serde_json::from_str(&out).unwrap();
+        assert!((v["objective"].as_f64().unwrap() - 0.185145653).abs() < 1e-6);
+        assert_eq!(v["backend"], "highs");
+    }
+}
+
+#[test]
+fn bad_input_exits_two_with_file_and_line() {
+    let path = temp("broken.mps");
+    std::fs::write(
+        &path,
+        "NAME x\nROWS\n N obj\nCOLUMNS\n    x obj one\nENDATA\n",
+    )
+    .unwrap();
+    let (code, out, err) = mixcone(&["solve", &path]);
+    assert_eq!(code, 2);
+    assert!(out.is_empty());
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains(&format!("{path}:5:")), "{err}");
+    let (code, _, err) = mixcone(&["solve", "nonexistent.cbf"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("nonexistent.cbf"), "{err}");
+    let (code, _, _) = mixcone(&["solve", &path, "--backend", "nonsense"]);
+    assert_eq!(code, 2, "usage errors exit 2");
+    let (code, _, _) = mixcone(&["frobnicate"]);
+    assert_eq!(code, 2);
+}
+
+#[test]
+fn infeasible_is_definitive() {
+    let path = temp("infeasible.json");
+    let mut m = mixcone::Model::new();
+    let x = m.continuous(0.0, 1.0).unwrap();
+    m.add(x.geq(2.0)).unwrap();
+    std::fs::write(&path, m.to_json()).unwrap();
+    let (code, out, _) = mixcone(&["solve", &path, "--json"]);
+    assert_eq!(code, 0);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["status"], "infeasible");
+    assert!(v["objective"].is_null());
+}
+
+#[test]
+fn stats_json_counts_before_and_after_encoding() {
+    let (code, out, _) = mixcone(&["stats", &instance("sos/pcu_0.1.mps"), "--json"]);
+    assert_eq!(code, 0);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    for side in ["original", "encoded"] {
+        for key in ["variables", "binaries", "integers", "rows", "cones", "sos"] {
+            assert!(v[side][key].is_u64(), "{side}.{key}");
+        }
+    }
+    assert_eq!(v["original"]["sos"], 15);
+    assert_eq!(v["encoded"]["sos"], 0);
+    // 12 sets of 13 members (4 bits each) and 3 of 4 members (2 bits each)
+    let added =
+        v["encoded"]["binaries"].as_u64().unwrap() - v["original"]["binaries"].as_u64().unwrap();
+    assert_eq!(added, 12 * 4 + 3 * 2);
+    let (_, out, _) = mixcone(&[
+        "stats",
+        &instance("sos/pcu_0.1.mps"),
+        "--json",
+        "--sos-encoding",
+        "linear",
+    ]);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let added =
+        v["encoded"]["binaries"].as_u64().unwrap() - v["original"]["binaries"].as_u64().unwrap();
+    assert_eq!(added, 12 * 12 + 3 * 3);
+}
+
+#[test]
+fn converted_sos_instances_solve_to_the_same_optimum() {
+    for (file, optimum) in [
+        ("sos/findRoot.mps", 1.0),
+        ("sos/pcu_0.1.mps", 0.185145653),
+        ("sos/ex1sos.mps", -9.0),
+    ] {
+        for ext in ["cbf", "json", "mps"] {
+            let out_path = temp(&format!("{}.{ext}", file.replace('/', "_")));
+            let (code, _, err) = mixcone(&["convert", &instance(file), &out_path]);
+            assert_eq!(code, 0, "{err}");
+            let (code, out, err) = mixcone(&["solve", &out_path, "--json"]);
+            assert_eq!(code, 0, "{file} as {ext}: {err}");
+            let v: Value = serde_json::from_str(&out).unwrap();
+            let obj = v["objective"].as_f64().unwrap();
+            assert!(
+                (obj - optimum).abs() <= 1e-6 * optimum.abs().max(1.0),
+                "{file} as {ext}: {obj}"
+            );
+        }
+    }
+}
+
+#[test]
+fn cblib_instances_convert_to_json_and_back_to_cbf() {
+    let path = temp("clay.json");
+    let (code, _, err) = mixcone(&["convert", &instance("cblib/clay0203m.cbf"), &path]);
+    assert_eq!(code, 0, "{err}");
+    let back = temp("clay.cbf");
+    assert_eq!(mixcone(&["convert", &path, &back]).0, 0);
+    let a = mixcone::io::read_model(instance("cblib/clay0203m.cbf")).unwrap();
+    let b = mixcone::io::read_model(&back).unwrap();
+    assert_eq!(a.stats(), b.stats());
+    // MPS cannot hold the cones: a clear refusal
+    let (code, _, err) = mixcone(&[
+        "convert",
+        &instance("cblib/clay0203m.cbf"),
+        &temp("clay.mps"),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cones"), "{err}");
+}
