@@ -156,7 +156,7 @@ fn run(cli: Cli) -> Result<ExitCode, Fatal> {
                 options.rel_gap = g;
             }
             if let Some(t) = time_limit {
-                if !(t >= 0.0) {
+                if t.is_nan() || t < 0.0 {
                     return Err(Fatal(format!("--time-limit must be nonnegative, got {t}")));
                 }
             }
