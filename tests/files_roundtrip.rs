@@ -4,12 +4,15 @@ use mixcone::io::{parse, to_text, Format};
 use mixcone::{Constraint, EncodingOptions, LinExpr, Model, Var, VarDef};
 use proptest::prelude::*;
 
+/// Terms as (variable position, coefficient).
+type Terms = Vec<(usize, f64)>;
+
 #[derive(Clone, Debug)]
 struct Recipe {
     vars: Vec<(u8, f64, f64, u8)>,
-    rows: Vec<(Vec<(usize, f64)>, f64, f64, u8)>,
+    rows: Vec<(Terms, f64, f64, u8)>,
     sos: Vec<(bool, Vec<usize>)>,
-    cones: Vec<(Vec<(usize, f64)>, f64, bool)>,
+    cones: Vec<(Terms, f64, bool)>,
     objective: Vec<(usize, f64)>,
     constant: f64,
     maximize: bool,
