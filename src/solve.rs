@@ -2,6 +2,7 @@
 //! against the original model before it is reported.
 
 use mixcone_api::{Backend, BackendError, SolveOptions, Status};
+use mixcone_bnb::BranchAndBound;
 use mixcone_clarabel::ClarabelBackend;
 use mixcone_highs::HighsBackend;
 use thiserror::Error;
@@ -83,12 +84,14 @@ pub struct Registry {
 }
 
 impl Default for Registry {
-    /// The default registry: Clarabel for LP and SOCP, HiGHS for MILP.
+    /// The default registry, in this order: Clarabel for LP and SOCP, HiGHS for
+    /// MILP, branch-and-bound over Clarabel for MISOCP.
     fn default() -> Self {
         Registry {
             backends: vec![
                 Box::new(ClarabelBackend::default()),
                 Box::new(HighsBackend::default()),
+                Box::new(BranchAndBound::new(Box::new(ClarabelBackend::default()))),
             ],
         }
     }

@@ -129,7 +129,10 @@ fn milp_goes_to_highs_and_misocp_names_what_is_missing() {
     assert!(close(s.objective.unwrap(), 2.5));
 
     m.add(Constraint::soc(1.0, [x.into()])).unwrap();
-    match m.solve_in(&Registry::default(), &SolveOptions::default()) {
+    let mut registry = Registry::empty();
+    registry.register(Box::new(mixcone_clarabel::ClarabelBackend::default()));
+    registry.register(Box::new(mixcone_highs::HighsBackend::default()));
+    match m.solve_in(&registry, &SolveOptions::default()) {
         Err(SolveError::NoBackend {
             needs, refusals, ..
         }) => {

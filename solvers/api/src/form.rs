@@ -128,6 +128,50 @@ impl StandardForm {
             + self.objective_constant
     }
 
+    /// The largest violation at `x` of any column bound, integrality, linear row
+    /// or cone block, in absolute terms (0 when `x` is feasible); infinite for a
+    /// point of the wrong length or with non-finite entries.
+    ///
+    /// ```
+    /// use mixcone_api::{CscMatrix, StandardForm};
+    /// let form = StandardForm {
+    ///     objective: vec![0.0],
+    ///     col_lower: vec![0.0],
+    ///     col_upper: vec![2.0],
+    ///     integer: vec![true],
+    ///     ..Default::default()
+    /// };
+    /// assert_eq!(form.max_violation(&[1.0]), 0.0);
+    /// assert_eq!(form.max_violation(&[1.5]), 0.5);
+    /// ```
+    pub fn max_violation(&self, x: &[f64]) -> f64 {
+        if x.len() != self.num_cols() || x.iter().any(|v| !v.is_finite()) {
+            return f64::INFINITY;
+        }
+        let mut worst = 0.0f64;
+        for (j, &v) in x.iter().enumerate() {
+            worst = worst.max(self.col_lower[j] - v).max(v - self.col_upper[j]);
+            if self.integer[j] {
+                worst = worst.max((v - v.round()).abs());
+            }
+        }
+        if self.num_rows() > 0 {
+            for (i, a) in self.rows.mul_vec(x).into_iter().enumerate() {
+                worst = worst.max(self.row_lower[i] - a).max(a - self.row_upper[i]);
+            }
+        }
+        if !self.cones.is_empty() {
+            let mut g = self.cones.matrix.mul_vec(x);
+            g.iter_mut()
+                .zip(&self.cones.offset)
+                .for_each(|(gi, h)| *gi += h);
+            for (b, start) in self.cones.blocks.iter().zip(self.cones.block_starts()) {
+                worst = worst.max(b.kind.violation(&g[start..start + b.dim]));
+            }
+        }
+        worst
+    }
+
     /// Checks dimensions, finiteness of coefficients (bounds may be infinite,
     /// never NaN), bound order and cone block sizes.
     pub fn validate(&self) -> Result<(), FormError> {

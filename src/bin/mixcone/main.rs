@@ -208,6 +208,9 @@ fn solve(
         }
         BackendChoice::Clarabel => Box::new(mixcone_clarabel::ClarabelBackend::default()),
         BackendChoice::Highs => Box::new(mixcone_highs::HighsBackend::default()),
+        BackendChoice::Bnb => Box::new(mixcone_bnb::BranchAndBound::new(Box::new(
+            mixcone_clarabel::ClarabelBackend::default(),
+        ))),
         other => {
             return Err(format!(
                 "the {other:?} backend is not part of this build yet"

@@ -1,0 +1,79 @@
+//! Choice of the branching variable: pseudo-costs with the product rule once a
+//! variable's both directions have been observed, most fractional before.
+
+/// Average objective gain per unit of bound change, per variable and direction.
+#[derive(Clone, Debug)]
+pub(crate) struct PseudoCosts {
+    sum: Vec<[f64; 2]>,
+    count: Vec<[u32; 2]>,
+}
+
+/// Down (towards floor) or up (towards ceil).
+pub(crate) const DOWN: usize = 0;
+pub(crate) const UP: usize = 1;
+
+impl PseudoCosts {
+    pub(crate) fn new(n: usize) -> Self {
+        PseudoCosts {
+            sum: vec![[0.0; 2]; n],
+            count: vec![[0; 2]; n],
+        }
+    }
+
+    /// Records that moving `col` by `distance` in `dir` raised the bound by `gain`.
+    pub(crate) fn record(&mut self, col: usize, dir: usize, distance: f64, gain: f64) {
+        if distance > 1e-9 && gain.is_finite() {
+            self.sum[col][dir] += gain.max(0.0) / distance;
+            self.count[col][dir] += 1;
+        }
+    }
+
+    fn mean(&self, col: usize, dir: usize) -> Option<f64> {
+        let c = self.count[col][dir];
+        (c > 0).then(|| self.sum[col][dir] / f64::from(c))
+    }
+
+    /// The mean over all observed variables, used for variables not yet observed.
+    fn global(&self, dir: usize) -> Option<f64> {
+        let (s, c) = self
+            .sum
+            .iter()
+            .zip(&self.count)
+            .fold((0.0, 0u32), |(s, c), (a, b)| (s + a[dir], c + b[dir]));
+        (c > 0).then(|| s / f64::from(c))
+    }
+
+    /// The best column to branch on among `(col, value)` fractional candidates.
+    pub(crate) fn choose(&self, candidates: &[(usize, f64)]) -> usize {
+        let (g_down, g_up) = (self.global(DOWN), self.global(UP));
+        let score = |&(col, v): &(usize, f64)| -> f64 {
+            let f = v - v.floor();
+            match (self.mean(col, DOWN).or(g_down), self.mean(col, UP).or(g_up)) {
+                (Some(d), Some(u)) => (d * f).max(1e-6) * (u * (1.0 - f)).max(1e-6),
+                _ => f.min(1.0 - f),
+            }
+        };
+        candidates
+            .iter()
+            .max_by(|a, b| score(a).total_cmp(&score(b)))
+            .map(|c| c.0)
+            .expect("choose is called with at least one candidate")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn most_fractional_without_history_then_pseudo_costs() {
+        let mut pc = PseudoCosts::new(3);
+        assert_eq!(pc.choose(&[(0, 0.1), (1, 0.45), (2, 0.8)]), 1);
+        // variable 2 moves the bound a lot in both directions
+        pc.record(2, DOWN, 0.5, 10.0);
+        pc.record(2, UP, 0.5, 10.0);
+        pc.record(1, DOWN, 0.5, 0.01);
+        pc.record(1, UP, 0.5, 0.01);
+        assert_eq!(pc.choose(&[(1, 0.45), (2, 0.8)]), 2);
+    }
+}

@@ -1,0 +1,95 @@
+//! Branch-and-bound for mixed-integer conic programs over any continuous backend.
+//!
+//! - Node relaxations are solved by the given continuous backend (Clarabel for
+//!   SOCP) with the integer columns relaxed and their bounds tightened by branching.
+//! - Best-bound node selection, with a depth-first dive after every branching
+//!   (into the child the relaxation leans to) for early incumbents.
+//! - Branching on pseudo-costs (product rule) once both directions of a
+//!   variable have been observed, most-fractional before.
+//! - Incumbents are verified against the form (bounds, integrality, rows, cones)
+//!   before they are accepted; an integral relaxation point that fails is
+//!   polished by a solve with the integers fixed.
+//! - A node is pruned only on a proof: an optimal relaxation whose bound cannot
+//!   beat the incumbent by the gap, or proven infeasibility. A relaxation that
+//!   ends on numerical trouble is branched on anyway; a leaf that stays
+//!   unresolved keeps its parent's bound, and the answer is then no proof.
+//!
+//! ```
+//! use mixcone_api::{Backend, ConeBlock, ConeKind, ConeRows, CscMatrix, Sense, SolveOptions, StandardForm, Status};
+//! use mixcone_bnb::BranchAndBound;
+//! use mixcone_clarabel::ClarabelBackend;
+//!
+//! // maximise x + y over integers with x^2 + y^2 <= 2.5^2: (2, 1) or (1, 2) -> 3
+//! let form = StandardForm {
+//!     sense: Sense::Maximize,
+//!     objective: vec![1.0, 1.0],
+//!     col_lower: vec![-5.0, -5.0],
+//!     col_upper: vec![5.0, 5.0],
+//!     integer: vec![true, true],
+//!     cones: ConeRows {
+//!         matrix: CscMatrix::from_triplets(3, 2, &[(1, 0, 1.0), (2, 1, 1.0)]).unwrap(),
+//!         offset: vec![2.5, 0.0, 0.0],
+//!         blocks: vec![ConeBlock { kind: ConeKind::SecondOrder, dim: 3 }],
+//!     },
+//!     ..Default::default()
+//! };
+//! let bnb = BranchAndBound::new(Box::new(ClarabelBackend::default()));
+//! let sol = bnb.solve(&form, &SolveOptions::default()).unwrap();
+//! assert_eq!(sol.status, Status::Optimal);
+//! assert!((sol.objective.unwrap() - 3.0).abs() < 1e-6);
+//! ```
+
+mod branching;
+mod search;
+
+use mixcone_api::{Backend, BackendError, Capabilities, Solution, SolveOptions, StandardForm};
+
+/// Branch-and-bound over a continuous backend.
+pub struct BranchAndBound {
+    relaxation: Box<dyn Backend>,
+    /// A value within this of an integer counts as integral (default 1e-6).
+    pub integrality_tolerance: f64,
+    /// Largest violation, relative to the size of the point, an incumbent may have (default 1e-6).
+    pub feasibility_tolerance: f64,
+    /// A known feasible point to start from (verified before use).
+    pub warm_start: Option<Vec<f64>>,
+}
+
+impl BranchAndBound {
+    /// Branch-and-bound whose node relaxations `relaxation` solves.
+    pub fn new(relaxation: Box<dyn Backend>) -> Self {
+        BranchAndBound {
+            relaxation,
+            integrality_tolerance: 1e-6,
+            feasibility_tolerance: 1e-6,
+            warm_start: None,
+        }
+    }
+
+    /// Sets the warm-start incumbent.
+    pub fn with_warm_start(mut self, x: Vec<f64>) -> Self {
+        self.warm_start = Some(x);
+        self
+    }
+}
+
+impl Backend for BranchAndBound {
+    fn name(&self) -> &str {
+        "bnb"
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        let inner = self.relaxation.capabilities();
+        Capabilities {
+            integer: true,
+            soc: inner.soc,
+            rsoc: inner.rsoc,
+        }
+    }
+
+    fn solve(&self, form: &StandardForm, options: &SolveOptions) -> Result<Solution, BackendError> {
+        form.validate()?;
+        self.ensure_supports(form)?;
+        search::Search::new(self, form, options).run()
+    }
+}

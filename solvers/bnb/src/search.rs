@@ -1,0 +1,380 @@
+//! The search itself: nodes, the best-bound queue with dives, incumbents, limits.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::rc::Rc;
+use std::time::Instant;
+
+use mixcone_api::{BackendError, Sense, Solution, SolveOptions, StandardForm, Status};
+
+use crate::branching::{PseudoCosts, DOWN, UP};
+use crate::BranchAndBound;
+
+/// One bound change on the path from the root, shared between siblings' descendants.
+struct Change {
+    col: usize,
+    lower: f64,
+    upper: f64,
+    parent: Option<Rc<Change>>,
+}
+
+/// How a node came about, for the pseudo-costs.
+#[derive(Clone, Copy)]
+struct Origin {
+    col: usize,
+    dir: usize,
+    distance: f64,
+    parent_bound: f64,
+}
+
+struct Node {
+    /// Lower bound on the node's optimum (minimisation), from its parent.
+    bound: f64,
+    depth: usize,
+    changes: Option<Rc<Change>>,
+    origin: Option<Origin>,
+}
+
+/// Heap entry: smallest bound first, deeper first on ties.
+struct Queued(Node);
+
+impl PartialEq for Queued {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for Queued {}
+impl PartialOrd for Queued {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Queued {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .0
+            .bound
+            .total_cmp(&self.0.bound)
+            .then(self.0.depth.cmp(&other.0.depth))
+    }
+}
+
+pub(crate) struct Search<'a> {
+    bnb: &'a BranchAndBound,
+    form: &'a StandardForm,
+    options: &'a SolveOptions,
+    /// The relaxation: integrality dropped, integer bounds rounded inwards.
+    relaxed: StandardForm,
+    /// +1 to minimise, -1 to maximise: internal values are `sign * objective`.
+    sign: f64,
+    start: Instant,
+    incumbent: Option<(f64, Vec<f64>)>,
+    /// Smallest bound of a leaf whose relaxation gave no proof.
+    unresolved: f64,
+    nodes: u64,
+    iterations: u64,
+    pseudo: PseudoCosts,
+}
+
+enum Stop {
+    Done,
+    Time,
+    Nodes,
+}
+
+impl<'a> Search<'a> {
+    pub(crate) fn new(
+        bnb: &'a BranchAndBound,
+        form: &'a StandardForm,
+        options: &'a SolveOptions,
+    ) -> Self {
+        let mut relaxed = form.clone();
+        for j in 0..relaxed.num_cols() {
+            if relaxed.integer[j] {
+                relaxed.col_lower[j] = (relaxed.col_lower[j] - bnb.integrality_tolerance).ceil();
+                relaxed.col_upper[j] = (relaxed.col_upper[j] + bnb.integrality_tolerance).floor();
+                relaxed.integer[j] = false;
+            }
+        }
+        Search {
+            bnb,
+            form,
+            options,
+            relaxed,
+            sign: if form.sense == Sense::Minimize {
+                1.0
+            } else {
+                -1.0
+            },
+            start: Instant::now(),
+            incumbent: None,
+            unresolved: f64::INFINITY,
+            nodes: 0,
+            iterations: 0,
+            pseudo: PseudoCosts::new(form.num_cols()),
+        }
+    }
+
+    /// Nodes whose bound is at least this cannot improve the incumbent by the gap.
+    fn cutoff(&self) -> f64 {
+        match &self.incumbent {
+            Some((v, _)) => v - self.options.abs_gap.max(self.options.rel_gap * v.abs()),
+            None => f64::INFINITY,
+        }
+    }
+
+    fn elapsed(&self) -> f64 {
+        self.start.elapsed().as_secs_f64()
+    }
+
+    /// Accepts `x` as incumbent if it is feasible for the original form (after
+    /// rounding the integers, and if needed after a solve with them fixed) and better.
+    fn offer(&mut self, x: &[f64]) -> Result<(), BackendError> {
+        let mut point = x.to_vec();
+        for j in 0..point.len() {
+            if self.form.integer[j] {
+                point[j] = point[j].round();
+            }
+        }
+        let scale = point.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        let tol = self.bnb.feasibility_tolerance * scale;
+        if self.form.max_violation(&point) > tol {
+            // polish: the continuous part re-solved with the integers fixed
+            let mut fixed = self.relaxed.clone();
+            for j in 0..point.len() {
+                if self.form.integer[j] {
+                    fixed.col_lower[j] = point[j];
+                    fixed.col_upper[j] = point[j];
+                }
+            }
+            let s = self.relaxation_solve(&fixed)?;
+            match (s.status, s.x) {
+                (Status::Optimal, Some(y)) => {
+                    point = y;
+                    for j in 0..point.len() {
+                        if self.form.integer[j] {
+                            point[j] = point[j].round();
+                        }
+                    }
+                }
+                _ => return Ok(()),
+            }
+            if self.form.max_violation(&point) > tol {
+                return Ok(());
+            }
+        }
+        let value = self.sign * self.form.objective_value(&point);
+        if self.incumbent.as_ref().is_none_or(|(v, _)| value < *v) {
+            self.incumbent = Some((value, point));
+        }
+        Ok(())
+    }
+
+    fn relaxation_solve(&mut self, form: &StandardForm) -> Result<Solution, BackendError> {
+        let mut opts = self.options.clone();
+        if let Some(t) = self.options.time_limit {
+            opts.time_limit = Some((t - self.elapsed()).max(0.0));
+        }
+        let s = self.bnb.relaxation.solve(form, &opts)?;
+        self.iterations += s.iterations;
+        Ok(s)
+    }
+
+    fn node_form(&self, node: &Node) -> StandardForm {
+        let mut f = self.relaxed.clone();
+        let mut chain = Vec::with_capacity(node.depth);
+        let mut at = node.changes.as_ref();
+        while let Some(c) = at {
+            chain.push(c);
+            at = c.parent.as_ref();
+        }
+        for c in chain.into_iter().rev() {
+            f.col_lower[c.col] = f.col_lower[c.col].max(c.lower);
+            f.col_upper[c.col] = f.col_upper[c.col].min(c.upper);
+        }
+        f
+    }
+
+    fn child(
+        &self,
+        node: &Node,
+        bound: f64,
+        col: usize,
+        lower: f64,
+        upper: f64,
+        origin: Option<Origin>,
+    ) -> Node {
+        Node {
+            bound,
+            depth: node.depth + 1,
+            changes: Some(Rc::new(Change {
+                col,
+                lower,
+                upper,
+                parent: node.changes.clone(),
+            })),
+            origin,
+        }
+    }
+
+    pub(crate) fn run(mut self) -> Result<Solution, BackendError> {
+        if let Some(x) = self.bnb.warm_start.clone() {
+            if x.len() == self.form.num_cols() {
+                self.offer(&x)?;
+            }
+        }
+        let mut heap = BinaryHeap::new();
+        let mut dive = Some(Node {
+            bound: f64::NEG_INFINITY,
+            depth: 0,
+            changes: None,
+            origin: None,
+        });
+        let mut stop = Stop::Done;
+        while let Some(node) = dive.take().or_else(|| heap.pop().map(|Queued(n)| n)) {
+            if node.bound >= self.cutoff() {
+                continue;
+            }
+            if self.options.time_limit.is_some_and(|t| self.elapsed() >= t) {
+                heap.push(Queued(node));
+                stop = Stop::Time;
+                break;
+            }
+            if self.options.node_limit.is_some_and(|n| self.nodes >= n) {
+                heap.push(Queued(node));
+                stop = Stop::Nodes;
+                break;
+            }
+            self.nodes += 1;
+            let f = self.node_form(&node);
+            if (0..f.num_cols()).any(|j| f.col_lower[j] > f.col_upper[j]) {
+                continue; // empty box: infeasible
+            }
+            let s = self.relaxation_solve(&f)?;
+            match (s.status, s.x.as_ref()) {
+                (Status::Infeasible, _) => continue,
+                (Status::Optimal, Some(x)) => {
+                    let value = self.sign * s.objective.unwrap_or(f64::NAN);
+                    let dual = s.bound.map_or(value, |b| self.sign * b);
+                    let mut bound = value.min(dual);
+                    bound -= 1e-9 * (1.0 + bound.abs());
+                    let bound = bound.max(node.bound);
+                    if let Some(o) = node.origin {
+                        self.pseudo
+                            .record(o.col, o.dir, o.distance, bound - o.parent_bound);
+                    }
+                    if bound >= self.cutoff() {
+                        continue;
+                    }
+                    let fractional: Vec<(usize, f64)> = (0..x.len())
+                        .filter(|&j| self.form.integer[j])
+                        .map(|j| (j, x[j]))
+                        .filter(|&(_, v)| (v - v.round()).abs() > self.bnb.integrality_tolerance)
+                        .collect();
+                    if fractional.is_empty() {
+                        self.offer(x)?;
+                        continue;
+                    }
+                    if node.depth == 0 {
+                        self.offer(x)?; // rounding heuristic at the root
+                    }
+                    let col = self.pseudo.choose(&fractional);
+                    let v = x[col];
+                    let (fl, ce) = (v.floor(), v.ceil());
+                    let origin = |dir, distance| {
+                        Some(Origin {
+                            col,
+                            dir,
+                            distance,
+                            parent_bound: bound,
+                        })
+                    };
+                    let down = self.child(
+                        &node,
+                        bound,
+                        col,
+                        f64::NEG_INFINITY,
+                        fl,
+                        origin(DOWN, v - fl),
+                    );
+                    let up = self.child(&node, bound, col, ce, f64::INFINITY, origin(UP, ce - v));
+                    let (first, second) = if v - fl < 0.5 { (down, up) } else { (up, down) };
+                    heap.push(Queued(second));
+                    dive = Some(first);
+                }
+                _ => {
+                    // no proof: branch on an unfixed integer, keeping the parent's bound
+                    let open = (0..f.num_cols())
+                        .filter(|&j| self.form.integer[j] && f.col_lower[j] < f.col_upper[j])
+                        .max_by(|&a, &b| {
+                            let w = |j: usize| f.col_upper[j] - f.col_lower[j];
+                            w(a).total_cmp(&w(b))
+                        });
+                    match open {
+                        Some(col) => {
+                            let (lo, up) = (f.col_lower[col], f.col_upper[col]);
+                            let mid = if lo.is_finite() && up.is_finite() {
+                                ((lo + up) / 2.0).floor()
+                            } else if lo.is_finite() {
+                                lo
+                            } else if up.is_finite() {
+                                up - 1.0
+                            } else {
+                                0.0
+                            };
+                            heap.push(Queued(self.child(
+                                &node,
+                                node.bound,
+                                col,
+                                f64::NEG_INFINITY,
+                                mid,
+                                None,
+                            )));
+                            heap.push(Queued(self.child(
+                                &node,
+                                node.bound,
+                                col,
+                                mid + 1.0,
+                                f64::INFINITY,
+                                None,
+                            )));
+                        }
+                        None => self.unresolved = self.unresolved.min(node.bound),
+                    }
+                }
+            }
+        }
+        let open_bound = heap
+            .iter()
+            .map(|Queued(n)| n.bound)
+            .fold(f64::INFINITY, f64::min);
+        Ok(self.finish(stop, open_bound))
+    }
+
+    fn finish(self, stop: Stop, open_bound: f64) -> Solution {
+        let best_value = self.incumbent.as_ref().map(|(v, _)| *v);
+        let mut bound = open_bound.min(self.unresolved);
+        if let Some(v) = best_value {
+            bound = bound.min(v);
+        }
+        let status = match stop {
+            Stop::Time => Status::TimeLimit,
+            Stop::Nodes => Status::NodeLimit,
+            Stop::Done if self.unresolved < self.cutoff() => Status::NumericalError,
+            Stop::Done if best_value.is_some() => Status::Optimal,
+            Stop::Done => Status::Infeasible,
+        };
+        let sign = self.sign;
+        let to_user = |v: f64| sign * v;
+        let seconds = self.elapsed();
+        Solution {
+            status,
+            objective: best_value.map(to_user),
+            bound: bound.is_finite().then(|| to_user(bound)),
+            x: self.incumbent.map(|(_, x)| x),
+            nodes: self.nodes,
+            iterations: self.iterations,
+            seconds,
+        }
+    }
+}
