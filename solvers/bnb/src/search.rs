@@ -131,31 +131,27 @@ impl<'a> Search<'a> {
     /// rounding the integers, and if needed after a solve with them fixed) and better.
     fn offer(&mut self, x: &[f64]) -> Result<(), BackendError> {
         let mut point = x.to_vec();
-        for j in 0..point.len() {
-            if self.form.integer[j] {
-                point[j] = point[j].round();
-            }
-        }
+        self.round_integers(&mut point);
         let scale = point.iter().fold(1.0f64, |m, v| m.max(v.abs()));
         let tol = self.bnb.feasibility_tolerance * scale;
         if self.form.max_violation(&point) > tol {
             // polish: the continuous part re-solved with the integers fixed
             let mut fixed = self.relaxed.clone();
-            for j in 0..point.len() {
-                if self.form.integer[j] {
-                    fixed.col_lower[j] = point[j];
-                    fixed.col_upper[j] = point[j];
+            for ((lo, up), (&v, &int)) in fixed
+                .col_lower
+                .iter_mut()
+                .zip(fixed.col_upper.iter_mut())
+                .zip(point.iter().zip(&self.form.integer))
+            {
+                if int {
+                    (*lo, *up) = (v, v);
                 }
             }
             let s = self.relaxation_solve(&fixed)?;
             match (s.status, s.x) {
                 (Status::Optimal, Some(y)) => {
                     point = y;
-                    for j in 0..point.len() {
-                        if self.form.integer[j] {
-                            point[j] = point[j].round();
-                        }
-                    }
+                    self.round_integers(&mut point);
                 }
                 _ => return Ok(()),
             }
@@ -168,6 +164,14 @@ impl<'a> Search<'a> {
             self.incumbent = Some((value, point));
         }
         Ok(())
+    }
+
+    fn round_integers(&self, point: &mut [f64]) {
+        for (v, &int) in point.iter_mut().zip(&self.form.integer) {
+            if int {
+                *v = v.round();
+            }
+        }
     }
 
     fn relaxation_solve(&mut self, form: &StandardForm) -> Result<Solution, BackendError> {
