@@ -71,6 +71,8 @@ pub(crate) struct Search<'a> {
     incumbent: Option<(f64, Vec<f64>)>,
     /// Smallest bound of a leaf whose relaxation gave no proof.
     unresolved: f64,
+    /// Smallest bound of a node pruned by the incumbent (at least the cutoff).
+    pruned: f64,
     nodes: u64,
     iterations: u64,
     pseudo: PseudoCosts,
@@ -109,6 +111,7 @@ impl<'a> Search<'a> {
             start: Instant::now(),
             incumbent: None,
             unresolved: f64::INFINITY,
+            pruned: f64::INFINITY,
             nodes: 0,
             iterations: 0,
             pseudo: PseudoCosts::new(form.num_cols()),
@@ -237,6 +240,7 @@ impl<'a> Search<'a> {
         let mut stop = Stop::Done;
         while let Some(node) = dive.take().or_else(|| heap.pop().map(|Queued(n)| n)) {
             if node.bound >= self.cutoff() {
+                self.pruned = self.pruned.min(node.bound);
                 continue;
             }
             if self.options.time_limit.is_some_and(|t| self.elapsed() >= t) {
@@ -268,6 +272,7 @@ impl<'a> Search<'a> {
                             .record(o.col, o.dir, o.distance, bound - o.parent_bound);
                     }
                     if bound >= self.cutoff() {
+                        self.pruned = self.pruned.min(bound);
                         continue;
                     }
                     let fractional: Vec<(usize, f64)> = (0..x.len())
@@ -357,7 +362,7 @@ impl<'a> Search<'a> {
 
     fn finish(self, stop: Stop, open_bound: f64) -> Solution {
         let best_value = self.incumbent.as_ref().map(|(v, _)| *v);
-        let mut bound = open_bound.min(self.unresolved);
+        let mut bound = open_bound.min(self.unresolved).min(self.pruned);
         if let Some(v) = best_value {
             bound = bound.min(v);
         }

@@ -1,0 +1,101 @@
+//! Solves every CBF file in a folder with each of mixcone's MISOCP algorithms
+//! and writes a Markdown table (instance, algorithm, status, objective, bound,
+//! nodes, seconds).
+//!
+//! `cargo run --release --bin mixcone-bench -- FOLDER [--time-limit S] [--out FILE]`
+//! (default out: docs/results/cblib.md).
+
+use std::fmt::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use mixcone::io::read_model;
+use mixcone::{Backend, SolveOptions};
+use mixcone_bnb::BranchAndBound;
+use mixcone_clarabel::ClarabelBackend;
+
+fn algorithms() -> Vec<Box<dyn Backend>> {
+    vec![Box::new(BranchAndBound::new(Box::new(ClarabelBackend::default())))]
+}
+
+fn main() -> ExitCode {
+    let mut args = std::env::args().skip(1);
+    let mut folder = None;
+    let mut out = PathBuf::from("docs/results/cblib.md");
+    let mut time_limit = 60.0;
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--out" => out = args.next().map(PathBuf::from).unwrap_or(out),
+            "--time-limit" => match args.next().and_then(|t| t.parse().ok()) {
+                Some(t) => time_limit = t,
+                None => {
+                    eprintln!("mixcone-bench: --time-limit needs a number of seconds");
+                    return ExitCode::from(2);
+                }
+            },
+            _ => folder = Some(PathBuf::from(a)),
+        }
+    }
+    let Some(folder) = folder else {
+        eprintln!("usage: mixcone-bench FOLDER [--time-limit S] [--out FILE]");
+        return ExitCode::from(2);
+    };
+    let mut files: Vec<PathBuf> = match std::fs::read_dir(&folder) {
+        Ok(d) => d
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "cbf"))
+            .collect(),
+        Err(e) => {
+            eprintln!("mixcone-bench: {}: {e}", folder.display());
+            return ExitCode::from(2);
+        }
+    };
+    files.sort();
+    let options = SolveOptions {
+        time_limit: Some(time_limit),
+        ..Default::default()
+    };
+    let mut table = String::new();
+    let _ = writeln!(table, "# MISOCP benchmark: {}\n", folder.display());
+    let _ = writeln!(
+        table,
+        "Time limit {time_limit} s per solve, {} threads available. Written by `mixcone-bench`.\n",
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    );
+    let _ = writeln!(table, "| instance | algorithm | status | objective | bound | nodes | seconds |");
+    let _ = writeln!(table, "|---|---|---|---|---|---|---|");
+    for file in &files {
+        let name = file.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        let model = match read_model(file) {
+            Ok(m) => m,
+            Err(e) => {
+                eprintln!("mixcone-bench: {e}");
+                continue;
+            }
+        };
+        for alg in algorithms() {
+            let row = match model.solve_with(alg.as_ref(), &options) {
+                Ok(s) => format!(
+                    "| {name} | {} | {} | {} | {} | {} | {:.2} |",
+                    alg.name(),
+                    s.status,
+                    s.objective.map_or("-".into(), |v| format!("{v:.9}")),
+                    s.bound.map_or("-".into(), |v| format!("{v:.9}")),
+                    s.nodes,
+                    s.seconds
+                ),
+                Err(e) => format!("| {name} | {} | error: {e} | - | - | - | - |", alg.name()),
+            };
+            eprintln!("{row}");
+            let _ = writeln!(table, "{row}");
+        }
+    }
+    if let Some(dir) = out.parent() {
+        let _ = std::fs::create_dir_all(dir);
+    }
+    if let Err(e) = std::fs::write(&out, table) {
+        eprintln!("mixcone-bench: {}: {e}", out.display());
+        return ExitCode::from(2);
+    }
+    ExitCode::SUCCESS
+}
