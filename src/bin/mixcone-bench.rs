@@ -15,7 +15,9 @@ use mixcone_bnb::BranchAndBound;
 use mixcone_clarabel::ClarabelBackend;
 
 fn algorithms() -> Vec<Box<dyn Backend>> {
-    vec![Box::new(BranchAndBound::new(Box::new(ClarabelBackend::default())))]
+    vec![Box::new(BranchAndBound::new(Box::new(
+        ClarabelBackend::default(),
+    )))]
 }
 
 fn main() -> ExitCode {
@@ -62,10 +64,15 @@ fn main() -> ExitCode {
         "Time limit {time_limit} s per solve, {} threads available. Written by `mixcone-bench`.\n",
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
-    let _ = writeln!(table, "| instance | algorithm | status | objective | bound | nodes | seconds |");
+    let _ = writeln!(
+        table,
+        "| instance | algorithm | status | objective | bound | nodes | seconds |"
+    );
     let _ = writeln!(table, "|---|---|---|---|---|---|---|");
     for file in &files {
-        let name = file.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        let name = file
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
         let model = match read_model(file) {
             Ok(m) => m,
             Err(e) => {
