@@ -6,46 +6,12 @@
 //! `Q`: `g1 >= ||g2..||`; `QR`: `2 g1 g2 >= ||g3..||^2`, `g1, g2 >= 0`.
 //! Variable domains become bounds (`L+`, `L-`, `L=`) or cones over the variables.
 
+use super::cbf_domain::Domain;
 use super::error::{ParseError, ParseErrorKind as K};
 use super::lines::{count, meaningful_lines, number, Line};
 use crate::constraint::Constraint;
 use crate::var::{VarDef, VarKind};
 use crate::{LinExpr, Model, Sense};
-
-#[derive(Clone, Copy, PartialEq, Debug)]
-enum Domain {
-    Free,
-    NonNeg,
-    NonPos,
-    Zero,
-    Soc,
-    RotatedSoc,
-}
-
-fn domain(line: &Line<'_>, word: &str) -> Result<Domain, ParseError> {
-    Ok(match word {
-        "F" => Domain::Free,
-        "L+" => Domain::NonNeg,
-        "L-" => Domain::NonPos,
-        "L=" => Domain::Zero,
-        "Q" => Domain::Soc,
-        "QR" => Domain::RotatedSoc,
-        w if w.starts_with('@') || matches!(w, "EXP" | "EXP*" | "SVECPSD") => {
-            return Err(ParseError::new(
-                line.number,
-                K::Unsupported,
-                format!("cone domain `{w}` is not supported"),
-            ))
-        }
-        w => {
-            return Err(ParseError::new(
-                line.number,
-                K::UnknownKeyword,
-                format!("unknown cone domain `{w}`"),
-            ))
-        }
-    })
-}
 
 struct Cbf {
     sense: Sense,
@@ -170,7 +136,7 @@ pub fn read_cbf(text: &str) -> Result<Model, ParseError> {
                 for _ in 0..blocks {
                     let l = &cur.next(keyword)?;
                     let d = fields(l, 2, "a domain line")?;
-                    let dom = domain(l, d[0])?;
+                    let dom = Domain::parse(l, d[0])?;
                     let dim = count(d[1], l.number, "domain size")?;
                     let min = match dom {
                         Domain::RotatedSoc => 2,

@@ -6,30 +6,8 @@ use std::fmt::Write;
 
 use mixcone_api::{ConeKind, Sense, StandardForm};
 
+use super::cbf_domain::Domain as Dom;
 use super::mps_write::num;
-
-#[derive(Clone, Copy, PartialEq)]
-enum Dom {
-    Free,
-    NonNeg,
-    NonPos,
-    Zero,
-    Soc,
-    RotatedSoc,
-}
-
-impl Dom {
-    fn name(self) -> &'static str {
-        match self {
-            Dom::Free => "F",
-            Dom::NonNeg => "L+",
-            Dom::NonPos => "L-",
-            Dom::Zero => "L=",
-            Dom::Soc => "Q",
-            Dom::RotatedSoc => "QR",
-        }
-    }
-}
 
 /// A constraint row `g = a'x + b` with its domain: (domain, terms, b).
 type DomainRow = (Dom, Vec<(usize, f64)>, f64);
@@ -39,7 +17,7 @@ fn blocks(doms: &[(Dom, usize)]) -> Vec<(Dom, usize)> {
     let mut out: Vec<(Dom, usize)> = Vec::new();
     for &(d, n) in doms {
         match out.last_mut() {
-            Some((last, k)) if *last == d && !matches!(d, Dom::Soc | Dom::RotatedSoc) => *k += n,
+            Some((last, k)) if *last == d && !d.is_cone() => *k += n,
             _ => out.push((d, n)),
         }
     }

@@ -13,6 +13,7 @@
 //! assert_eq!(back.constraint_name(0), Some("cap"));
 //! ```
 
+mod cbf_domain;
 mod cbf_read;
 mod cbf_write;
 mod error;
