@@ -26,6 +26,8 @@
 //! assert_eq!(form.num_cols(), 2);
 //! ```
 
+#![warn(missing_docs)]
+
 mod backend;
 mod cones;
 mod csc;

@@ -39,6 +39,8 @@
 //! assert!((sol.objective.unwrap() - 3.0).abs() < 1e-6);
 //! ```
 
+#![warn(missing_docs)]
+
 mod branching;
 mod search;
 

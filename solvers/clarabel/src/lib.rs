@@ -28,6 +28,8 @@
 //! assert!((sol.objective.unwrap() - 2.0).abs() < 1e-6);
 //! ```
 
+#![warn(missing_docs)]
+
 mod conic_data;
 mod status_map;
 

@@ -30,6 +30,8 @@
 //! assert!((sol.objective.unwrap() - 11.0).abs() < 1e-6);
 //! ```
 
+#![warn(missing_docs)]
+
 use std::time::Instant;
 
 use good_lp::solvers::{ResolutionError, Solution as _, Solver, SolverModel};

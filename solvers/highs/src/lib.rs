@@ -26,6 +26,8 @@
 //! assert!((sol.objective.unwrap() - 1.0).abs() < 1e-9);
 //! ```
 
+#![warn(missing_docs)]
+
 use std::time::Instant;
 
 use highs::{ColProblem, HighsModelStatus, HighsOptionValue, HighsSolutionStatus, Row};
