@@ -83,6 +83,9 @@ pub struct SolveOptions {
     pub node_limit: Option<u64>,
     /// Print the solver's own log (default false).
     pub verbose: bool,
+    /// Report progress of long searches (nodes, incumbent, bound, gap) on
+    /// stderr, at most once a second (default false).
+    pub progress: bool,
 }
 
 impl Default for SolveOptions {
@@ -93,6 +96,7 @@ impl Default for SolveOptions {
             rel_gap: 1e-6,
             node_limit: None,
             verbose: false,
+            progress: false,
         }
     }
 }

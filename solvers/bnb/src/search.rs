@@ -76,6 +76,8 @@ pub(crate) struct Search<'a> {
     nodes: u64,
     iterations: u64,
     pseudo: PseudoCosts,
+    /// When the last progress line was printed.
+    last_report: f64,
 }
 
 enum Stop {
@@ -115,7 +117,42 @@ impl<'a> Search<'a> {
             nodes: 0,
             iterations: 0,
             pseudo: PseudoCosts::new(form.num_cols()),
+            last_report: 0.0,
         }
+    }
+
+    /// One progress line on stderr: nodes, open nodes, incumbent, bound, gap, time.
+    fn report(&mut self, open: usize, bound: f64, last: bool) {
+        let now = self.elapsed();
+        if !self.options.progress || (!last && now - self.last_report < 1.0) {
+            return;
+        }
+        self.last_report = now;
+        let show = |v: f64| {
+            if v.is_finite() {
+                format!("{:.9}", self.sign * v)
+            } else {
+                "-".to_string()
+            }
+        };
+        let incumbent = self.incumbent.as_ref().map_or(f64::INFINITY, |(v, _)| *v);
+        let gap = if incumbent.is_finite() && bound.is_finite() {
+            format!(
+                "{:.3}%",
+                100.0 * (incumbent - bound).max(0.0) / incumbent.abs().max(1e-9)
+            )
+        } else {
+            "-".to_string()
+        };
+        eprintln!(
+            "bnb: nodes {:>7}  open {:>6}  incumbent {:>16}  bound {:>16}  gap {:>9}  {:>7.1}s",
+            self.nodes,
+            open,
+            show(incumbent),
+            show(bound),
+            gap,
+            now
+        );
     }
 
     /// Nodes whose bound is at least this cannot improve the incumbent by the gap.
@@ -179,6 +216,7 @@ impl<'a> Search<'a> {
 
     fn relaxation_solve(&mut self, form: &StandardForm) -> Result<Solution, BackendError> {
         let mut opts = self.options.clone();
+        opts.progress = false;
         if let Some(t) = self.options.time_limit {
             opts.time_limit = Some((t - self.elapsed()).max(0.0));
         }
@@ -239,6 +277,12 @@ impl<'a> Search<'a> {
         });
         let mut stop = Stop::Done;
         while let Some(node) = dive.take().or_else(|| heap.pop().map(|Queued(n)| n)) {
+            if self.options.progress {
+                let open_min = heap
+                    .peek()
+                    .map_or(node.bound, |Queued(n)| n.bound.min(node.bound));
+                self.report(heap.len() + 1, open_min.min(self.unresolved), false);
+            }
             if node.bound >= self.cutoff() {
                 self.pruned = self.pruned.min(node.bound);
                 continue;
@@ -357,15 +401,17 @@ impl<'a> Search<'a> {
             .iter()
             .map(|Queued(n)| n.bound)
             .fold(f64::INFINITY, f64::min);
-        Ok(self.finish(stop, open_bound))
+        let open = heap.len();
+        Ok(self.finish(stop, open_bound, open))
     }
 
-    fn finish(self, stop: Stop, open_bound: f64) -> Solution {
+    fn finish(mut self, stop: Stop, open_bound: f64, open: usize) -> Solution {
         let best_value = self.incumbent.as_ref().map(|(v, _)| *v);
         let mut bound = open_bound.min(self.unresolved).min(self.pruned);
         if let Some(v) = best_value {
             bound = bound.min(v);
         }
+        self.report(open, bound, true);
         let status = match stop {
             Stop::Time => Status::TimeLimit,
             Stop::Nodes => Status::NodeLimit,

@@ -46,7 +46,7 @@ enum Command {
         /// Print one JSON object instead of text.
         #[arg(long)]
         json: bool,
-        /// No progress on stderr.
+        /// No progress on stderr (branch-and-bound reports nodes, incumbent, bound and gap).
         #[arg(long)]
         quiet: bool,
     },
@@ -145,6 +145,7 @@ fn run(cli: Cli) -> Result<ExitCode, Fatal> {
             let model = read_model(&file)?;
             let mut options = SolveOptions {
                 time_limit,
+                progress: !quiet,
                 ..Default::default()
             };
             if let Some(g) = gap {
@@ -160,7 +161,6 @@ fn run(cli: Cli) -> Result<ExitCode, Fatal> {
                     return Err(Fatal(format!("--time-limit must be nonnegative, got {t}")));
                 }
             }
-            let _ = quiet; // no backend reports progress yet
             let sol = solve(&model, backend, &options, &sos_encoding.options())
                 .map_err(|e| Fatal(format!("{}: {e}", file.display())))?;
             report::print_solution(&model, &sol, json);
