@@ -197,3 +197,51 @@ fn progress_goes_to_stderr_unless_quiet() {
     assert_eq!(code, 0);
     assert!(err.is_empty(), "{err}");
 }
+
+#[test]
+fn every_backend_flag_runs() {
+    // a MILP every integer backend takes, and an SOCP for the continuous one
+    for backend in ["auto", "highs", "good_lp", "bnb", "oa"] {
+        let (code, out, err) = mixcone(&[
+            "solve",
+            &instance("sos/ex1sos.mps"),
+            "--backend",
+            backend,
+            "--json",
+            "--quiet",
+        ]);
+        assert_eq!(code, 0, "{backend}: {err}");
+        let v: Value = serde_json::from_str(&out).unwrap();
+        assert!(
+            (v["objective"].as_f64().unwrap() + 9.0).abs() < 1e-6,
+            "{backend}"
+        );
+    }
+    for backend in ["bnb", "oa"] {
+        let (code, out, err) = mixcone(&[
+            "solve",
+            &instance("cblib/estein4_A.cbf"),
+            "--backend",
+            backend,
+            "--json",
+            "--quiet",
+        ]);
+        assert_eq!(code, 0, "{backend}: {err}");
+        let v: Value = serde_json::from_str(&out).unwrap();
+        assert!(
+            (v["objective"].as_f64().unwrap() - 0.801365494).abs() < 1e-4,
+            "{backend}"
+        );
+        assert_eq!(v["backend"], backend);
+    }
+    let path = temp("socp.json");
+    let mut m = mixcone::Model::new();
+    let x = m.continuous(-2.0, 2.0).unwrap();
+    m.add(mixcone::Constraint::soc(1.0, [x.into()])).unwrap();
+    m.maximize(x).unwrap();
+    std::fs::write(&path, m.to_json()).unwrap();
+    let (code, out, err) = mixcone(&["solve", &path, "--backend", "clarabel", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert!((v["objective"].as_f64().unwrap() - 1.0).abs() < 1e-6);
+}

@@ -1,6 +1,7 @@
 //! Differential tests: every backend that can take a model agrees.
 //! Random bounded MILPs: HiGHS, good_lp (microlp) and branch-and-bound over
-//! Clarabel. Random pure-integer MISOCPs: branch-and-bound against enumeration.
+//! Clarabel. Random pure-integer MISOCPs: branch-and-bound and outer
+//! approximation against enumeration.
 
 use mixcone::{Backend, Constraint, LinExpr, Model, SolveOptions, Status, Var};
 use mixcone_bnb::BranchAndBound;
@@ -120,12 +121,15 @@ proptest! {
                 }
             }
         }
-        let s = m.solve_with(&bnb(), &SolveOptions::default()).unwrap();
-        match best {
-            None => prop_assert_eq!(s.status, Status::Infeasible),
-            Some(v) => {
-                prop_assert_eq!(s.status, Status::Optimal);
-                prop_assert!((s.objective.unwrap() - v).abs() < 1e-6, "bnb {:?} vs enumeration {}", s.objective, v);
+        let oa = mixcone_oa::OuterApproximation::new(Box::new(HighsBackend::default()), Box::new(ClarabelBackend::default()));
+        for backend in [&bnb() as &dyn Backend, &oa] {
+            let s = m.solve_with(backend, &SolveOptions::default()).unwrap();
+            match best {
+                None => prop_assert_eq!(s.status, Status::Infeasible, "{}", s.backend),
+                Some(v) => {
+                    prop_assert_eq!(s.status, Status::Optimal, "{}", s.backend);
+                    prop_assert!((s.objective.unwrap() - v).abs() < 1e-6, "{} {:?} vs enumeration {}", s.backend, s.objective, v);
+                }
             }
         }
     }

@@ -138,3 +138,56 @@ fn sssd_under_a_node_limit_brackets_the_reference() {
         assert!(obj >= reference * (1.0 - 1e-6));
     }
 }
+
+fn oa() -> mixcone_oa::OuterApproximation {
+    mixcone_oa::OuterApproximation::new(
+        Box::new(mixcone_highs::HighsBackend::default()),
+        Box::new(ClarabelBackend::default()),
+    )
+}
+
+/// The instances outer approximation closes in a few seconds; the others
+/// (classical_*, estein5_A, sssd) take it 5 to 21 s and are in docs/results/cblib.md.
+#[test]
+fn cblib_instances_solve_to_their_reference_optima_by_outer_approximation() {
+    let fast = [
+        "estein4_A.cbf",
+        "estein4_B.cbf",
+        "pp-n10-d10.cbf",
+        "tls2.cbf",
+        "clay0203m.cbf",
+        "robust_20_0.cbf",
+        "shortfall_20_0.cbf",
+    ];
+    for &(file, optimum) in CBLIB.iter().filter(|(f, _)| fast.contains(f)) {
+        let m = read_model(instance(file)).unwrap();
+        let s = m.solve_with(&oa(), &SolveOptions::default()).unwrap();
+        assert_eq!(s.status, Status::Optimal, "{file}");
+        let obj = s.objective.unwrap();
+        assert!(
+            (obj - optimum).abs() <= 1e-4 * optimum.abs().max(1e-9),
+            "{file}: {obj} vs {optimum}"
+        );
+        assert!(
+            s.bound.unwrap() <= obj + 1e-6 * obj.abs().max(1.0),
+            "{file}"
+        );
+        assert!(s.check.is_feasible(), "{file}: {:?}", s.check.violations);
+    }
+}
+
+#[test]
+fn outer_approximation_proves_infeasibility() {
+    let mut m = Model::new();
+    let x = m.integer(-5.0, 5.0).unwrap();
+    let t = m.continuous(0.0, 10.0).unwrap();
+    m.add(Constraint::soc(t, [x - 0.5])).unwrap();
+    m.add(t.leq(0.3)).unwrap();
+    m.minimize(x).unwrap();
+    assert_eq!(
+        m.solve_with(&oa(), &SolveOptions::default())
+            .unwrap()
+            .status,
+        Status::Infeasible
+    );
+}

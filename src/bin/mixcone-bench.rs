@@ -15,9 +15,13 @@ use mixcone_bnb::BranchAndBound;
 use mixcone_clarabel::ClarabelBackend;
 
 fn algorithms() -> Vec<Box<dyn Backend>> {
-    vec![Box::new(BranchAndBound::new(Box::new(
-        ClarabelBackend::default(),
-    )))]
+    vec![
+        Box::new(BranchAndBound::new(Box::new(ClarabelBackend::default()))),
+        Box::new(mixcone_oa::OuterApproximation::new(
+            Box::new(mixcone_highs::HighsBackend::default()),
+            Box::new(ClarabelBackend::default()),
+        )),
+    ]
 }
 
 fn main() -> ExitCode {

@@ -211,11 +211,11 @@ fn solve(
         BackendChoice::Bnb => Box::new(mixcone_bnb::BranchAndBound::new(Box::new(
             mixcone_clarabel::ClarabelBackend::default(),
         ))),
-        other => {
-            return Err(format!(
-                "the {other:?} backend is not part of this build yet"
-            ))
-        }
+        BackendChoice::GoodLp => Box::new(mixcone_good_lp::GoodLpBackend::default()),
+        BackendChoice::Oa => Box::new(mixcone_oa::OuterApproximation::new(
+            Box::new(mixcone_highs::HighsBackend::default()),
+            Box::new(mixcone_clarabel::ClarabelBackend::default()),
+        )),
     };
     model
         .solve_with_encoding(backend.as_ref(), options, encoding)

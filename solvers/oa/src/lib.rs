@@ -1,0 +1,305 @@
+//! Outer approximation for mixed-integer second-order-cone programs, in the
+//! manner of Pajarito: a MILP master holds the linear rows and tangent cuts of
+//! every cone; each master solution's integers are fixed in a conic subproblem
+//! whose optimum is a feasible point and whose cone values give new tangent
+//! cuts; the master's dual bound is a lower bound throughout.
+//!
+//! Every iteration also adds the cuts that separate the master point from the
+//! cones it violates, so the master point is cut off unless it is feasible.
+//! A subproblem without proof adds only those cuts; the search stops with a
+//! proof only when the gap closes.
+//!
+//! ```
+//! use mixcone_api::{Backend, ConeBlock, ConeKind, ConeRows, CscMatrix, Sense, SolveOptions, StandardForm, Status};
+//! use mixcone_oa::OuterApproximation;
+//! use mixcone_clarabel::ClarabelBackend;
+//! use mixcone_highs::HighsBackend;
+//!
+//! // maximise x + y over integers with x^2 + y^2 <= 2.5^2 -> 3
+//! let form = StandardForm {
+//!     sense: Sense::Maximize,
+//!     objective: vec![1.0, 1.0],
+//!     col_lower: vec![-5.0, -5.0],
+//!     col_upper: vec![5.0, 5.0],
+//!     integer: vec![true, true],
+//!     cones: ConeRows {
+//!         matrix: CscMatrix::from_triplets(3, 2, &[(1, 0, 1.0), (2, 1, 1.0)]).unwrap(),
+//!         offset: vec![2.5, 0.0, 0.0],
+//!         blocks: vec![ConeBlock { kind: ConeKind::SecondOrder, dim: 3 }],
+//!     },
+//!     ..Default::default()
+//! };
+//! let oa = OuterApproximation::new(Box::new(HighsBackend::default()), Box::new(ClarabelBackend::default()));
+//! let sol = oa.solve(&form, &SolveOptions::default()).unwrap();
+//! assert_eq!(sol.status, Status::Optimal);
+//! assert!((sol.objective.unwrap() - 3.0).abs() < 1e-6);
+//! ```
+
+#![warn(missing_docs)]
+
+mod cones;
+
+use std::time::Instant;
+
+use mixcone_api::{
+    Backend, BackendError, Capabilities, CscMatrix, Sense, Solution, SolveOptions, StandardForm,
+    Status,
+};
+
+use cones::{Cut, Soc};
+
+/// Outer approximation over a MILP master and a continuous conic backend.
+pub struct OuterApproximation {
+    master: Box<dyn Backend>,
+    conic: Box<dyn Backend>,
+    /// Iteration limit (default 500).
+    pub max_iterations: usize,
+    /// Cone violation, relative to the size of the point, below which a point counts as feasible (default 1e-6).
+    pub feasibility_tolerance: f64,
+}
+
+impl OuterApproximation {
+    /// `master` solves the MILP masters (HiGHS), `conic` the subproblems (Clarabel).
+    pub fn new(master: Box<dyn Backend>, conic: Box<dyn Backend>) -> Self {
+        OuterApproximation {
+            master,
+            conic,
+            max_iterations: 500,
+            feasibility_tolerance: 1e-6,
+        }
+    }
+}
+
+impl Backend for OuterApproximation {
+    fn name(&self) -> &str {
+        "oa"
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities {
+            integer: true,
+            soc: true,
+            rsoc: true,
+        }
+    }
+
+    fn solve(&self, form: &StandardForm, options: &SolveOptions) -> Result<Solution, BackendError> {
+        form.validate()?;
+        self.ensure_supports(form)?;
+        Run::new(self, form, options).go()
+    }
+}
+
+struct Run<'a> {
+    oa: &'a OuterApproximation,
+    form: &'a StandardForm,
+    options: &'a SolveOptions,
+    cones: Vec<Soc>,
+    cuts: Vec<Cut>,
+    sign: f64,
+    start: Instant,
+    incumbent: Option<(f64, Vec<f64>)>,
+    bound: f64,
+    iterations: u64,
+    nodes: u64,
+}
+
+impl<'a> Run<'a> {
+    fn new(oa: &'a OuterApproximation, form: &'a StandardForm, options: &'a SolveOptions) -> Self {
+        let (cones, mut cuts) = Soc::all(form);
+        for c in &cones {
+            cuts.extend(c.initial());
+        }
+        Run {
+            oa,
+            form,
+            options,
+            cones,
+            cuts,
+            sign: if form.sense == Sense::Minimize {
+                1.0
+            } else {
+                -1.0
+            },
+            start: Instant::now(),
+            incumbent: None,
+            bound: f64::NEG_INFINITY,
+            iterations: 0,
+            nodes: 0,
+        }
+    }
+
+    fn remaining(&self) -> SolveOptions {
+        let mut o = self.options.clone();
+        o.progress = false;
+        if let Some(t) = self.options.time_limit {
+            o.time_limit = Some((t - self.start.elapsed().as_secs_f64()).max(0.0));
+        }
+        o
+    }
+
+    /// The master: the form's rows and the cuts, no cones.
+    fn master_form(&self) -> StandardForm {
+        let mut f = self.form.clone();
+        f.cones = Default::default();
+        let m0 = f.num_rows();
+        let mut triplets: Vec<(usize, usize, f64)> = self.form.rows.triplets().collect();
+        for (k, c) in self.cuts.iter().enumerate() {
+            triplets.extend(c.terms.iter().map(|&(j, a)| (m0 + k, j, a)));
+            f.row_lower.push(c.lower);
+            f.row_upper.push(f64::INFINITY);
+        }
+        f.rows = CscMatrix::from_triplets(m0 + self.cuts.len(), f.num_cols(), &triplets)
+            .expect("cut columns are columns of the form");
+        f
+    }
+
+    fn gap_closed(&self) -> bool {
+        match &self.incumbent {
+            Some((v, _)) => {
+                v - self.bound <= self.options.abs_gap.max(self.options.rel_gap * v.abs())
+            }
+            None => false,
+        }
+    }
+
+    fn feasible(&self, x: &[f64]) -> bool {
+        let scale = x.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        self.form.max_violation(x) <= self.oa.feasibility_tolerance * scale
+    }
+
+    fn offer(&mut self, x: Vec<f64>) {
+        if self.feasible(&x) {
+            let v = self.sign * self.form.objective_value(&x);
+            if self.incumbent.as_ref().is_none_or(|(w, _)| v < *w) {
+                self.incumbent = Some((v, x));
+            }
+        }
+    }
+
+    fn go(mut self) -> Result<Solution, BackendError> {
+        let mut status = None;
+        for _ in 0..self.oa.max_iterations {
+            if self
+                .options
+                .time_limit
+                .is_some_and(|t| self.start.elapsed().as_secs_f64() >= t)
+            {
+                status = Some(Status::TimeLimit);
+                break;
+            }
+            let master = self
+                .oa
+                .master
+                .solve(&self.master_form(), &self.remaining())?;
+            self.iterations += 1;
+            self.nodes += master.nodes;
+            match master.status {
+                Status::Optimal => {}
+                Status::Infeasible => {
+                    // the master relaxes the problem: nothing is feasible beyond the incumbent
+                    status = Some(if self.incumbent.is_some() {
+                        Status::Optimal
+                    } else {
+                        Status::Infeasible
+                    });
+                    break;
+                }
+                other => {
+                    status = Some(if other == Status::TimeLimit {
+                        Status::TimeLimit
+                    } else {
+                        Status::NumericalError
+                    });
+                    break;
+                }
+            }
+            let (Some(x), Some(b)) = (master.x, master.bound.or(master.objective)) else {
+                status = Some(Status::NumericalError);
+                break;
+            };
+            self.bound = self.bound.max(self.sign * b);
+            if self.gap_closed() {
+                status = Some(Status::Optimal);
+                break;
+            }
+            let mut point = x.clone();
+            for (v, &int) in point.iter_mut().zip(&self.form.integer) {
+                if int {
+                    *v = v.round();
+                }
+            }
+            if self.feasible(&point) {
+                // the master point satisfies the cones: it is optimal for the master, hence here
+                self.offer(point.clone());
+                self.bound = self.bound.max(
+                    self.incumbent
+                        .as_ref()
+                        .map_or(f64::NEG_INFINITY, |i| i.0)
+                        .min(self.sign * b),
+                );
+                if self.gap_closed() {
+                    status = Some(Status::Optimal);
+                    break;
+                }
+            }
+            // the conic subproblem with the integers fixed
+            let mut sub = self.form.clone();
+            for (j, &v) in point.iter().enumerate() {
+                if sub.integer[j] {
+                    sub.col_lower[j] = v;
+                    sub.col_upper[j] = v;
+                    sub.integer[j] = false;
+                }
+            }
+            let s = self.oa.conic.solve(&sub, &self.remaining())?;
+            let before = self.cuts.len();
+            if let (Status::Optimal, Some(y)) = (s.status, s.x) {
+                let mut y = y;
+                for (v, &int) in y.iter_mut().zip(&self.form.integer) {
+                    if int {
+                        *v = v.round();
+                    }
+                }
+                let cuts: Vec<Cut> = self.cones.iter().map(|c| c.tangent(&y)).collect();
+                self.cuts.extend(cuts);
+                self.offer(y);
+            }
+            // separation at the master point
+            let tol = self.oa.feasibility_tolerance * x.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            let cuts: Vec<Cut> = self
+                .cones
+                .iter()
+                .filter(|c| c.slack(&x) < -tol)
+                .map(|c| c.tangent(&x))
+                .collect();
+            let separated = !cuts.is_empty();
+            self.cuts.extend(cuts);
+            if self.gap_closed() {
+                status = Some(Status::Optimal);
+                break;
+            }
+            if !separated && self.cuts.len() == before {
+                // nothing new: the master would repeat itself
+                status = Some(Status::NumericalError);
+                break;
+            }
+        }
+        let status = status.unwrap_or(Status::NodeLimit);
+        let sign = self.sign;
+        let objective = self.incumbent.as_ref().map(|(v, _)| sign * v);
+        let bound = match (&self.incumbent, status) {
+            (Some((v, _)), Status::Optimal) => self.bound.min(*v),
+            _ => self.bound,
+        };
+        Ok(Solution {
+            status,
+            objective,
+            bound: bound.is_finite().then_some(sign * bound),
+            x: self.incumbent.map(|(_, x)| x),
+            nodes: self.nodes,
+            iterations: self.iterations,
+            seconds: self.start.elapsed().as_secs_f64(),
+        })
+    }
+}
