@@ -198,41 +198,27 @@ fn progress_goes_to_stderr_unless_quiet() {
     assert!(err.is_empty(), "{err}");
 }
 
+/// The objective `mixcone solve FILE --backend BACKEND --json --quiet` prints, checking exit 0 and the backend.
+fn objective_with(file: &str, backend: &str) -> f64 {
+    let (code, out, err) = mixcone(&["solve", file, "--backend", backend, "--json", "--quiet"]);
+    assert_eq!(code, 0, "{backend}: {err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    if backend != "auto" {
+        assert_eq!(v["backend"], backend);
+    }
+    v["objective"].as_f64().unwrap()
+}
+
 #[test]
 fn every_backend_flag_runs() {
-    // a MILP every integer backend takes, and an SOCP for the continuous one
+    // a MILP every integer backend takes, a MISOCP for our two algorithms, an SOCP for Clarabel
     for backend in ["auto", "highs", "good_lp", "bnb", "oa"] {
-        let (code, out, err) = mixcone(&[
-            "solve",
-            &instance("sos/ex1sos.mps"),
-            "--backend",
-            backend,
-            "--json",
-            "--quiet",
-        ]);
-        assert_eq!(code, 0, "{backend}: {err}");
-        let v: Value = serde_json::from_str(&out).unwrap();
-        assert!(
-            (v["objective"].as_f64().unwrap() + 9.0).abs() < 1e-6,
-            "{backend}"
-        );
+        let obj = objective_with(&instance("sos/ex1sos.mps"), backend);
+        assert!((obj + 9.0).abs() < 1e-6, "{backend}: {obj}");
     }
     for backend in ["bnb", "oa"] {
-        let (code, out, err) = mixcone(&[
-            "solve",
-            &instance("cblib/estein4_A.cbf"),
-            "--backend",
-            backend,
-            "--json",
-            "--quiet",
-        ]);
-        assert_eq!(code, 0, "{backend}: {err}");
-        let v: Value = serde_json::from_str(&out).unwrap();
-        assert!(
-            (v["objective"].as_f64().unwrap() - 0.801365494).abs() < 1e-4,
-            "{backend}"
-        );
-        assert_eq!(v["backend"], backend);
+        let obj = objective_with(&instance("cblib/estein4_A.cbf"), backend);
+        assert!((obj - 0.801365494).abs() < 1e-4, "{backend}: {obj}");
     }
     let path = temp("socp.json");
     let mut m = mixcone::Model::new();
@@ -240,8 +226,5 @@ fn every_backend_flag_runs() {
     m.add(mixcone::Constraint::soc(1.0, [x.into()])).unwrap();
     m.maximize(x).unwrap();
     std::fs::write(&path, m.to_json()).unwrap();
-    let (code, out, err) = mixcone(&["solve", &path, "--backend", "clarabel", "--json"]);
-    assert_eq!(code, 0, "{err}");
-    let v: Value = serde_json::from_str(&out).unwrap();
-    assert!((v["objective"].as_f64().unwrap() - 1.0).abs() < 1e-6);
+    assert!((objective_with(&path, "clarabel") - 1.0).abs() < 1e-6);
 }

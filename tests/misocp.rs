@@ -35,17 +35,27 @@ fn integer_point_in_a_disc() {
     assert!(s.bound.unwrap() >= s.objective.unwrap() - 1e-6);
 }
 
-#[test]
-fn infeasible_misocp_is_proven() {
-    // an integer strictly inside (0.2, 0.8) of a cone-bounded interval
+/// An integer strictly inside (0.2, 0.8): a cone-bounded interval with no integer.
+fn no_integer_in_interval() -> Model {
     let mut m = Model::new();
     let x = m.integer(-5.0, 5.0).unwrap();
     let t = m.continuous(0.0, 10.0).unwrap();
     m.add(Constraint::soc(t, [x - 0.5])).unwrap();
     m.add(t.leq(0.3)).unwrap();
     m.minimize(x).unwrap();
-    let s = m.solve().unwrap();
-    assert_eq!(s.status, Status::Infeasible);
+    m
+}
+
+#[test]
+fn infeasible_misocp_is_proven_by_both_algorithms() {
+    let m = no_integer_in_interval();
+    assert_eq!(m.solve().unwrap().status, Status::Infeasible);
+    assert_eq!(
+        m.solve_with(&oa(), &SolveOptions::default())
+            .unwrap()
+            .status,
+        Status::Infeasible
+    );
 }
 
 #[test]
@@ -174,20 +184,4 @@ fn cblib_instances_solve_to_their_reference_optima_by_outer_approximation() {
         );
         assert!(s.check.is_feasible(), "{file}: {:?}", s.check.violations);
     }
-}
-
-#[test]
-fn outer_approximation_proves_infeasibility() {
-    let mut m = Model::new();
-    let x = m.integer(-5.0, 5.0).unwrap();
-    let t = m.continuous(0.0, 10.0).unwrap();
-    m.add(Constraint::soc(t, [x - 0.5])).unwrap();
-    m.add(t.leq(0.3)).unwrap();
-    m.minimize(x).unwrap();
-    assert_eq!(
-        m.solve_with(&oa(), &SolveOptions::default())
-            .unwrap()
-            .status,
-        Status::Infeasible
-    );
 }

@@ -88,6 +88,18 @@ pub struct SolveOptions {
     pub progress: bool,
 }
 
+impl SolveOptions {
+    /// The options for a solve inside a longer one (a node relaxation, a
+    /// master or subproblem) that started `elapsed` seconds ago: the time limit
+    /// is what remains, and the inner solve reports no progress.
+    pub fn for_inner_solve(&self, elapsed: f64) -> SolveOptions {
+        let mut o = self.clone();
+        o.progress = false;
+        o.time_limit = self.time_limit.map(|t| (t - elapsed).max(0.0));
+        o
+    }
+}
+
 impl Default for SolveOptions {
     fn default() -> Self {
         SolveOptions {

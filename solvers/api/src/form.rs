@@ -97,7 +97,30 @@ pub enum FormError {
     Matrix(#[from] crate::CscError),
 }
 
+impl Sense {
+    /// `1` when minimising, `-1` when maximising: `sign * objective` is minimised.
+    ///
+    /// ```
+    /// assert_eq!(mixcone_api::Sense::Maximize.sign(), -1.0);
+    /// ```
+    pub fn sign(self) -> f64 {
+        match self {
+            Sense::Minimize => 1.0,
+            Sense::Maximize => -1.0,
+        }
+    }
+}
+
 impl StandardForm {
+    /// Rounds the integer columns of `x` to the nearest integer.
+    pub fn round_integers(&self, x: &mut [f64]) {
+        for (v, &int) in x.iter_mut().zip(&self.integer) {
+            if int {
+                *v = v.round();
+            }
+        }
+    }
+
     /// Number of columns (variables).
     pub fn num_cols(&self) -> usize {
         self.objective.len()

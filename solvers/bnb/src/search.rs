@@ -5,7 +5,7 @@ use std::collections::BinaryHeap;
 use std::rc::Rc;
 use std::time::Instant;
 
-use mixcone_api::{BackendError, Sense, Solution, SolveOptions, StandardForm, Status};
+use mixcone_api::{BackendError, Solution, SolveOptions, StandardForm, Status};
 
 use crate::branching::{PseudoCosts, DOWN, UP};
 use crate::BranchAndBound;
@@ -105,11 +105,7 @@ impl<'a> Search<'a> {
             form,
             options,
             relaxed,
-            sign: if form.sense == Sense::Minimize {
-                1.0
-            } else {
-                -1.0
-            },
+            sign: form.sense.sign(),
             start: Instant::now(),
             incumbent: None,
             unresolved: f64::INFINITY,
@@ -171,7 +167,7 @@ impl<'a> Search<'a> {
     /// rounding the integers, and if needed after a solve with them fixed) and better.
     fn offer(&mut self, x: &[f64]) -> Result<(), BackendError> {
         let mut point = x.to_vec();
-        self.round_integers(&mut point);
+        self.form.round_integers(&mut point);
         let scale = point.iter().fold(1.0f64, |m, v| m.max(v.abs()));
         let tol = self.bnb.feasibility_tolerance * scale;
         if self.form.max_violation(&point) > tol {
@@ -191,7 +187,7 @@ impl<'a> Search<'a> {
             match (s.status, s.x) {
                 (Status::Optimal, Some(y)) => {
                     point = y;
-                    self.round_integers(&mut point);
+                    self.form.round_integers(&mut point);
                 }
                 _ => return Ok(()),
             }
@@ -206,20 +202,8 @@ impl<'a> Search<'a> {
         Ok(())
     }
 
-    fn round_integers(&self, point: &mut [f64]) {
-        for (v, &int) in point.iter_mut().zip(&self.form.integer) {
-            if int {
-                *v = v.round();
-            }
-        }
-    }
-
     fn relaxation_solve(&mut self, form: &StandardForm) -> Result<Solution, BackendError> {
-        let mut opts = self.options.clone();
-        opts.progress = false;
-        if let Some(t) = self.options.time_limit {
-            opts.time_limit = Some((t - self.elapsed()).max(0.0));
-        }
+        let opts = self.options.for_inner_solve(self.elapsed());
         let s = self.bnb.relaxation.solve(form, &opts)?;
         self.iterations += s.iterations;
         Ok(s)

@@ -37,7 +37,7 @@ use std::time::Instant;
 
 use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver};
 use mixcone_api::{
-    Backend, BackendError, Capabilities, Sense, Solution, SolveOptions, StandardForm, Status,
+    Backend, BackendError, Capabilities, Solution, SolveOptions, StandardForm, Status,
 };
 
 use conic_data::ConicData;
@@ -120,10 +120,7 @@ impl Backend for ClarabelBackend {
         form.validate()?;
         self.ensure_supports(form)?;
         let data = ConicData::from_form(form);
-        let sign = match form.sense {
-            Sense::Minimize => 1.0,
-            Sense::Maximize => -1.0,
-        };
+        let sign = form.sense.sign();
         let q: Vec<f64> = form.objective.iter().map(|c| sign * c).collect();
         let (outcome, x, primal, dual, iterations) = self.run(&data, &q, options)?;
         let to_user = |v: f64| sign * v + form.objective_constant;

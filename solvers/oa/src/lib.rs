@@ -42,8 +42,7 @@ mod cones;
 use std::time::Instant;
 
 use mixcone_api::{
-    Backend, BackendError, Capabilities, CscMatrix, Sense, Solution, SolveOptions, StandardForm,
-    Status,
+    Backend, BackendError, Capabilities, CscMatrix, Solution, SolveOptions, StandardForm, Status,
 };
 
 use cones::{Cut, Soc};
@@ -116,11 +115,7 @@ impl<'a> Run<'a> {
             options,
             cones,
             cuts,
-            sign: if form.sense == Sense::Minimize {
-                1.0
-            } else {
-                -1.0
-            },
+            sign: form.sense.sign(),
             start: Instant::now(),
             incumbent: None,
             bound: f64::NEG_INFINITY,
@@ -130,12 +125,8 @@ impl<'a> Run<'a> {
     }
 
     fn remaining(&self) -> SolveOptions {
-        let mut o = self.options.clone();
-        o.progress = false;
-        if let Some(t) = self.options.time_limit {
-            o.time_limit = Some((t - self.start.elapsed().as_secs_f64()).max(0.0));
-        }
-        o
+        self.options
+            .for_inner_solve(self.start.elapsed().as_secs_f64())
     }
 
     /// The master: the form's rows and the cuts, no cones.
@@ -224,11 +215,7 @@ impl<'a> Run<'a> {
                 break;
             }
             let mut point = x.clone();
-            for (v, &int) in point.iter_mut().zip(&self.form.integer) {
-                if int {
-                    *v = v.round();
-                }
-            }
+            self.form.round_integers(&mut point);
             if self.feasible(&point) {
                 // the master point satisfies the cones: it is optimal for the master, hence here
                 self.offer(point.clone());
@@ -256,11 +243,7 @@ impl<'a> Run<'a> {
             let before = self.cuts.len();
             if let (Status::Optimal, Some(y)) = (s.status, s.x) {
                 let mut y = y;
-                for (v, &int) in y.iter_mut().zip(&self.form.integer) {
-                    if int {
-                        *v = v.round();
-                    }
-                }
+                self.form.round_integers(&mut y);
                 let cuts: Vec<Cut> = self.cones.iter().map(|c| c.tangent(&y)).collect();
                 self.cuts.extend(cuts);
                 self.offer(y);
