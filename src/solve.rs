@@ -5,6 +5,7 @@ use mixcone_api::{Backend, BackendError, SolveOptions, Status};
 use mixcone_bnb::BranchAndBound;
 use mixcone_clarabel::ClarabelBackend;
 use mixcone_highs::HighsBackend;
+use mixcone_oa::OuterApproximation;
 use thiserror::Error;
 
 use crate::check::CheckReport;
@@ -85,12 +86,18 @@ pub struct Registry {
 
 impl Default for Registry {
     /// The default registry, in this order: Clarabel for LP and SOCP, HiGHS for
-    /// MILP, branch-and-bound over Clarabel for MISOCP.
+    /// MILP, outer approximation (HiGHS master, Clarabel subproblems) for
+    /// MISOCP — the faster of our two algorithms on the CBLIB benchmark set
+    /// (`docs/results/cblib.md`) — then branch-and-bound over Clarabel.
     fn default() -> Self {
         Registry {
             backends: vec![
                 Box::new(ClarabelBackend::default()),
                 Box::new(HighsBackend::default()),
+                Box::new(OuterApproximation::new(
+                    Box::new(HighsBackend::default()),
+                    Box::new(ClarabelBackend::default()),
+                )),
                 Box::new(BranchAndBound::new(Box::new(ClarabelBackend::default()))),
             ],
         }

@@ -182,20 +182,26 @@ fn cblib_instances_convert_to_json_and_back_to_cbf() {
 #[test]
 fn progress_goes_to_stderr_unless_quiet() {
     let file = instance("cblib/estein4_A.cbf");
-    let (code, out, err) = mixcone(&["solve", &file, "--json"]);
-    assert_eq!(code, 0);
-    assert!(
-        serde_json::from_str::<Value>(&out).is_ok(),
-        "stdout stays one JSON object"
-    );
-    let last = err.lines().last().unwrap_or_default();
-    assert!(
-        last.starts_with("bnb: nodes") && last.contains("gap"),
-        "{err}"
-    );
-    let (code, _, err) = mixcone(&["solve", &file, "--json", "--quiet"]);
-    assert_eq!(code, 0);
-    assert!(err.is_empty(), "{err}");
+    for (backend, head) in [
+        ("bnb", "bnb: nodes"),
+        ("oa", "oa: iterations"),
+        ("auto", "oa: iterations"),
+    ] {
+        let (code, out, err) = mixcone(&["solve", &file, "--backend", backend, "--json"]);
+        assert_eq!(code, 0);
+        assert!(
+            serde_json::from_str::<Value>(&out).is_ok(),
+            "stdout stays one JSON object"
+        );
+        let last = err.lines().last().unwrap_or_default();
+        assert!(
+            last.starts_with(head) && last.contains("incumbent") && last.contains("gap"),
+            "{backend}: {err}"
+        );
+        let (code, _, err) = mixcone(&["solve", &file, "--backend", backend, "--json", "--quiet"]);
+        assert_eq!(code, 0);
+        assert!(err.is_empty(), "{err}");
+    }
 }
 
 /// The objective `mixcone solve FILE --backend BACKEND --json --quiet` prints, checking exit 0 and the backend.

@@ -22,7 +22,7 @@ fn integer_point_in_a_disc() {
     m.maximize(3.0 * x + 2.0 * y).unwrap();
     let s = m.solve().unwrap();
     assert_eq!(s.status, Status::Optimal);
-    assert_eq!(s.backend, "bnb");
+    assert_eq!(s.backend, "oa");
     assert!(
         (s.objective.unwrap() - 11.0).abs() < 1e-6,
         "{:?}",
@@ -76,6 +76,37 @@ fn node_limit_reports_incumbent_and_bound() {
 }
 
 #[test]
+fn a_start_in_the_options_is_the_first_incumbent_of_both_algorithms() {
+    let mut m = Model::new();
+    let x = m.integer(0.0, 10.0).unwrap();
+    m.add(Constraint::soc(4.5, [x.into()])).unwrap();
+    m.maximize(x).unwrap();
+    let low = m.lower().unwrap();
+    let backends: [Box<dyn mixcone::Backend>; 2] = [Box::new(bnb()), Box::new(oa())];
+    for b in &backends {
+        // stopped at once: what it knows is the start (x = 3), not the infeasible x = 7
+        for (start, incumbent) in [(3.0, Some(3.0)), (7.0, None)] {
+            let opts = SolveOptions {
+                time_limit: Some(0.0),
+                start: Some(vec![start]),
+                ..Default::default()
+            };
+            let s = b.solve(&low.form, &opts).unwrap();
+            assert_eq!(s.status, Status::TimeLimit, "{}", b.name());
+            assert_eq!(s.objective, incumbent, "{} from {start}", b.name());
+        }
+        // and the solve from a start ends at the optimum
+        let opts = SolveOptions {
+            start: Some(vec![3.0]),
+            ..Default::default()
+        };
+        let s = b.solve(&low.form, &opts).unwrap();
+        assert_eq!(s.status, Status::Optimal, "{}", b.name());
+        assert!((s.objective.unwrap() - 4.0).abs() < 1e-6, "{}", b.name());
+    }
+}
+
+#[test]
 fn warm_start_is_verified_and_used() {
     let mut m = Model::new();
     let x = m.integer(0.0, 10.0).unwrap();
@@ -112,29 +143,41 @@ const CBLIB: &[(&str, f64)] = &[
     ("pp-n10-d10.cbf", 72.4812748),
     ("robust_20_0.cbf", -0.0797848593),
     ("shortfall_20_0.cbf", -1.09048946),
+    ("sssd-weak-15-4.cbf", 327997.916),
     ("tls2.cbf", 5.3),
 ];
 
-#[test]
-fn cblib_instances_solve_to_their_reference_optima_by_branch_and_bound() {
+/// Solves every CBLIB instance with `backend`: proven optimal, within 1e-4
+/// relative of the reference, the bound below the objective, the point
+/// checked against the original model.
+fn solves_every_cblib_instance(backend: &dyn mixcone::Backend) {
     for &(file, optimum) in CBLIB {
         let m = read_model(instance(file)).unwrap();
-        let s = m.solve_with(&bnb(), &SolveOptions::default()).unwrap();
+        let s = m.solve_with(backend, &SolveOptions::default()).unwrap();
         assert_eq!(s.status, Status::Optimal, "{file}");
         let obj = s.objective.unwrap();
         assert!(
             (obj - optimum).abs() <= 1e-4 * optimum.abs().max(1e-9),
             "{file}: {obj} vs {optimum}"
         );
+        assert!(
+            s.bound.unwrap() <= obj + 1e-6 * obj.abs().max(1.0),
+            "{file}"
+        );
         assert!(s.check.is_feasible(), "{file}: {:?}", s.check.violations);
     }
 }
 
+/// All 11 instances, sssd-weak-15-4 included (about a minute of the CI run).
+#[test]
+fn cblib_instances_solve_to_their_reference_optima_by_branch_and_bound() {
+    solves_every_cblib_instance(&bnb());
+}
+
 #[test]
 fn sssd_under_a_node_limit_brackets_the_reference() {
-    // sssd-weak-15-4 takes branch-and-bound over interior-point relaxations far
-    // longer than a test may run; under a node limit the bound and incumbent
-    // must still bracket the reference optimum.
+    // stopped by a node limit, the bound and incumbent must still bracket
+    // the reference optimum
     let m = read_model(instance("sssd-weak-15-4.cbf")).unwrap();
     let opts = SolveOptions {
         node_limit: Some(300),
@@ -156,32 +199,8 @@ fn oa() -> mixcone_oa::OuterApproximation {
     )
 }
 
-/// The instances outer approximation closes in a few seconds; the others
-/// (classical_*, estein5_A, sssd) take it 5 to 21 s and are in docs/results/cblib.md.
+/// All 11 instances (about 30 s of the CI run, most of it sssd-weak-15-4).
 #[test]
 fn cblib_instances_solve_to_their_reference_optima_by_outer_approximation() {
-    let fast = [
-        "estein4_A.cbf",
-        "estein4_B.cbf",
-        "pp-n10-d10.cbf",
-        "tls2.cbf",
-        "clay0203m.cbf",
-        "robust_20_0.cbf",
-        "shortfall_20_0.cbf",
-    ];
-    for &(file, optimum) in CBLIB.iter().filter(|(f, _)| fast.contains(f)) {
-        let m = read_model(instance(file)).unwrap();
-        let s = m.solve_with(&oa(), &SolveOptions::default()).unwrap();
-        assert_eq!(s.status, Status::Optimal, "{file}");
-        let obj = s.objective.unwrap();
-        assert!(
-            (obj - optimum).abs() <= 1e-4 * optimum.abs().max(1e-9),
-            "{file}: {obj} vs {optimum}"
-        );
-        assert!(
-            s.bound.unwrap() <= obj + 1e-6 * obj.abs().max(1.0),
-            "{file}"
-        );
-        assert!(s.check.is_feasible(), "{file}: {:?}", s.check.violations);
-    }
+    solves_every_cblib_instance(&oa());
 }

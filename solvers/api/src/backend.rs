@@ -86,6 +86,10 @@ pub struct SolveOptions {
     /// Report progress of long searches (nodes, incumbent, bound, gap) on
     /// stderr, at most once a second (default false).
     pub progress: bool,
+    /// A point to start from, one value per column (a MIP start): backends
+    /// that take one check it and use it as a first incumbent when it is
+    /// feasible; the others ignore it (default: none).
+    pub start: Option<Vec<f64>>,
 }
 
 impl SolveOptions {
@@ -109,6 +113,7 @@ impl Default for SolveOptions {
             node_limit: None,
             verbose: false,
             progress: false,
+            start: None,
         }
     }
 }

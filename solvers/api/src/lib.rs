@@ -32,10 +32,12 @@ mod backend;
 mod cones;
 mod csc;
 mod form;
+mod progress;
 mod solution;
 
 pub use backend::{Backend, BackendError, Capabilities, SolveOptions};
 pub use cones::{ConeBlock, ConeKind, ConeRows};
 pub use csc::{CscError, CscMatrix};
 pub use form::{FormError, Sense, StandardForm};
+pub use progress::progress_line;
 pub use solution::{Solution, Status};

@@ -53,7 +53,8 @@ pub struct BranchAndBound {
     pub integrality_tolerance: f64,
     /// Largest violation, relative to the size of the point, an incumbent may have (default 1e-6).
     pub feasibility_tolerance: f64,
-    /// A known feasible point to start from (verified before use).
+    /// A known feasible point to start from (verified before use), tried
+    /// with `SolveOptions::start` when both are given.
     pub warm_start: Option<Vec<f64>>,
 }
 

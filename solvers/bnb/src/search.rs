@@ -5,7 +5,7 @@ use std::collections::BinaryHeap;
 use std::rc::Rc;
 use std::time::Instant;
 
-use mixcone_api::{BackendError, Solution, SolveOptions, StandardForm, Status};
+use mixcone_api::{progress_line, BackendError, Solution, SolveOptions, StandardForm, Status};
 
 use crate::branching::{PseudoCosts, DOWN, UP};
 use crate::BranchAndBound;
@@ -124,30 +124,18 @@ impl<'a> Search<'a> {
             return;
         }
         self.last_report = now;
-        let show = |v: f64| {
-            if v.is_finite() {
-                format!("{:.9}", self.sign * v)
-            } else {
-                "-".to_string()
-            }
-        };
-        let incumbent = self.incumbent.as_ref().map_or(f64::INFINITY, |(v, _)| *v);
-        let gap = if incumbent.is_finite() && bound.is_finite() {
-            format!(
-                "{:.3}%",
-                100.0 * (incumbent - bound).max(0.0) / incumbent.abs().max(1e-9)
-            )
-        } else {
-            "-".to_string()
-        };
+        let sign = self.sign;
+        let incumbent = self.incumbent.as_ref().map(|(v, _)| sign * v);
+        let bound = bound.is_finite().then_some(sign * bound);
         eprintln!(
-            "bnb: nodes {:>7}  open {:>6}  incumbent {:>16}  bound {:>16}  gap {:>9}  {:>7.1}s",
-            self.nodes,
-            open,
-            show(incumbent),
-            show(bound),
-            gap,
-            now
+            "{}",
+            progress_line(
+                "bnb",
+                &[("nodes", self.nodes), ("open", open as u64)],
+                incumbent,
+                bound,
+                now
+            )
         );
     }
 
@@ -247,7 +235,8 @@ impl<'a> Search<'a> {
     }
 
     pub(crate) fn run(mut self) -> Result<Solution, BackendError> {
-        if let Some(x) = self.bnb.warm_start.clone() {
+        let starts = [self.bnb.warm_start.clone(), self.options.start.clone()];
+        for x in starts.into_iter().flatten() {
             if x.len() == self.form.num_cols() {
                 self.offer(&x)?;
             }

@@ -107,6 +107,12 @@ impl HighsBackend {
         if let Some(t) = self.threads {
             self.option(&mut model, "threads", i32::try_from(t.max(1)).unwrap_or(1))?;
         }
+        if let Some(start) = options.start.as_ref().filter(|_| !zero_objective) {
+            // a start of the wrong length or one HiGHS rejects is only a lost hint
+            if start.len() == form.num_cols() && start.iter().all(|v| v.is_finite()) {
+                let _ = model.try_set_solution(Some(start), None, None, None);
+            }
+        }
         let solved = model
             .try_solve()
             .map_err(|e| self.error(format!("HiGHS failed: {e:?}")))?;

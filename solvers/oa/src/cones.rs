@@ -22,10 +22,26 @@ impl Affine {
 }
 
 /// A cone `t >= ||y||` with affine `t` and `y`; rotated cones are mapped to it.
+///
+/// A cone with three or more `y` terms is disaggregated in the master (Vielma,
+/// Dunning, Huchette and Lubin, "Extended formulations in mixed integer conic
+/// quadratic programming", Math. Prog. Comp. 2017): master columns
+/// `d_i >= 0` from `lift` on with `y_i^2 <= d_i t` and `sum d_i <= t`, each
+/// 3-dimensional cone cut separately. Far fewer cuts reach the same accuracy.
 pub(crate) struct Soc {
     pub t: Affine,
     pub y: Vec<Affine>,
+    /// The master column of `d_0`, when the cone is disaggregated.
+    pub lift: Option<usize>,
 }
+
+/// Cones with fewer `y` terms stay aggregated: lifting a 3-dimensional cone
+/// only adds columns (measured on estein5_A and sssd-weak-15-4).
+const MIN_LIFTED: usize = 3;
+
+/// Ratios `|y_i / t|` beyond this give cuts too badly scaled to use; the
+/// aggregated tangent is used instead.
+const MAX_RATIO: f64 = 1e6;
 
 /// A linear cut `a'x >= b`.
 pub(crate) struct Cut {
@@ -56,6 +72,7 @@ impl Soc {
                 ConeKind::SecondOrder => cones.push(Soc {
                     t: row(start),
                     y: (start + 1..start + b.dim).map(row).collect(),
+                    lift: None,
                 }),
                 ConeKind::RotatedSecondOrder => {
                     let (u, v) = (row(start), row(start + 1));
@@ -69,11 +86,44 @@ impl Soc {
                     y.extend((start + 2..start + b.dim).map(row));
                     signs.push(Cut::from_affine(&u));
                     signs.push(Cut::from_affine(&v));
-                    cones.push(Soc { t, y });
+                    cones.push(Soc { t, y, lift: None });
                 }
             }
         }
+        let mut next = form.num_cols();
+        for c in cones.iter_mut().filter(|c| c.y.len() >= MIN_LIFTED) {
+            c.lift = Some(next);
+            next += c.y.len();
+        }
         (cones, signs)
+    }
+
+    /// The values of the lifted columns at a point of the cone: `d_i = y_i^2 / t`.
+    pub(crate) fn lifted_values(&self, x: &[f64]) -> Vec<f64> {
+        if self.lift.is_none() {
+            return Vec::new();
+        }
+        let t = self.t.value(x);
+        self.y
+            .iter()
+            .map(|yi| {
+                let v = yi.value(x);
+                if t > 0.0 {
+                    v * v / t
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    }
+
+    /// The master columns this cone adds.
+    pub(crate) fn lifted_columns(&self) -> usize {
+        if self.lift.is_some() {
+            self.y.len()
+        } else {
+            0
+        }
     }
 
     /// `t - ||y||` at `x` (negative when violated).
@@ -101,9 +151,67 @@ impl Soc {
         Cut::from_affine(&e)
     }
 
-    /// The initial cuts `t >= 0` and `t >= +-y_i`.
+    /// Cuts at the point `x` (a point of the original columns, or a master
+    /// point with the lifted columns after them). With `violated_by`, only
+    /// the pieces `x` violates by more than that (a separation); otherwise
+    /// every piece (tangents at a point of the cone).
+    pub(crate) fn cuts_at(&self, x: &[f64], violated_by: Option<f64>) -> Vec<Cut> {
+        let Some(lift) = self.lift else {
+            return vec![self.tangent(x)];
+        };
+        let t = self.t.value(x);
+        let mut cuts = Vec::new();
+        if t > 1e-9 {
+            for (i, yi) in self.y.iter().enumerate() {
+                let v = yi.value(x);
+                let r = v / t;
+                if r == 0.0 || r.abs() > MAX_RATIO {
+                    continue;
+                }
+                if let Some(tol) = violated_by {
+                    match x.get(lift + i) {
+                        Some(&d) if v * v / t - d > tol => {}
+                        _ => continue,
+                    }
+                }
+                // d_i >= 2 r y_i - r^2 t: the tangent of y_i^2 / t at ratio r
+                let mut e = Affine {
+                    terms: vec![(lift + i, 1.0)],
+                    constant: 0.0,
+                };
+                e.scaled_add(yi, -2.0 * r);
+                e.scaled_add(&self.t, r * r);
+                cuts.push(Cut::from_affine(&e));
+            }
+        }
+        if cuts.is_empty() && (violated_by.is_none() || self.slack(x) < 0.0) {
+            cuts.push(self.tangent(x));
+        }
+        cuts
+    }
+
+    /// The initial cuts: `t >= 0` and `t >= +-y_i`; disaggregated, `t >= sum d_i`
+    /// and the tangents of each `y_i^2 <= d_i t` at ratios +-1.
     pub(crate) fn initial(&self) -> Vec<Cut> {
         let mut cuts = vec![Cut::from_affine(&self.t)];
+        if let Some(lift) = self.lift {
+            let mut sum = self.t.clone();
+            sum.terms
+                .extend((0..self.y.len()).map(|i| (lift + i, -1.0)));
+            cuts.push(Cut::from_affine(&sum));
+            for (i, yi) in self.y.iter().enumerate() {
+                for r in [1.0, -1.0] {
+                    let mut e = Affine {
+                        terms: vec![(lift + i, 1.0)],
+                        constant: 0.0,
+                    };
+                    e.scaled_add(yi, -2.0 * r);
+                    e.scaled_add(&self.t, 1.0);
+                    cuts.push(Cut::from_affine(&e));
+                }
+            }
+            return cuts;
+        }
         for yi in &self.y {
             for k in [1.0, -1.0] {
                 let mut e = self.t.clone();

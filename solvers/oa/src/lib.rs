@@ -42,7 +42,8 @@ mod cones;
 use std::time::Instant;
 
 use mixcone_api::{
-    Backend, BackendError, Capabilities, CscMatrix, Solution, SolveOptions, StandardForm, Status,
+    progress_line, Backend, BackendError, Capabilities, CscMatrix, Solution, SolveOptions,
+    StandardForm, Status,
 };
 
 use cones::{Cut, Soc};
@@ -101,6 +102,7 @@ struct Run<'a> {
     bound: f64,
     iterations: u64,
     nodes: u64,
+    last_report: f64,
 }
 
 impl<'a> Run<'a> {
@@ -121,6 +123,7 @@ impl<'a> Run<'a> {
             bound: f64::NEG_INFINITY,
             iterations: 0,
             nodes: 0,
+            last_report: 0.0,
         }
     }
 
@@ -133,6 +136,12 @@ impl<'a> Run<'a> {
     fn master_form(&self) -> StandardForm {
         let mut f = self.form.clone();
         f.cones = Default::default();
+        let lifted: usize = self.cones.iter().map(Soc::lifted_columns).sum();
+        f.objective.resize(f.objective.len() + lifted, 0.0);
+        f.col_lower.resize(f.col_lower.len() + lifted, 0.0);
+        f.col_upper
+            .resize(f.col_upper.len() + lifted, f64::INFINITY);
+        f.integer.resize(f.integer.len() + lifted, false);
         let m0 = f.num_rows();
         let mut triplets: Vec<(usize, usize, f64)> = self.form.rows.triplets().collect();
         for (k, c) in self.cuts.iter().enumerate() {
@@ -143,6 +152,33 @@ impl<'a> Run<'a> {
         f.rows = CscMatrix::from_triplets(m0 + self.cuts.len(), f.num_cols(), &triplets)
             .expect("cut columns are columns of the form");
         f
+    }
+
+    /// One progress line per iteration on stderr (at most one a second).
+    fn report(&mut self, last: bool) {
+        let now = self.start.elapsed().as_secs_f64();
+        if !self.options.progress || (!last && now - self.last_report < 1.0) {
+            return;
+        }
+        self.last_report = now;
+        let sign = self.sign;
+        let incumbent = self.incumbent.as_ref().map(|(v, _)| sign * v);
+        let bound = self.bound.is_finite().then_some(sign * self.bound);
+        let counters = [
+            ("iterations", self.iterations),
+            ("cuts", self.cuts.len() as u64),
+            ("master nodes", self.nodes),
+        ];
+        eprintln!("{}", progress_line("oa", &counters, incumbent, bound, now));
+    }
+
+    /// A point of the original columns with the master's lifted columns after it.
+    fn master_point(&self, x: &[f64]) -> Vec<f64> {
+        let mut full = x.to_vec();
+        for c in &self.cones {
+            full.extend(c.lifted_values(x));
+        }
+        full
     }
 
     fn gap_closed(&self) -> bool {
@@ -168,9 +204,46 @@ impl<'a> Run<'a> {
         }
     }
 
+    /// Tangent cuts at the optimum of the continuous relaxation, where the
+    /// master's first points will be: Pajarito's first step. A relaxation
+    /// without proof only loses these cuts; infeasibility of the relaxation
+    /// is a proof for the whole problem.
+    fn relaxation_cuts(&mut self) -> Result<Option<Status>, BackendError> {
+        let mut relaxed = self.form.clone();
+        relaxed.integer.iter_mut().for_each(|b| *b = false);
+        let s = self.oa.conic.solve(&relaxed, &self.remaining())?;
+        match (s.status, s.x) {
+            (Status::Optimal, Some(x)) => {
+                self.bound = self
+                    .bound
+                    .max(self.sign * s.objective.unwrap_or(f64::NEG_INFINITY));
+                let cuts: Vec<Cut> = self
+                    .cones
+                    .iter()
+                    .flat_map(|c| c.cuts_at(&x, None))
+                    .collect();
+                self.cuts.extend(cuts);
+                Ok(None)
+            }
+            (Status::Infeasible, _) => Ok(Some(Status::Infeasible)),
+            _ => Ok(None),
+        }
+    }
+
     fn go(mut self) -> Result<Solution, BackendError> {
-        let mut status = None;
+        if let Some(x) = self.options.start.clone() {
+            if x.len() == self.form.num_cols() {
+                let mut x = x;
+                self.form.round_integers(&mut x);
+                self.offer(x);
+            }
+        }
+        let mut status = self.relaxation_cuts()?;
         for _ in 0..self.oa.max_iterations {
+            if status.is_some() {
+                break;
+            }
+            self.report(false);
             if self
                 .options
                 .time_limit
@@ -179,10 +252,10 @@ impl<'a> Run<'a> {
                 status = Some(Status::TimeLimit);
                 break;
             }
-            let master = self
-                .oa
-                .master
-                .solve(&self.master_form(), &self.remaining())?;
+            let mut master_options = self.remaining();
+            // the incumbent lies on every cone, so on every tangent cut: a MIP start
+            master_options.start = self.incumbent.as_ref().map(|(_, x)| self.master_point(x));
+            let master = self.oa.master.solve(&self.master_form(), &master_options)?;
             self.iterations += 1;
             self.nodes += master.nodes;
             match master.status {
@@ -205,16 +278,17 @@ impl<'a> Run<'a> {
                     break;
                 }
             }
-            let (Some(x), Some(b)) = (master.x, master.bound.or(master.objective)) else {
+            let (Some(full), Some(b)) = (master.x, master.bound.or(master.objective)) else {
                 status = Some(Status::NumericalError);
                 break;
             };
+            let x = &full[..self.form.num_cols()];
             self.bound = self.bound.max(self.sign * b);
             if self.gap_closed() {
                 status = Some(Status::Optimal);
                 break;
             }
-            let mut point = x.clone();
+            let mut point = x.to_vec();
             self.form.round_integers(&mut point);
             if self.feasible(&point) {
                 // the master point satisfies the cones: it is optimal for the master, hence here
@@ -244,7 +318,11 @@ impl<'a> Run<'a> {
             if let (Status::Optimal, Some(y)) = (s.status, s.x) {
                 let mut y = y;
                 self.form.round_integers(&mut y);
-                let cuts: Vec<Cut> = self.cones.iter().map(|c| c.tangent(&y)).collect();
+                let cuts: Vec<Cut> = self
+                    .cones
+                    .iter()
+                    .flat_map(|c| c.cuts_at(&y, None))
+                    .collect();
                 self.cuts.extend(cuts);
                 self.offer(y);
             }
@@ -253,8 +331,8 @@ impl<'a> Run<'a> {
             let cuts: Vec<Cut> = self
                 .cones
                 .iter()
-                .filter(|c| c.slack(&x) < -tol)
-                .map(|c| c.tangent(&x))
+                .filter(|c| c.slack(x) < -tol)
+                .flat_map(|c| c.cuts_at(&full, Some(tol)))
                 .collect();
             let separated = !cuts.is_empty();
             self.cuts.extend(cuts);
@@ -269,6 +347,7 @@ impl<'a> Run<'a> {
             }
         }
         let status = status.unwrap_or(Status::NodeLimit);
+        self.report(true);
         let sign = self.sign;
         let objective = self.incumbent.as_ref().map(|(v, _)| sign * v);
         let bound = match (&self.incumbent, status) {
