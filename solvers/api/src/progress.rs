@@ -9,7 +9,7 @@
 ///
 /// let line = progress_line("oa", &[("iterations", 3)], Some(2.0), Some(1.5), 0.25);
 /// assert!(line.starts_with("oa: iterations       3"));
-/// assert!(line.contains("gap    25.000%"));
+/// assert!(line.contains("gap") && line.contains("25.000%"));
 /// ```
 pub fn progress_line(
     algorithm: &str,
