@@ -2,13 +2,49 @@
 //!
 //! The globally optimal grasp planner of "New Formulation of Mixed-Integer
 //! Conic Programming for Globally Optimal Grasp Planning", written as models on
-//! the mixcone DSL. This crate is the skeleton of that work: the objects and
-//! surface samples, the KD-tree with bounding spheres and normal cones, the Q1
-//! metric, the gripper IK as a mixed-integer conic model, the lazy collision
-//! constraints and the two-level branch-and-bound arrive with their issues.
+//! the mixcone DSL.
 //!
-//! It depends on `mixcone` only; the solvers stay behind the DSL.
+//! Part 1 (this crate so far): objects ([`Object`]: mesh, volume centroid,
+//! `r_max`, convex parts), Poisson-disk surface samples
+//! ([`sample_surface`]), the KD-tree ([`KdTree`]) with per-node bounding
+//! spheres and normal cones ([`NodeBounds`]), the Q1 and Q_VEW metrics
+//! ([`WrenchSpace`]) and grippers as data files with forward kinematics
+//! ([`Gripper`]). Optimisation problems (bounding spheres, normal cones) are
+//! stated in the DSL and solved by its default registry.
+//!
+//! ```
+//! use mixcone_grasp::{Gripper, KdTree, NodeBounds, Object, SampleOptions, sample_surface};
+//! let object = Object::load(mixcone_grasp::objects::path("cylinder.obj"), 1.0).unwrap();
+//! let samples = sample_surface(&object, &SampleOptions { points: 16, ..Default::default() }).unwrap();
+//! let tree = KdTree::build(&samples.points);
+//! let bounds = NodeBounds::compute(&tree, &samples, 0.05).unwrap();
+//! assert_eq!(bounds.len(), tree.nodes.len());
+//! let hand = Gripper::builtin("barrett").unwrap();
+//! assert_eq!(hand.dofs.len(), 4);
+//! ```
 
 #![warn(missing_docs)]
 
+pub mod bounds;
+pub mod directions;
+mod error;
+pub mod gripper;
+pub mod kdtree;
+pub mod mesh;
+pub mod metric;
+pub mod object;
+pub mod objects;
+pub mod rng;
+pub mod sampling;
+pub mod tree_bounds;
+
+pub use bounds::{bounding_sphere, eps_prime, normal_cone, NormalCone, Sphere};
+pub use error::GraspError;
+pub use gripper::{Fingertip, Gripper, Kinematics};
+pub use kdtree::{KdNode, KdTree};
+pub use mesh::Mesh;
+pub use metric::{Contact, WrenchSpace, DEFAULT_DIRECTIONS, DEFAULT_MU};
 pub use mixcone;
+pub use object::{ConvexPart, Object, PartSource};
+pub use sampling::{sample_surface, SampleOptions, SurfaceSamples};
+pub use tree_bounds::NodeBounds;

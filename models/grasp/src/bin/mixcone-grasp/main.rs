@@ -1,0 +1,139 @@
+//! `mixcone-grasp`: the grasp planner's pieces from the shell.
+//!
+//! ```text
+//! mixcone-grasp sample --object PATH [--scale S] [--points P] [--seed K] [--json]
+//! mixcone-grasp tree   --object PATH [--scale S] [--points P] [--seed K] [--eps E] [--json]
+//! mixcone-grasp metric --object PATH [--scale S] --contacts FILE [--mu M] [--json]
+//! mixcone-grasp fk     --gripper NAME|PATH --joints a,b,c,...|mid|random:SEED [--json]
+//! ```
+//! Bad files or arguments: a one-line error and exit code 2.
+
+mod commands;
+mod output;
+
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(
+    name = "mixcone-grasp",
+    version,
+    about = "Globally optimal grasp planning on mixcone: samples, KD-tree, metrics, kinematics"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// The object and how to sample it.
+#[derive(Args, Clone)]
+struct ObjectArgs {
+    /// OBJ or STL mesh file.
+    #[arg(long)]
+    object: String,
+    /// Multiplies the mesh coordinates.
+    #[arg(long, default_value_t = 1.0)]
+    scale: f64,
+}
+
+#[derive(Args, Clone)]
+struct SampleArgs {
+    /// Number of surface samples.
+    #[arg(long, default_value_t = 100)]
+    points: usize,
+    /// Seed of the sampling.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Poisson-disk samples on the object's surface with outward normals.
+    Sample {
+        #[command(flatten)]
+        object: ObjectArgs,
+        #[command(flatten)]
+        sample: SampleArgs,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The KD-tree over the samples with every node's sphere, normal cone and eps'.
+    Tree {
+        #[command(flatten)]
+        object: ObjectArgs,
+        #[command(flatten)]
+        sample: SampleArgs,
+        /// The user's normal threshold eps.
+        #[arg(long, default_value_t = 0.05)]
+        eps: f64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Q1 (refined) and Q_VEW of a set of contacts on the object.
+    Metric {
+        #[command(flatten)]
+        object: ObjectArgs,
+        /// JSON file with "points" and "inward_normals".
+        #[arg(long)]
+        contacts: String,
+        /// Friction coefficient.
+        #[arg(long, default_value_t = mixcone_grasp::DEFAULT_MU)]
+        mu: f64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Forward kinematics of a gripper in the palm frame.
+    Fk {
+        /// A built-in gripper (three-finger, three-finger-small, barrett) or a gripper file.
+        #[arg(long)]
+        gripper: String,
+        /// The independent joint values in file order, or `mid`, or `random:SEED`.
+        #[arg(long, allow_hyphen_values = true)]
+        joints: String,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Sample {
+            object,
+            sample,
+            json,
+        } => commands::sample(&object, &sample, json),
+        Command::Tree {
+            object,
+            sample,
+            eps,
+            json,
+        } => commands::tree(&object, &sample, eps, json),
+        Command::Metric {
+            object,
+            contacts,
+            mu,
+            json,
+        } => commands::metric(&object, &contacts, mu, json),
+        Command::Fk {
+            gripper,
+            joints,
+            json,
+        } => commands::fk(&gripper, &joints, json),
+    };
+    match result {
+        Ok(text) => {
+            println!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("mixcone-grasp: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
