@@ -100,7 +100,7 @@ pub fn bounding_sphere(points: &[Point3<f64>]) -> Result<Sphere, GraspError> {
 /// `m / ||m||` would raise `t`), so the relaxation is exact. When `t* = 0`
 /// the normals lie in no open hemisphere and the cone is at least a
 /// half-space: then `m` is the best of a dense direction set refined by a
-/// local search. Either way `eps = max_j ||m - n_j||^2` at the unit axis
+/// local search (close to minimal, not proven minimal). Either way `eps = max_j ||m - n_j||^2` at the unit axis
 /// found, so the cone contains every member normal.
 ///
 /// ```
@@ -178,8 +178,9 @@ fn cone_at(axis: Vector3<f64>, normals: &[Vector3<f64>]) -> NormalCone {
     NormalCone { axis, eps }
 }
 
-/// The unit `m` maximising `min_j m.n_j` when that is at most 0: the best of
-/// 2000 spread directions and the normals themselves, then a pattern search.
+/// The unit `m` maximising `min_j m.n_j` when that is at most 0: the best
+/// five of 20000 spread directions (and the negated normals), each refined by
+/// a pattern search over 16 tangent directions with a shrinking step.
 fn widest_open_axis(normals: &[Vector3<f64>]) -> Vector3<f64> {
     let score = |m: &Vector3<f64>| {
         normals
@@ -187,37 +188,38 @@ fn widest_open_axis(normals: &[Vector3<f64>]) -> Vector3<f64> {
             .map(|n| m.dot(n))
             .fold(f64::INFINITY, f64::min)
     };
-    let mut best = Vector3::z();
-    let mut best_score = score(&best);
-    for d in sphere_directions(2000)
+    let mut starts: Vec<(f64, Vector3<f64>)> = sphere_directions(20_000)
         .into_iter()
         .chain(normals.iter().map(|n| -n))
-    {
-        let s = score(&d);
-        if s > best_score {
-            best = d;
-            best_score = s;
-        }
-    }
-    let mut step = 0.05;
+        .map(|d| (score(&d), d))
+        .collect();
+    starts.sort_by(|a, b| b.0.total_cmp(&a.0));
+    starts
+        .iter()
+        .take(5)
+        .map(|&(s, d)| refine_axis(d, s, &score))
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, d)| d)
+        .unwrap_or_else(Vector3::z)
+}
+
+fn refine_axis(
+    start: Vector3<f64>,
+    value: f64,
+    score: &dyn Fn(&Vector3<f64>) -> f64,
+) -> (f64, Vector3<f64>) {
+    let (mut best, mut best_score) = (start, value);
+    let mut step = 0.02;
     let mut moves = 0;
-    while step > 1e-9 && moves < 10_000 {
+    while step > 1e-10 && moves < 5_000 {
         moves += 1;
         let (u, v) = tangent_basis(&best);
         let mut moved = false;
-        for dir in [
-            u,
-            -u,
-            v,
-            -v,
-            (u + v) / 2f64.sqrt(),
-            -(u + v) / 2f64.sqrt(),
-            (u - v) / 2f64.sqrt(),
-            (v - u) / 2f64.sqrt(),
-        ] {
-            let cand = (best + step * dir).normalize();
+        for k in 0..16 {
+            let a = std::f64::consts::TAU * k as f64 / 16.0;
+            let cand = (best + step * (a.cos() * u + a.sin() * v)).normalize();
             let s = score(&cand);
-            if s > best_score + 1e-14 {
+            if s > best_score + 1e-15 {
                 best = cand;
                 best_score = s;
                 moved = true;
@@ -228,7 +230,7 @@ fn widest_open_axis(normals: &[Vector3<f64>]) -> Vector3<f64> {
             step *= 0.5;
         }
     }
-    best
+    (best_score, best)
 }
 
 fn tangent_basis(m: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {

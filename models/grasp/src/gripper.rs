@@ -197,6 +197,13 @@ const BUILTIN: &[(&str, &str)] = &[
     ("barrett", include_str!("../grippers/barrett.json")),
 ];
 
+/// The file a built-in gripper was made from (in the crate's `grippers/`).
+pub fn builtin_path(name: &str) -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("grippers")
+        .join(format!("{name}.json"))
+}
+
 impl Gripper {
     /// The names of the built-in grippers.
     pub fn builtin_names() -> Vec<&'static str> {

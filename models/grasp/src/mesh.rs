@@ -63,7 +63,7 @@ impl Mesh {
                 Mesh {
                     vertices,
                     triangles,
-                    groups: vec![0..n],
+                    groups: std::iter::once(0..n).collect(),
                 }
             }
             _ => {

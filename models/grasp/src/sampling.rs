@@ -126,7 +126,7 @@ fn uniform_candidates(
         total += mesh.area(t);
         cumulative.push(total);
     }
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return Err(GraspError::input("object", "the surface has no area"));
     }
     let group_of: Vec<usize> = {

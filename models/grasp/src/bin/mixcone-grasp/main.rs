@@ -33,7 +33,7 @@ struct ObjectArgs {
     #[arg(long)]
     object: String,
     /// Multiplies the mesh coordinates.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     scale: f64,
 }
 
@@ -66,7 +66,7 @@ enum Command {
         #[command(flatten)]
         sample: SampleArgs,
         /// The user's normal threshold eps.
-        #[arg(long, default_value_t = 0.05)]
+        #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
         eps: f64,
         /// Print JSON.
         #[arg(long)]
@@ -80,7 +80,7 @@ enum Command {
         #[arg(long)]
         contacts: String,
         /// Friction coefficient.
-        #[arg(long, default_value_t = mixcone_grasp::DEFAULT_MU)]
+        #[arg(long, default_value_t = mixcone_grasp::DEFAULT_MU, allow_hyphen_values = true)]
         mu: f64,
         /// Print JSON.
         #[arg(long)]

@@ -1,0 +1,247 @@
+//! The `mixcone-grasp` command: JSON keys of every subcommand (a contract),
+//! one-line errors with exit code 2.
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mixcone-grasp"))
+        .args(args)
+        .output()
+        .expect("the binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn json(args: &[&str]) -> Value {
+    let (code, out, err) = run(args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: {e}\n{out}"))
+}
+
+fn object(name: &str) -> String {
+    mixcone_grasp::objects::path(name).display().to_string()
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("mixcone-grasp-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn sample_prints_points_normals_and_spacing() {
+    let v = json(&[
+        "sample",
+        "--object",
+        &object("cylinder.obj"),
+        "--points",
+        "20",
+        "--seed",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(v["points"].as_array().unwrap().len(), 20);
+    assert_eq!(v["outward_normals"].as_array().unwrap().len(), 20);
+    assert!(v["min_distance"].as_f64().unwrap() > 0.0);
+    // deterministic for a seed
+    let w = json(&[
+        "sample",
+        "--object",
+        &object("cylinder.obj"),
+        "--points",
+        "20",
+        "--seed",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(v, w);
+}
+
+#[test]
+fn tree_prints_every_node_with_its_bounds() {
+    let v = json(&[
+        "tree",
+        "--object",
+        &object("duck_vhacd.obj"),
+        "--scale",
+        "0.1",
+        "--points",
+        "16",
+        "--eps",
+        "0.1",
+        "--json",
+    ]);
+    assert_eq!(v["points"].as_array().unwrap().len(), 16);
+    assert_eq!(v["inward_normals"].as_array().unwrap().len(), 16);
+    let nodes = v["nodes"].as_array().unwrap();
+    assert_eq!(nodes.len(), 31);
+    for key in [
+        "members",
+        "center",
+        "radius2",
+        "axis",
+        "cone_eps",
+        "eps_prime",
+    ] {
+        assert!(nodes.iter().all(|n| !n[key].is_null()), "{key}");
+    }
+    assert_eq!(nodes[0]["members"].as_array().unwrap().len(), 16);
+}
+
+#[test]
+fn metric_reads_contacts_and_prints_q1_and_qvew() {
+    let file = temp("contacts.json");
+    // three contacts around the cylinder's middle, pushing inwards
+    let contacts = serde_json::json!({
+        "points": [[0.05, 0.0, 0.0], [-0.025, 0.043, 0.0], [-0.025, -0.043, 0.0]],
+        "inward_normals": [[-1.0, 0.0, 0.0], [0.5, -0.866, 0.0], [0.5, 0.866, 0.0]],
+    });
+    std::fs::write(&file, contacts.to_string()).unwrap();
+    let path = file.display().to_string();
+    let v = json(&[
+        "metric",
+        "--object",
+        &object("cylinder.obj"),
+        "--contacts",
+        &path,
+        "--mu",
+        "0.7",
+        "--json",
+    ]);
+    let (q1, qvew) = (v["q1"].as_f64().unwrap(), v["qvew"].as_f64().unwrap());
+    assert!(q1 > 0.0 && qvew > 0.0, "{v}");
+    assert!(v["q1_search"].as_f64().unwrap() >= q1 - 1e-12);
+    let frictionless = json(&[
+        "metric",
+        "--object",
+        &object("cylinder.obj"),
+        "--contacts",
+        &path,
+        "--mu",
+        "0",
+        "--json",
+    ]);
+    assert_eq!(
+        frictionless["q1"].as_f64().unwrap(),
+        0.0,
+        "three planar frictionless contacts resist no out-of-plane force"
+    );
+}
+
+#[test]
+fn fk_prints_links_fingertips_joints_and_limits() {
+    for (gripper, dofs) in [
+        ("three-finger", 9),
+        ("three-finger-small", 9),
+        ("barrett", 4),
+    ] {
+        for joints in ["mid", "random:7"] {
+            let v = json(&["fk", "--gripper", gripper, "--joints", joints, "--json"]);
+            assert_eq!(v["joints"].as_array().unwrap().len(), dofs);
+            assert_eq!(v["joint_limits"].as_array().unwrap().len(), dofs);
+            assert_eq!(v["fingertips"].as_array().unwrap().len(), 3);
+            let link = &v["links"][0];
+            assert_eq!(link["rotation"].as_array().unwrap().len(), 3);
+            assert_eq!(link["translation"].as_array().unwrap().len(), 3);
+            assert!(link["name"].is_string());
+            let n = &v["fingertips"][0]["normal"];
+            let norm: f64 = (0..3)
+                .map(|i| n[i].as_f64().unwrap().powi(2))
+                .sum::<f64>()
+                .sqrt();
+            assert!((norm - 1.0).abs() < 1e-9);
+        }
+    }
+    let v = json(&[
+        "fk",
+        "--gripper",
+        "barrett",
+        "--joints",
+        "0,0.5,0.5,0.5",
+        "--json",
+    ]);
+    assert_eq!(v["joints"], serde_json::json!([0.0, 0.5, 0.5, 0.5]));
+    // a gripper file works like a built-in name
+    let file = mixcone_grasp::gripper::builtin_path("barrett");
+    let w = json(&[
+        "fk",
+        "--gripper",
+        &file.display().to_string(),
+        "--joints",
+        "0,0.5,0.5,0.5",
+        "--json",
+    ]);
+    assert_eq!(v["fingertips"], w["fingertips"]);
+}
+
+#[test]
+fn bad_input_is_one_line_and_exit_code_2() {
+    let cases: Vec<Vec<String>> = vec![
+        vec!["sample".into(), "--object".into(), "no-such.obj".into()],
+        vec![
+            "sample".into(),
+            "--object".into(),
+            object("prism.obj"),
+            "--points".into(),
+            "1".into(),
+        ],
+        vec![
+            "tree".into(),
+            "--object".into(),
+            object("prism.obj"),
+            "--eps".into(),
+            "-1".into(),
+        ],
+        vec![
+            "fk".into(),
+            "--gripper".into(),
+            "barrett".into(),
+            "--joints".into(),
+            "1,2".into(),
+        ],
+        vec![
+            "fk".into(),
+            "--gripper".into(),
+            "barrett".into(),
+            "--joints".into(),
+            "0,9,0,0".into(),
+        ],
+        vec![
+            "fk".into(),
+            "--gripper".into(),
+            "no-such-hand".into(),
+            "--joints".into(),
+            "mid".into(),
+        ],
+        vec![
+            "fk".into(),
+            "--gripper".into(),
+            "barrett".into(),
+            "--joints".into(),
+            "random:x".into(),
+        ],
+        vec![
+            "metric".into(),
+            "--object".into(),
+            object("prism.obj"),
+            "--contacts".into(),
+            "missing.json".into(),
+        ],
+        vec!["sample".into(), "--points".into(), "3".into()],
+    ];
+    for args in cases {
+        let a: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+        let (code, out, err) = run(&a);
+        assert_eq!(code, 2, "{a:?}: {out} {err}");
+        assert!(out.is_empty(), "{a:?}");
+        if !a.contains(&"3") {
+            assert_eq!(err.trim().lines().count(), 1, "{a:?}: {err}");
+            assert!(err.starts_with("mixcone-grasp: "), "{err}");
+        }
+    }
+}
