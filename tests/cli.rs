@@ -68,6 +68,8 @@ fn both_encodings_and_backends_by_flag() {
         let v: Value = serde_json::from_str(&out).unwrap();
         assert!((v["objective"].as_f64().unwrap() - 0.185145653).abs() < 1e-6);
         assert_eq!(v["backend"], "highs");
+        // HiGHS branches on pcu_0.1; its node count (an int64 info) is reported
+        assert!(v["nodes"].as_u64().unwrap() >= 1, "{v}");
     }
 }
 

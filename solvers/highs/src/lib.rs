@@ -89,7 +89,10 @@ impl HighsBackend {
         let mut model = problem
             .try_optimise(sense)
             .map_err(|e| self.error(format!("HiGHS refused the problem: {e:?}")))?;
-        if !options.verbose {
+        if options.verbose {
+            self.option(&mut model, "output_flag", true)?;
+            self.option(&mut model, "log_to_console", true)?;
+        } else {
             model.make_quiet();
         }
         if let Some(t) = options.time_limit {
@@ -131,11 +134,7 @@ impl HighsBackend {
         } else {
             None
         };
-        let nodes = if mip {
-            solved.int_info_value(c"mip_node_count").unwrap_or(0).max(0) as u64
-        } else {
-            0
-        };
+        let nodes = if mip { node_count(&solved) } else { 0 };
         Ok(Run {
             status,
             x,
@@ -240,5 +239,21 @@ impl Backend for HighsBackend {
         }
         solution.seconds = start.elapsed().as_secs_f64();
         Ok(solution)
+    }
+}
+
+/// HiGHS's `mip_node_count`, an int64 info value the highs crate reads only
+/// as a 32-bit integer (it then reports an error and no value).
+fn node_count(solved: &highs::SolvedModel) -> u64 {
+    let mut value: i64 = 0;
+    // SAFETY: `solved` owns a live HiGHS instance; the name is a NUL-terminated
+    // C string and `value` outlives the call, which only writes one int64.
+    let status = unsafe {
+        highs_sys::Highs_getInt64InfoValue(solved.as_ptr(), c"mip_node_count".as_ptr(), &mut value)
+    };
+    if status == highs_sys::STATUS_OK {
+        value.max(0) as u64
+    } else {
+        0
     }
 }

@@ -49,6 +49,9 @@ enum Command {
         /// No progress on stderr (branch-and-bound reports nodes, incumbent, bound and gap).
         #[arg(long)]
         quiet: bool,
+        /// Also print the underlying solvers' own logs (HiGHS, Clarabel) on stdout.
+        #[arg(long)]
+        verbose: bool,
     },
     /// Convert a model file to another format (by the output's extension).
     Convert {
@@ -141,11 +144,13 @@ fn run(cli: Cli) -> Result<ExitCode, Fatal> {
             gap,
             json,
             quiet,
+            verbose,
         } => {
             let model = read_model(&file)?;
             let mut options = SolveOptions {
                 time_limit,
                 progress: !quiet,
+                verbose,
                 ..Default::default()
             };
             if let Some(g) = gap {
