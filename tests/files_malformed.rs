@@ -181,6 +181,12 @@ fn cbf_errors_name_kind_and_line() {
         cbf_err(&CBF.replace("INT\n1\n0", "INT\n1\n3")),
         (K::Index, 11)
     );
+    // a declared size beyond the reader's limit (found by the read_cbf fuzz
+    // target: it used to be allocated before any entry arrived)
+    let huge = "VER\n3\nVAR\n1000000000000 1\nF 1000000000000\n";
+    assert_eq!(cbf_err(huge), (K::Count, 4));
+    let huge_domain = "VER\n3\nVAR\n1 1\nF 99999999999999\n";
+    assert_eq!(cbf_err(huge_domain), (K::Count, 5));
     // unsupported: PSD, power and exponential cones, version 4
     assert_eq!(
         cbf_err(&format!("{CBF}PSDVAR\n1\n2\n")),

@@ -128,16 +128,16 @@ pub fn read_cbf(text: &str) -> Result<Model, ParseError> {
                 let l = &cur.next(keyword)?;
                 let h = fields(l, 2, keyword)?;
                 let (total, blocks) = (
-                    count(h[0], l.number, "size")?,
+                    size(h[0], l.number, "size")?,
                     count(h[1], l.number, "block count")?,
                 );
-                let mut list = Vec::with_capacity(blocks);
+                let mut list = Vec::new();
                 let mut covered = 0;
                 for _ in 0..blocks {
                     let l = &cur.next(keyword)?;
                     let d = fields(l, 2, "a domain line")?;
                     let dom = Domain::parse(l, d[0])?;
-                    let dim = count(d[1], l.number, "domain size")?;
+                    let dim = size(d[1], l.number, "domain size")?;
                     let min = match dom {
                         Domain::RotatedSoc => 2,
                         _ => 1,
@@ -356,4 +356,22 @@ fn build(f: Cbf) -> Result<Model, crate::ModelError> {
     objective.add_constant(f.objective_constant);
     m.set_objective(f.sense, objective)?;
     Ok(m)
+}
+
+/// The most variables or constraint rows a CBF file may declare: sizes are
+/// allocated before the entries arrive, so an absurd size would exhaust
+/// memory instead of failing with a line number.
+pub(crate) const MAX_CBF_SIZE: usize = 1 << 24;
+
+/// A declared size: a count no larger than [`MAX_CBF_SIZE`].
+fn size(field: &str, line: usize, what: &str) -> Result<usize, ParseError> {
+    let n = count(field, line, what)?;
+    if n > MAX_CBF_SIZE {
+        return Err(ParseError::new(
+            line,
+            K::Count,
+            format!("{what} {n} exceeds the reader's limit of {MAX_CBF_SIZE}"),
+        ));
+    }
+    Ok(n)
 }

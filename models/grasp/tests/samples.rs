@@ -52,6 +52,52 @@ fn a_unit_cube_has_its_centroid_and_r_max() {
 }
 
 #[test]
+fn stl_files_load_like_obj_files() {
+    // a unit cube as ASCII STL, two triangles a face, wound outward
+    let v = |x: u8, y: u8, z: u8| format!("vertex {x} {y} {z}");
+    let faces = [
+        [(0, 0, 0), (0, 1, 0), (1, 1, 0)],
+        [(0, 0, 0), (1, 1, 0), (1, 0, 0)],
+        [(0, 0, 1), (1, 0, 1), (1, 1, 1)],
+        [(0, 0, 1), (1, 1, 1), (0, 1, 1)],
+        [(0, 0, 0), (1, 0, 0), (1, 0, 1)],
+        [(0, 0, 0), (1, 0, 1), (0, 0, 1)],
+        [(1, 0, 0), (1, 1, 0), (1, 1, 1)],
+        [(1, 0, 0), (1, 1, 1), (1, 0, 1)],
+        [(1, 1, 0), (0, 1, 0), (0, 1, 1)],
+        [(1, 1, 0), (0, 1, 1), (1, 1, 1)],
+        [(0, 1, 0), (0, 0, 0), (0, 0, 1)],
+        [(0, 1, 0), (0, 0, 1), (0, 1, 1)],
+    ];
+    let mut text = String::from("solid cube\n");
+    for f in faces {
+        text += "facet normal 0 0 0\nouter loop\n";
+        for (x, y, z) in f {
+            text += &(v(x, y, z) + "\n");
+        }
+        text += "endloop\nendfacet\n";
+    }
+    text += "endsolid cube\n";
+    let path = std::env::temp_dir().join(format!("mixcone-grasp-cube-{}.stl", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    let o = Object::load(&path, 2.0).unwrap();
+    assert!((o.mesh.volume() - 8.0).abs() < 1e-9);
+    assert!((o.centroid - Point3::new(1.0, 1.0, 1.0)).norm() < 1e-9);
+    assert!((o.r_max - 3f64.sqrt()).abs() < 1e-9);
+    let s = sample_surface(
+        &o,
+        &SampleOptions {
+            points: 30,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(s.points.iter().all(|p| distance_to_mesh(p, &o.mesh) < 1e-9));
+    std::fs::write(&path, "solid broken\nfacet normal\n").unwrap();
+    assert!(Object::load(&path, 1.0).is_err());
+}
+
+#[test]
 fn scale_multiplies_coordinates() {
     let a = load("prism.obj", 1.0);
     let b = load("prism.obj", 2.5);

@@ -82,6 +82,9 @@ enum Command {
         /// Friction coefficient.
         #[arg(long, default_value_t = mixcone_grasp::DEFAULT_MU, allow_hyphen_values = true)]
         mu: f64,
+        /// Size of the fixed direction set of the search value `q1_search`.
+        #[arg(long, default_value_t = mixcone_grasp::DEFAULT_DIRECTIONS)]
+        directions: usize,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -118,8 +121,9 @@ fn main() -> ExitCode {
             object,
             contacts,
             mu,
+            directions,
             json,
-        } => commands::metric(&object, &contacts, mu, json),
+        } => commands::metric(&object, &contacts, mu, directions, json),
         Command::Fk {
             gripper,
             joints,
