@@ -151,16 +151,20 @@ pub fn metric(
     object: &ObjectArgs,
     contacts: &str,
     mu: f64,
+    directions: usize,
     json_out: bool,
 ) -> Result<String, GraspError> {
+    if directions == 0 {
+        return Err(GraspError::Input {
+            what: "--directions".into(),
+            message: "needs at least one direction".into(),
+        });
+    }
     let o = load(object)?;
     let cs = read_contacts(contacts)?;
     let ws = WrenchSpace::new(o.centroid, o.r_max, mu)?;
     let q1 = ws.q1_refined(&cs);
-    let search = ws.q1_on(
-        &cs,
-        &mixcone_grasp::metric::search_directions(mixcone_grasp::DEFAULT_DIRECTIONS),
-    );
+    let search = ws.q1_on(&cs, &mixcone_grasp::metric::search_directions(directions));
     let qvew = ws.qvew(&cs);
     Ok(if json_out {
         pretty(&json!({"q1": q1, "q1_search": search, "qvew": qvew}))
