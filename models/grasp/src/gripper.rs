@@ -469,6 +469,27 @@ impl Gripper {
         })
     }
 
+    /// The links from finger `f`'s fingertip link up to the palm, tip first.
+    pub fn finger_chain(&self, f: usize) -> Vec<usize> {
+        let mut chain = vec![self.resolved.tip_link[f]];
+        while let Some(p) = self.resolved.parent[*chain.last().unwrap()] {
+            chain.push(p);
+        }
+        chain
+    }
+
+    /// The degrees of freedom that move finger `f`'s fingertip, ascending.
+    pub fn finger_dofs(&self, f: usize) -> Vec<usize> {
+        let mut dofs: Vec<usize> = self
+            .finger_chain(f)
+            .iter()
+            .filter_map(|&l| self.resolved.dof[l])
+            .collect();
+        dofs.sort_unstable();
+        dofs.dedup();
+        dofs
+    }
+
     /// The link index of each fingertip.
     pub fn tip_links(&self) -> &[usize] {
         &self.resolved.tip_link

@@ -1,0 +1,337 @@
+//! The gripper IK as a mixed-integer conic model in the DSL (Section IV-C of
+//! the seed paper), for a leaf BBNode: one target point and inward normal per
+//! finger.
+//!
+//! The palm is fixed; the object moves by `(R, t)`. `R` is a convex
+//! combination over a grid of rotation vectors in `[-pi, pi]^3` of their
+//! rotations (Eq. 3); each finger's fingertip point and normal are convex
+//! combinations over the grid of its joint ranges of their forward
+//! kinematics (Eqs. 1-2). Both are the DSL's grid of weights with an SOS2 on
+//! every axis marginal, so a model needs `ceil(log2 N)` binaries per grid axis:
+//! `12 ceil(log2 N)` for the 3-finger gripper. A dof shared by two fingers
+//! (the Barrett spread) gets equal marginals on both fingers' grids. The
+//! targets then are Eq. 4 (`tip_i = R p_i + t`, linear) and Eq. 7
+//! (`||n_tip_i - R n_i||^2 <= eps`, a second-order cone).
+
+use std::f64::consts::PI;
+
+use mixcone::{Constraint, Grid, LinExpr, Model, ModelSolution, Status, Var, VarDef};
+use nalgebra::{Point3, Rotation3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::{rotation, Contact, GraspError, Gripper};
+
+/// Options of the IK model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct IkOptions {
+    /// Grid cells per axis, N (default 2).
+    pub cells: usize,
+    /// Normal threshold eps of Eq. 7 (squared chord; default 0.05).
+    pub eps: f64,
+}
+
+impl Default for IkOptions {
+    fn default() -> Self {
+        IkOptions {
+            cells: 2,
+            eps: 0.05,
+        }
+    }
+}
+
+/// The model and the handles needed to read a solution back.
+pub struct IkModel {
+    /// The mixed-integer conic model.
+    pub model: Model,
+    rotation_grid: Grid,
+    finger_grids: Vec<(Vec<usize>, Grid)>,
+    dofs: usize,
+}
+
+/// A configuration read back from a solution, with the residuals of the
+/// exact (unrelaxed) constraints there.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IkAnswer {
+    /// The gripper's independent joint values.
+    pub joints: Vec<f64>,
+    /// The object's rotation (on SO(3): `exp` of the interpolated rotation vector).
+    pub rotation: Rotation3<f64>,
+    /// The object's translation.
+    pub translation: Vector3<f64>,
+    /// Largest distance between a fingertip and its target `R p + t`.
+    pub position_residual: f64,
+    /// Largest `||n_tip - R n||^2` over the fingers.
+    pub normal_residual: f64,
+}
+
+fn axis(lower: f64, upper: f64, cells: usize) -> Vec<f64> {
+    (0..=cells)
+        .map(|d| lower * (1.0 - d as f64 / cells as f64) + upper * (d as f64 / cells as f64))
+        .collect()
+}
+
+impl IkModel {
+    /// The IK model of `gripper` reaching `targets` (one per finger, in object coordinates).
+    pub fn build(
+        gripper: &Gripper,
+        targets: &[Contact],
+        options: &IkOptions,
+    ) -> Result<IkModel, GraspError> {
+        let k = gripper.fingertips.len();
+        if targets.len() != k {
+            return Err(GraspError::input(
+                "targets",
+                format!(
+                    "gripper {} has {k} fingers, got {} targets",
+                    gripper.name,
+                    targets.len()
+                ),
+            ));
+        }
+        if options.cells < 1 {
+            return Err(GraspError::input(
+                "cells",
+                "need at least one cell per axis",
+            ));
+        }
+        if !(options.eps.is_finite() && options.eps >= 0.0) {
+            return Err(GraspError::input(
+                "eps",
+                format!("must be at least 0, got {}", options.eps),
+            ));
+        }
+        for (i, t) in targets.iter().enumerate() {
+            if !(t
+                .point
+                .coords
+                .iter()
+                .chain(t.inward_normal.iter())
+                .all(|v| v.is_finite()))
+            {
+                return Err(GraspError::input(
+                    "targets",
+                    format!("target {i} is not finite"),
+                ));
+            }
+        }
+        let err = |e: mixcone::ModelError| GraspError::Solve {
+            what: "IK model".into(),
+            message: e.to_string(),
+        };
+        let n = options.cells;
+        let mut m = Model::new();
+        // Eq. 3: the object's rotation over a grid of rotation vectors
+        let rot_axis = axis(-PI, PI, n);
+        let rotation_grid = m.add_grid(vec![rot_axis.clone(); 3]).map_err(err)?;
+        let r_entry = |i: usize, j: usize| {
+            rotation_grid.interpolate(|w| rotation::exp(&Vector3::new(w[0], w[1], w[2]))[(i, j)])
+        };
+        let r: Vec<Vec<LinExpr>> = (0..3)
+            .map(|i| (0..3).map(|j| r_entry(i, j)).collect())
+            .collect();
+        // Eqs. 1-2: each finger's tip over the grid of its joint ranges
+        let mid = gripper.mid();
+        let mut finger_grids = Vec::with_capacity(k);
+        let mut reach: f64 = 0.0;
+        for f in 0..k {
+            let dofs = gripper.finger_dofs(f);
+            let axes: Vec<Vec<f64>> = dofs
+                .iter()
+                .map(|&d| axis(gripper.dofs[d].lower, gripper.dofs[d].upper, n))
+                .collect();
+            let grid = if axes.is_empty() {
+                None
+            } else {
+                Some(m.add_grid(axes).map_err(err)?)
+            };
+            // forward kinematics at every grid point, the other dofs at mid-range
+            let tip_at = |coords: &[f64]| -> Result<(Point3<f64>, Vector3<f64>), GraspError> {
+                let mut q = mid.clone();
+                for (&d, &c) in dofs.iter().zip(coords) {
+                    q[d] = c;
+                }
+                let kin = gripper.forward(&q)?;
+                Ok((kin.tip_points[f], kin.tip_normals[f]))
+            };
+            let (tip, normal): (Vec<LinExpr>, Vec<LinExpr>) = match &grid {
+                Some(g) => {
+                    let mut cache = std::collections::HashMap::new();
+                    for (idx, _) in g.points() {
+                        let coords = g.coordinates(&idx).expect("a grid point");
+                        let value = tip_at(&coords)?;
+                        reach = reach.max(value.0.coords.norm());
+                        cache.insert(idx, value);
+                    }
+                    let pick = |c: usize, normal: bool| -> LinExpr {
+                        g.points()
+                            .map(|(idx, w)| {
+                                let (p, nv) = cache[&idx];
+                                (w, if normal { nv[c] } else { p[c] })
+                            })
+                            .collect()
+                    };
+                    (
+                        (0..3).map(|c| pick(c, false)).collect(),
+                        (0..3).map(|c| pick(c, true)).collect(),
+                    )
+                }
+                None => {
+                    let (p, nv) = tip_at(&[])?;
+                    reach = reach.max(p.coords.norm());
+                    (
+                        (0..3).map(|c| LinExpr::from(p[c])).collect(),
+                        (0..3).map(|c| LinExpr::from(nv[c])).collect(),
+                    )
+                }
+            };
+            finger_grids.push((dofs, grid, tip, normal));
+        }
+        // the translation: within the reach of every fingertip from every target
+        let span = targets
+            .iter()
+            .map(|t| t.point.coords.norm())
+            .fold(0.0, f64::max)
+            + reach;
+        let t: Vec<Var> = (0..3)
+            .map(|c| {
+                m.add_var(
+                    VarDef::continuous()
+                        .bounds(-span, span)
+                        .named(format!("t{c}")),
+                )
+            })
+            .collect::<Result<_, _>>()
+            .map_err(err)?;
+        for (f, target) in targets.iter().enumerate() {
+            let (_, _, tip, normal) = &finger_grids[f];
+            let n_target = target.inward_normal.normalize();
+            for c in 0..3 {
+                // Eq. 4: tip = R p + t
+                let rp: LinExpr = (0..3).map(|j| target.point[j] * r[c][j].clone()).sum();
+                m.add_named(
+                    &format!("finger{f}_position{c}"),
+                    (tip[c].clone() - rp - t[c]).equals(0.0),
+                )
+                .map_err(err)?;
+            }
+            // Eq. 7: ||n_tip - R n||^2 <= eps
+            let diff: Vec<LinExpr> = (0..3)
+                .map(|c| {
+                    normal[c].clone()
+                        - (0..3)
+                            .map(|j| n_target[j] * r[c][j].clone())
+                            .sum::<LinExpr>()
+                })
+                .collect();
+            m.add_named(
+                &format!("finger{f}_normal"),
+                Constraint::soc(options.eps.sqrt(), diff),
+            )
+            .map_err(err)?;
+        }
+        // a dof shared by two fingers: equal marginals on both grids
+        for a in 0..k {
+            for b in a + 1..k {
+                let (da, ga) = (&finger_grids[a].0, &finger_grids[a].1);
+                let (db, gb) = (&finger_grids[b].0, &finger_grids[b].1);
+                if let (Some(ga), Some(gb)) = (ga, gb) {
+                    for (ia, d) in da.iter().enumerate() {
+                        if let Some(ib) = db.iter().position(|x| x == d) {
+                            for j in 0..=n {
+                                m.add((ga.marginal(ia, j) - gb.marginal(ib, j)).equals(0.0))
+                                    .map_err(err)?;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        m.minimize(LinExpr::from(0.0)).map_err(err)?;
+        let grids = finger_grids
+            .into_iter()
+            .filter_map(|(dofs, g, _, _)| g.map(|g| (dofs, g)))
+            .collect();
+        Ok(IkModel {
+            model: m,
+            rotation_grid,
+            finger_grids: grids,
+            dofs: gripper.dofs.len(),
+        })
+    }
+
+    /// Joint values, object pose and exact residuals from a solution's values.
+    pub fn reconstruct(
+        &self,
+        gripper: &Gripper,
+        targets: &[Contact],
+        values: &[f64],
+    ) -> Result<IkAnswer, GraspError> {
+        let value = |e: &LinExpr| e.value(values);
+        let mut joints = gripper.mid();
+        for (dofs, g) in &self.finger_grids {
+            for (a, &d) in dofs.iter().enumerate() {
+                joints[d] = value(&g.interpolate(|p| p[a]));
+            }
+        }
+        let (lo, hi): (Vec<f64>, Vec<f64>) = gripper.limits().into_iter().unzip();
+        for d in 0..self.dofs {
+            joints[d] = joints[d].clamp(lo[d], hi[d]);
+        }
+        let w = Vector3::from_fn(|c, _| value(&self.rotation_grid.interpolate(|p| p[c])));
+        let rotation = rotation::exp(&w);
+        let kin = gripper.forward(&joints)?;
+        // the translation that best places the targets for this rotation
+        let translation = targets
+            .iter()
+            .zip(&kin.tip_points)
+            .map(|(t, tip)| tip.coords - rotation * t.point.coords)
+            .sum::<Vector3<f64>>()
+            / targets.len().max(1) as f64;
+        let position_residual = targets
+            .iter()
+            .zip(&kin.tip_points)
+            .map(|(t, tip)| (tip.coords - (rotation * t.point.coords + translation)).norm())
+            .fold(0.0, f64::max);
+        let normal_residual = targets
+            .iter()
+            .zip(&kin.tip_normals)
+            .map(|(t, n)| (n - rotation * t.inward_normal.normalize()).norm_squared())
+            .fold(0.0, f64::max);
+        Ok(IkAnswer {
+            joints,
+            rotation,
+            translation,
+            position_residual,
+            normal_residual,
+        })
+    }
+}
+
+/// Builds and solves the IK model with the default registry; `None` when the
+/// model is proven infeasible, an error when the solve ends without proof.
+pub fn solve_ik(
+    gripper: &Gripper,
+    targets: &[Contact],
+    options: &IkOptions,
+) -> Result<Option<(IkAnswer, ModelSolution)>, GraspError> {
+    let ik = IkModel::build(gripper, targets, options)?;
+    let s = ik.model.solve().map_err(|e| GraspError::Solve {
+        what: "IK".into(),
+        message: e.to_string(),
+    })?;
+    match s.status {
+        Status::Optimal => {
+            let values = s.values.clone().ok_or_else(|| GraspError::Solve {
+                what: "IK".into(),
+                message: "an optimal answer without values".into(),
+            })?;
+            Ok(Some((ik.reconstruct(gripper, targets, &values)?, s)))
+        }
+        Status::Infeasible => Ok(None),
+        other => Err(GraspError::Solve {
+            what: "IK".into(),
+            message: format!("ended {} without proof", other.as_str()),
+        }),
+    }
+}

@@ -1,0 +1,105 @@
+//! The IK MICP: targets made by forward kinematics under a random object pose
+//! are found feasible and reconstructed close to the targets; targets wider
+//! than the gripper's span are proven infeasible.
+
+use mixcone_grasp::rng::SplitMix64;
+use mixcone_grasp::{rotation, solve_ik, Contact, Gripper, IkModel, IkOptions};
+use nalgebra::Vector3;
+
+/// Targets in object coordinates from a random configuration and object pose.
+fn targets(g: &Gripper, seed: u64) -> (Vec<f64>, Vec<Contact>) {
+    let q = g.random(seed);
+    let k = g.forward(&q).unwrap();
+    let mut rng = SplitMix64::new(seed ^ 0xABCD);
+    let w = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 2.0);
+    let r = rotation::exp(&w);
+    let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
+    // palm frame = R * object frame + t, so object point p = R' (tip - t)
+    let contacts = k
+        .tip_points
+        .iter()
+        .zip(&k.tip_normals)
+        .map(|(p, n)| Contact {
+            point: r.inverse() * (p - t),
+            inward_normal: r.inverse() * n,
+        })
+        .collect();
+    (q, contacts)
+}
+
+#[test]
+fn the_model_has_twelve_binaries_per_log2_cells() {
+    let g = Gripper::builtin("three-finger").unwrap();
+    let (_, ts) = targets(&g, 1);
+    for (cells, bits) in [(2, 1), (4, 2), (8, 3)] {
+        let ik = IkModel::build(&g, &ts, &IkOptions { cells, eps: 0.05 }).unwrap();
+        let enc = ik.model.encode(&Default::default()).unwrap();
+        assert_eq!(enc.model.stats().binaries, 12 * bits, "N = {cells}");
+    }
+}
+
+#[test]
+fn reachable_targets_are_found_and_reconstructed() {
+    let g = Gripper::builtin("three-finger").unwrap();
+    for seed in [1, 2, 3] {
+        let (_, ts) = targets(&g, seed);
+        let (answer, s) = solve_ik(
+            &g,
+            &ts,
+            &IkOptions {
+                cells: 2,
+                eps: 0.05,
+            },
+        )
+        .unwrap()
+        .unwrap_or_else(|| panic!("seed {seed}: reachable targets reported infeasible"));
+        assert!(s.check.is_feasible());
+        assert!(g.check_configuration(&answer.joints).is_ok());
+        // the relaxation is exact at grid points; at N = 2 (breakpoints pi apart)
+        // the residual is of the order of the hand's size times the cell
+        assert!(
+            answer.position_residual < 0.1,
+            "seed {seed}: {}",
+            answer.position_residual
+        );
+        if seed == 3 {
+            // a finer grid lands closer
+            let (finer, _) = solve_ik(
+                &g,
+                &ts,
+                &IkOptions {
+                    cells: 4,
+                    eps: 0.05,
+                },
+            )
+            .unwrap()
+            .unwrap();
+            assert!(
+                finer.position_residual < 0.03,
+                "N = 4: {}",
+                finer.position_residual
+            );
+            assert!(finer.position_residual < answer.position_residual);
+        }
+    }
+}
+
+#[test]
+fn targets_wider_than_the_gripper_are_infeasible() {
+    let g = Gripper::builtin("three-finger").unwrap();
+    let far = |x: f64, y: f64| Contact {
+        point: [x, y, 0.0].into(),
+        inward_normal: Vector3::new(-x, -y, 0.0).normalize(),
+    };
+    let ts = [far(1.0, 0.0), far(-0.5, 0.87), far(-0.5, -0.87)];
+    assert!(solve_ik(
+        &g,
+        &ts,
+        &IkOptions {
+            cells: 2,
+            eps: 0.05
+        }
+    )
+    .unwrap()
+    .is_none());
+}
