@@ -210,7 +210,7 @@ impl IkModel {
                 // Eq. 4: tip = R p + t
                 let rp: LinExpr = (0..3).map(|j| target.point[j] * r[c][j].clone()).sum();
                 m.add_named(
-                    &format!("finger{f}_position{c}"),
+                    format!("finger{f}_position{c}"),
                     (tip[c].clone() - rp - t[c]).equals(0.0),
                 )
                 .map_err(err)?;
@@ -225,7 +225,7 @@ impl IkModel {
                 })
                 .collect();
             m.add_named(
-                &format!("finger{f}_normal"),
+                format!("finger{f}_normal"),
                 Constraint::soc(options.eps.sqrt(), diff),
             )
             .map_err(err)?;
