@@ -21,6 +21,89 @@ use serde::{Deserialize, Serialize};
 
 use crate::{rotation, Contact, GraspError, Gripper};
 
+/// What one finger must reach.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum FingerTarget {
+    /// A leaf KD-tree node: one point with its inward normal (Eqs. 4 and 7).
+    Point(Contact),
+    /// An internal KD-tree node: the bounding spheres and normal cones of the
+    /// node and its ancestors (Eqs. 6 and 8): the fingertip inside every
+    /// sphere `||tip - R c - t||^2 <= r`, its normal inside every cone
+    /// `||n_tip - R m||^2 <= eps'`.
+    Region {
+        /// Spheres `(centre, squared radius)` in object coordinates.
+        spheres: Vec<(Point3<f64>, f64)>,
+        /// Cones `(unit axis, eps')` of inward normals in object coordinates.
+        cones: Vec<(Vector3<f64>, f64)>,
+    },
+}
+
+impl FingerTarget {
+    /// The target of KD-tree node `node`: its point at a leaf, else the
+    /// spheres and cones (with eps') of the node and every ancestor.
+    pub fn of_node(
+        tree: &crate::KdTree,
+        bounds: &[crate::NodeBounds],
+        samples: &crate::SurfaceSamples,
+        node: usize,
+    ) -> FingerTarget {
+        let members = &tree.nodes[node].members;
+        if members.len() == 1 {
+            let i = members[0];
+            return FingerTarget::Point(Contact {
+                point: samples.points[i],
+                inward_normal: -samples.outward_normals[i],
+            });
+        }
+        let path = tree.path_to_root(node);
+        FingerTarget::Region {
+            spheres: path
+                .iter()
+                .map(|&n| (bounds[n].sphere.center, bounds[n].sphere.radius2))
+                .collect(),
+            cones: path
+                .iter()
+                .map(|&n| (bounds[n].cone.axis, bounds[n].eps_prime))
+                .collect(),
+        }
+    }
+
+    fn reach(&self) -> f64 {
+        match self {
+            FingerTarget::Point(c) => c.point.coords.norm(),
+            FingerTarget::Region { spheres, .. } => spheres
+                .iter()
+                .map(|(c, r2)| c.coords.norm() + r2.max(0.0).sqrt())
+                .fold(0.0, f64::max),
+        }
+    }
+
+    fn check(&self, i: usize) -> Result<(), GraspError> {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let ok = match self {
+            FingerTarget::Point(t) => {
+                finite(t.point.coords.as_slice()) && finite(t.inward_normal.as_slice())
+            }
+            FingerTarget::Region { spheres, cones } => {
+                spheres
+                    .iter()
+                    .all(|(c, r2)| finite(c.coords.as_slice()) && r2.is_finite() && *r2 >= 0.0)
+                    && cones
+                        .iter()
+                        .all(|(a, e)| finite(a.as_slice()) && e.is_finite() && *e >= 0.0)
+            }
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(GraspError::input(
+                "targets",
+                format!("target {i} is not finite or has a negative radius"),
+            ))
+        }
+    }
+}
+
 /// Options of the IK model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -78,6 +161,17 @@ impl IkModel {
         targets: &[Contact],
         options: &IkOptions,
     ) -> Result<IkModel, GraspError> {
+        let node_targets: Vec<FingerTarget> =
+            targets.iter().map(|&c| FingerTarget::Point(c)).collect();
+        IkModel::build_node(gripper, &node_targets, options)
+    }
+
+    /// The IK model of a BBNode: one [`FingerTarget`] per finger.
+    pub fn build_node(
+        gripper: &Gripper,
+        targets: &[FingerTarget],
+        options: &IkOptions,
+    ) -> Result<IkModel, GraspError> {
         let k = gripper.fingertips.len();
         if targets.len() != k {
             return Err(GraspError::input(
@@ -102,18 +196,7 @@ impl IkModel {
             ));
         }
         for (i, t) in targets.iter().enumerate() {
-            if !(t
-                .point
-                .coords
-                .iter()
-                .chain(t.inward_normal.iter())
-                .all(|v| v.is_finite()))
-            {
-                return Err(GraspError::input(
-                    "targets",
-                    format!("target {i} is not finite"),
-                ));
-            }
+            t.check(i)?;
         }
         let err = |e: mixcone::ModelError| GraspError::Solve {
             what: "IK model".into(),
@@ -188,11 +271,7 @@ impl IkModel {
             finger_grids.push((dofs, grid, tip, normal));
         }
         // the translation: within the reach of every fingertip from every target
-        let span = targets
-            .iter()
-            .map(|t| t.point.coords.norm())
-            .fold(0.0, f64::max)
-            + reach;
+        let span = targets.iter().map(FingerTarget::reach).fold(0.0, f64::max) + reach;
         let t: Vec<Var> = (0..3)
             .map(|c| {
                 m.add_var(
@@ -203,32 +282,59 @@ impl IkModel {
             })
             .collect::<Result<_, _>>()
             .map_err(err)?;
+        // `R v` for a constant vector v, as three expressions
+        let rotate = |v: &Vector3<f64>| -> Vec<LinExpr> {
+            (0..3)
+                .map(|c| (0..3).map(|j| v[j] * r[c][j].clone()).sum())
+                .collect()
+        };
         for (f, target) in targets.iter().enumerate() {
             let (_, _, tip, normal) = &finger_grids[f];
-            let n_target = target.inward_normal.normalize();
-            for c in 0..3 {
-                // Eq. 4: tip = R p + t
-                let rp: LinExpr = (0..3).map(|j| target.point[j] * r[c][j].clone()).sum();
+            type Spheres = Vec<(Point3<f64>, Option<f64>)>;
+            let (points, cones): (Spheres, Vec<(Vector3<f64>, f64)>) = match target {
+                FingerTarget::Point(c) => (
+                    vec![(c.point, None)],
+                    vec![(c.inward_normal.normalize(), options.eps)],
+                ),
+                FingerTarget::Region { spheres, cones } => (
+                    spheres.iter().map(|&(c, r2)| (c, Some(r2))).collect(),
+                    cones.iter().map(|&(a, e)| (a.normalize(), e)).collect(),
+                ),
+            };
+            for (k, (p, r2)) in points.iter().enumerate() {
+                let rp = rotate(&p.coords);
+                let diff: Vec<LinExpr> = (0..3)
+                    .map(|c| tip[c].clone() - rp[c].clone() - t[c])
+                    .collect();
+                match r2 {
+                    // Eq. 4: tip = R p + t
+                    None => {
+                        for (c, d) in diff.into_iter().enumerate() {
+                            m.add_named(format!("finger{f}_position{c}"), d.equals(0.0))
+                                .map_err(err)?;
+                        }
+                    }
+                    // Eq. 6: ||tip - R c - t||^2 <= r
+                    Some(r2) => {
+                        m.add_named(
+                            format!("finger{f}_sphere{k}"),
+                            Constraint::soc(r2.sqrt(), diff),
+                        )
+                        .map_err(err)?;
+                    }
+                }
+            }
+            for (k, (axis, eps)) in cones.iter().enumerate() {
+                // Eq. 7 at a leaf, Eq. 8 at an internal node: ||n_tip - R m||^2 <= eps
+                let ra = rotate(axis);
+                let diff: Vec<LinExpr> =
+                    (0..3).map(|c| normal[c].clone() - ra[c].clone()).collect();
                 m.add_named(
-                    format!("finger{f}_position{c}"),
-                    (tip[c].clone() - rp - t[c]).equals(0.0),
+                    format!("finger{f}_normal{k}"),
+                    Constraint::soc(eps.sqrt(), diff),
                 )
                 .map_err(err)?;
             }
-            // Eq. 7: ||n_tip - R n||^2 <= eps
-            let diff: Vec<LinExpr> = (0..3)
-                .map(|c| {
-                    normal[c].clone()
-                        - (0..3)
-                            .map(|j| n_target[j] * r[c][j].clone())
-                            .sum::<LinExpr>()
-                })
-                .collect();
-            m.add_named(
-                format!("finger{f}_normal"),
-                Constraint::soc(options.eps.sqrt(), diff),
-            )
-            .map_err(err)?;
         }
         // a dof shared by two fingers: equal marginals on both grids
         for a in 0..k {
@@ -328,6 +434,29 @@ pub fn solve_ik(
             })?;
             Ok(Some((ik.reconstruct(gripper, targets, &values)?, s)))
         }
+        Status::Infeasible => Ok(None),
+        other => Err(GraspError::Solve {
+            what: "IK".into(),
+            message: format!("ended {} without proof", other.as_str()),
+        }),
+    }
+}
+
+/// Is the BBNode with these finger targets feasible for the relaxed IK?
+/// `Some(solution)` when feasible, `None` when proven infeasible, an error
+/// when the solve ends without proof (never taken for infeasible).
+pub fn node_feasible(
+    gripper: &Gripper,
+    targets: &[FingerTarget],
+    options: &IkOptions,
+) -> Result<Option<ModelSolution>, GraspError> {
+    let ik = IkModel::build_node(gripper, targets, options)?;
+    let s = ik.model.solve().map_err(|e| GraspError::Solve {
+        what: "IK".into(),
+        message: e.to_string(),
+    })?;
+    match s.status {
+        Status::Optimal => Ok(Some(s)),
         Status::Infeasible => Ok(None),
         other => Err(GraspError::Solve {
             what: "IK".into(),

@@ -43,7 +43,7 @@ pub mod tree_bounds;
 pub use bounds::{bounding_sphere, eps_prime, normal_cone, NormalCone, Sphere};
 pub use error::GraspError;
 pub use gripper::{Fingertip, Gripper, Kinematics};
-pub use ik::{solve_ik, IkAnswer, IkModel, IkOptions};
+pub use ik::{node_feasible, solve_ik, FingerTarget, IkAnswer, IkModel, IkOptions};
 pub use kdtree::{KdNode, KdTree};
 pub use mesh::Mesh;
 pub use metric::{Contact, WrenchSpace, DEFAULT_DIRECTIONS, DEFAULT_MU};

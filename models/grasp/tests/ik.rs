@@ -103,3 +103,41 @@ fn targets_wider_than_the_gripper_are_infeasible() {
     .unwrap()
     .is_none());
 }
+
+#[test]
+fn a_region_around_reachable_targets_is_feasible_and_one_around_far_targets_is_not() {
+    use mixcone_grasp::{eps_prime, node_feasible, FingerTarget};
+    let g = Gripper::builtin("three-finger").unwrap();
+    let opts = IkOptions {
+        cells: 2,
+        eps: 0.05,
+    };
+    let region = |ts: &[Contact]| -> Vec<FingerTarget> {
+        ts.iter()
+            .map(|c| FingerTarget::Region {
+                spheres: vec![
+                    (c.point, 1e-4),
+                    (c.point + Vector3::new(0.01, 0.0, 0.0), 0.04),
+                ],
+                cones: vec![(c.inward_normal, eps_prime(0.02, 0.05))],
+            })
+            .collect()
+    };
+    // Eqs. 6 and 8 relax Eqs. 4 and 7: a node around a feasible leaf is feasible
+    let (_, ts) = targets(&g, 3);
+    assert!(node_feasible(&g, &region(&ts), &opts).unwrap().is_some());
+    // small spheres around points a metre apart stay out of reach
+    let far = |x: f64, y: f64| Contact {
+        point: [x, y, 0.0].into(),
+        inward_normal: Vector3::new(-x, -y, 0.0).normalize(),
+    };
+    let ts = [far(1.0, 0.0), far(-0.5, 0.87), far(-0.5, -0.87)];
+    let tight: Vec<FingerTarget> = ts
+        .iter()
+        .map(|c| FingerTarget::Region {
+            spheres: vec![(c.point, 1e-4)],
+            cones: vec![(c.inward_normal, 0.05)],
+        })
+        .collect();
+    assert!(node_feasible(&g, &tight, &opts).unwrap().is_none());
+}
