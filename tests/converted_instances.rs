@@ -2,16 +2,13 @@
 //! hold the same problem (the same standard form where the format can say it
 //! all) and solve to the same optimum.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
+use common::{shared_instance, CBLIB_OPTIMA};
 use mixcone::io::{read_model, write_model};
 use mixcone::{EncodingOptions, Model, SosEncoding, Status};
-
-fn instances(sub: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/instances")
-        .join(sub)
-}
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("mixcone-converted-{}", std::process::id()));
@@ -35,21 +32,6 @@ fn assert_optimum(model: &Model, optimum: f64, what: &str) {
     assert!(s.check.is_feasible(), "{what}: {:?}", s.check.violations);
 }
 
-/// (file, reference optimum) from the instances README.
-const CBLIB: &[(&str, f64)] = &[
-    ("classical_20_0.cbf", -0.0822951533),
-    ("classical_30_0.cbf", -0.0798144957),
-    ("clay0203m.cbf", 41573.2618),
-    ("estein4_A.cbf", 0.801365494),
-    ("estein4_B.cbf", 1.18808604),
-    ("estein5_A.cbf", 1.04537249),
-    ("pp-n10-d10.cbf", 72.4812748),
-    ("robust_20_0.cbf", -0.0797848593),
-    ("shortfall_20_0.cbf", -1.09048946),
-    ("sssd-weak-15-4.cbf", 327997.916),
-    ("tls2.cbf", 5.3),
-];
-
 /// MPS holds no cones, so CBLIB goes to JSON and back to CBF. Every converted
 /// file lowers to exactly the original's standard form; all but
 /// sssd-weak-15-4 (whose solve, 20 s, is in tests/misocp.rs and gains nothing
@@ -57,8 +39,8 @@ const CBLIB: &[(&str, f64)] = &[
 #[test]
 fn cblib_converted_to_json_and_cbf_is_the_same_problem() {
     let enc = EncodingOptions::default();
-    for &(file, optimum) in CBLIB {
-        let original = read_model(instances("cblib").join(file)).unwrap();
+    for &(file, optimum) in CBLIB_OPTIMA {
+        let original = read_model(shared_instance("cblib", file)).unwrap();
         let form = original.lower().unwrap().form;
         let stem = file.trim_end_matches(".cbf");
         let json = convert(&original, &scratch(&format!("{stem}.json")), &enc);
@@ -84,7 +66,7 @@ const SOS: &[(&str, f64)] = &[
 #[test]
 fn sos_instances_converted_to_every_format_solve_to_the_same_optimum() {
     for &(file, optimum) in SOS {
-        let original = read_model(instances("sos").join(file)).unwrap();
+        let original = read_model(shared_instance("sos", file)).unwrap();
         let stem = file.trim_end_matches(".mps");
         let stats = original.stats();
         for ext in ["json", "mps"] {

@@ -1,8 +1,11 @@
 //! Mixed-integer conic models: small ones with hand-derived answers, and the
 //! CBLIB instances of ../shared/instances/cblib against their reference optima.
 
+mod common;
+
 use std::path::PathBuf;
 
+use common::{shared_instance, CBLIB_OPTIMA};
 use mixcone::io::read_model;
 use mixcone::{Constraint, Model, SolveOptions, Status};
 use mixcone_bnb::BranchAndBound;
@@ -127,31 +130,14 @@ fn warm_start_is_verified_and_used() {
 }
 
 fn instance(file: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/instances/cblib")
-        .join(file)
+    shared_instance("cblib", file)
 }
-
-/// Reference optima from the instances README.
-const CBLIB: &[(&str, f64)] = &[
-    ("classical_20_0.cbf", -0.0822951533),
-    ("classical_30_0.cbf", -0.0798144957),
-    ("clay0203m.cbf", 41573.2618),
-    ("estein4_A.cbf", 0.801365494),
-    ("estein4_B.cbf", 1.18808604),
-    ("estein5_A.cbf", 1.04537249),
-    ("pp-n10-d10.cbf", 72.4812748),
-    ("robust_20_0.cbf", -0.0797848593),
-    ("shortfall_20_0.cbf", -1.09048946),
-    ("sssd-weak-15-4.cbf", 327997.916),
-    ("tls2.cbf", 5.3),
-];
 
 /// Solves every CBLIB instance with `backend`: proven optimal, within 1e-4
 /// relative of the reference, the bound below the objective, the point
 /// checked against the original model.
 fn solves_every_cblib_instance(backend: &dyn mixcone::Backend) {
-    for &(file, optimum) in CBLIB {
+    for &(file, optimum) in CBLIB_OPTIMA {
         let m = read_model(instance(file)).unwrap();
         let s = m.solve_with(backend, &SolveOptions::default()).unwrap();
         assert_eq!(s.status, Status::Optimal, "{file}");

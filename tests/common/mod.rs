@@ -77,3 +77,26 @@ pub fn lp_max(model: &Model, var: Var) -> Option<f64> {
         other => panic!("unexpected status {other}"),
     }
 }
+
+/// Reference optima of ../shared/instances/cblib (from its README).
+pub const CBLIB_OPTIMA: &[(&str, f64)] = &[
+    ("classical_20_0.cbf", -0.0822951533),
+    ("classical_30_0.cbf", -0.0798144957),
+    ("clay0203m.cbf", 41573.2618),
+    ("estein4_A.cbf", 0.801365494),
+    ("estein4_B.cbf", 1.18808604),
+    ("estein5_A.cbf", 1.04537249),
+    ("pp-n10-d10.cbf", 72.4812748),
+    ("robust_20_0.cbf", -0.0797848593),
+    ("shortfall_20_0.cbf", -1.09048946),
+    ("sssd-weak-15-4.cbf", 327997.916),
+    ("tls2.cbf", 5.3),
+];
+
+/// A file of ../shared/instances/`sub`.
+pub fn shared_instance(sub: &str, file: &str) -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/instances")
+        .join(sub)
+        .join(file)
+}
