@@ -64,6 +64,11 @@ fn build(r: &Recipe) -> Model {
             handles.push(v);
         }
     }
+    if handles.is_empty() {
+        // every drawn variable was refused (e.g. an integer with both bounds
+        // infinite): the constraints still need one to refer to
+        handles.push(m.continuous(0.0, 1.0).unwrap());
+    }
     let n = handles.len();
     let expr = |terms: &[(usize, f64)], c: f64| -> LinExpr {
         let mut e: LinExpr = terms.iter().map(|&(i, k)| (handles[i % n], k)).collect();

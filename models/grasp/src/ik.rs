@@ -128,8 +128,17 @@ pub struct IkModel {
     /// The mixed-integer conic model.
     pub model: Model,
     rotation_grid: Grid,
-    finger_grids: Vec<(Vec<usize>, Grid)>,
+    /// Per finger: the dofs on its chain and their grid (none without dofs).
+    pub(crate) finger_grids: Vec<(Vec<usize>, Option<Grid>)>,
     dofs: usize,
+    /// The object's rotation as 3 x 3 expressions.
+    pub(crate) r: Vec<Vec<LinExpr>>,
+    /// The object's translation.
+    pub(crate) t: [Var; 3],
+    /// The bound on each translation coordinate.
+    pub(crate) span: f64,
+    /// The mid-range configuration (dofs off a finger's chain take it).
+    pub(crate) mid: Vec<f64>,
 }
 
 /// A configuration read back from a solution, with the residuals of the
@@ -356,13 +365,17 @@ impl IkModel {
         m.minimize(LinExpr::from(0.0)).map_err(err)?;
         let grids = finger_grids
             .into_iter()
-            .filter_map(|(dofs, g, _, _)| g.map(|g| (dofs, g)))
+            .map(|(dofs, g, _, _)| (dofs, g))
             .collect();
         Ok(IkModel {
             model: m,
             rotation_grid,
             finger_grids: grids,
             dofs: gripper.dofs.len(),
+            r,
+            t: [t[0], t[1], t[2]],
+            span,
+            mid,
         })
     }
 
@@ -376,6 +389,7 @@ impl IkModel {
         let value = |e: &LinExpr| e.value(values);
         let mut joints = gripper.mid();
         for (dofs, g) in &self.finger_grids {
+            let Some(g) = g else { continue };
             for (a, &d) in dofs.iter().enumerate() {
                 joints[d] = value(&g.interpolate(|p| p[a]));
             }

@@ -26,6 +26,7 @@
 #![warn(missing_docs)]
 
 pub mod bounds;
+pub mod collision;
 pub mod directions;
 mod error;
 pub mod gripper;

@@ -1,0 +1,387 @@
+//! Lazy collision constraints (Section IV-F, Eqs. 9-10 of the seed paper).
+//!
+//! After a solve, exact queries with parry between the moved object's convex
+//! parts and every link that is not a fingertip link, and between links of
+//! different fingers, give the deepest penetration of each colliding pair:
+//! witness points `a` (object or first link) and `b` (second link) and the
+//! depth `D`. For a pair seen the first time, `S` separating directions
+//! `s_k` (a fixed, well-spread set) are chosen through an SOS1 over weights
+//! `gamma_k` (`ceil(log2 S)` binaries once encoded); every collision of the
+//! pair then adds `s_k'(A) + D <= s_k'(B) + (1 - gamma_k) M` for all `k`,
+//! where `A` and `B` are the witness points as the model moves them (`R a + t`
+//! for the object, the grid interpolation of the link pose for a link). `M`
+//! comes from the workspace bounds.
+
+use std::collections::HashMap;
+
+use mixcone::{Constraint, LinExpr, Var, VarDef};
+use nalgebra::{Isometry3, Point3, Rotation3, Vector3};
+use parry3d_f64::math::Pose;
+use parry3d_f64::shape::{Capsule, ConvexPolyhedron, Shape as ParryShape};
+
+use crate::directions::sphere_directions;
+use crate::gripper::Shape;
+use crate::ik::IkModel;
+use crate::object::{from_parry, to_parry};
+use crate::{GraspError, Gripper, Kinematics, Object};
+
+/// Two bodies that may collide: a link shape and an object part, or two link shapes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Pair {
+    /// Link `link`'s shape `shape` and the object's convex part `part`.
+    LinkObject {
+        /// The link.
+        link: usize,
+        /// The shape of the link.
+        shape: usize,
+        /// The object's part.
+        part: usize,
+    },
+    /// Two link shapes `(link, shape)` of different fingers.
+    LinkLink {
+        /// The first link and shape.
+        a: (usize, usize),
+        /// The second link and shape.
+        b: (usize, usize),
+    },
+}
+
+/// A detected penetration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// Which bodies.
+    pub pair: Pair,
+    /// The witness point on the first body, in its own frame (the object's, or the first link's).
+    pub a: Point3<f64>,
+    /// The witness point on the second body (a link), in that link's frame.
+    pub b: Point3<f64>,
+    /// Penetration depth (positive).
+    pub depth: f64,
+}
+
+/// A link shape in the palm frame, for parry.
+fn world_shape(shape: &Shape, pose: &Isometry3<f64>) -> Option<Box<dyn ParryShape>> {
+    let pt = |p: &[f64; 3]| pose * Point3::from(*p);
+    match shape {
+        Shape::Capsule { a, b, radius } => Some(Box::new(Capsule::new(
+            to_parry(&pt(a)),
+            to_parry(&pt(b)),
+            *radius,
+        ))),
+        Shape::Box {
+            center,
+            half_extents,
+        } => {
+            let mut corners = Vec::with_capacity(8);
+            for sx in [-1.0, 1.0] {
+                for sy in [-1.0, 1.0] {
+                    for sz in [-1.0, 1.0] {
+                        let c = [
+                            center[0] + sx * half_extents[0],
+                            center[1] + sy * half_extents[1],
+                            center[2] + sz * half_extents[2],
+                        ];
+                        corners.push(to_parry(&pt(&c)));
+                    }
+                }
+            }
+            ConvexPolyhedron::from_convex_hull(&corners).map(|s| Box::new(s) as Box<dyn ParryShape>)
+        }
+        Shape::Hull { points } => {
+            let pts: Vec<_> = points.iter().map(|p| to_parry(&pt(p))).collect();
+            ConvexPolyhedron::from_convex_hull(&pts).map(|s| Box::new(s) as Box<dyn ParryShape>)
+        }
+    }
+}
+
+/// The deepest penetration between two shapes in the palm frame: (point on
+/// the first, point on the second, depth), when they overlap by more than `tol`.
+fn penetration(
+    a: &dyn ParryShape,
+    b: &dyn ParryShape,
+    tol: f64,
+) -> Option<(Point3<f64>, Point3<f64>, f64)> {
+    let id = Pose::IDENTITY;
+    let c = parry3d_f64::query::contact(&id, a, &id, b, 0.0).ok()??;
+    (c.dist < -tol).then(|| (from_parry(c.point1), from_parry(c.point2), -c.dist))
+}
+
+/// Every colliding pair at a configuration: the object (moved by `rotation`,
+/// `translation` into the palm frame) against non-fingertip links, and links
+/// of different fingers against each other (the palm against nothing: the
+/// fingers are mounted on it).
+pub fn detect(
+    gripper: &Gripper,
+    object: &Object,
+    kin: &Kinematics,
+    rotation: &Rotation3<f64>,
+    translation: &Vector3<f64>,
+) -> Vec<Hit> {
+    let tol = 1e-6 * object.r_max.max(1e-3);
+    let finger_of: Vec<Option<usize>> = (0..gripper.links.len())
+        .map(|l| {
+            (0..gripper.fingertips.len()).find(|&f| l != 0 && gripper.finger_chain(f).contains(&l))
+        })
+        .collect();
+    let tips = gripper.tip_links();
+    let mut hits = Vec::new();
+    let parts: Vec<Option<ConvexPolyhedron>> = object
+        .parts
+        .iter()
+        .map(|p| {
+            let pts: Vec<_> = p
+                .vertices
+                .iter()
+                .map(|v| to_parry(&(rotation * v + translation)))
+                .collect();
+            ConvexPolyhedron::from_convex_hull(&pts)
+        })
+        .collect();
+    let shapes: Vec<Vec<Option<Box<dyn ParryShape>>>> = gripper
+        .links
+        .iter()
+        .zip(&kin.links)
+        .map(|(l, pose)| l.shapes.iter().map(|s| world_shape(s, pose)).collect())
+        .collect();
+    for (l, link_shapes) in shapes.iter().enumerate() {
+        if tips.contains(&l) {
+            continue; // fingertip links touch the object at the contact (Eq. 7)
+        }
+        for (si, s) in link_shapes.iter().enumerate() {
+            let Some(s) = s else { continue };
+            for (pi, part) in parts.iter().enumerate() {
+                let Some(part) = part else { continue };
+                if let Some((on_part, on_link, depth)) = penetration(part, s.as_ref(), tol) {
+                    hits.push(Hit {
+                        pair: Pair::LinkObject {
+                            link: l,
+                            shape: si,
+                            part: pi,
+                        },
+                        a: Point3::from(rotation.inverse() * (on_part.coords - translation)),
+                        b: kin.links[l].inverse() * on_link,
+                        depth,
+                    });
+                }
+            }
+        }
+    }
+    for la in 0..shapes.len() {
+        for lb in la + 1..shapes.len() {
+            match (finger_of[la], finger_of[lb]) {
+                (Some(fa), Some(fb)) if fa != fb => {}
+                _ => continue,
+            }
+            for (sa, a) in shapes[la].iter().enumerate() {
+                for (sb, b) in shapes[lb].iter().enumerate() {
+                    let (Some(a), Some(b)) = (a, b) else { continue };
+                    if let Some((pa, pb, depth)) = penetration(a.as_ref(), b.as_ref(), tol) {
+                        hits.push(Hit {
+                            pair: Pair::LinkLink {
+                                a: (la, sa),
+                                b: (lb, sb),
+                            },
+                            a: kin.links[la].inverse() * pa,
+                            b: kin.links[lb].inverse() * pb,
+                            depth,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    hits
+}
+
+/// The lazy rows' state: one SOS1 of direction weights per pair seen.
+pub struct CollisionRows {
+    directions: Vec<Vector3<f64>>,
+    weights: HashMap<Pair, Vec<Var>>,
+    /// Rows added so far (one per direction per collision).
+    pub rows: usize,
+}
+
+impl CollisionRows {
+    /// `s` separating directions (default 8), well spread on the sphere.
+    pub fn new(s: usize) -> CollisionRows {
+        CollisionRows {
+            directions: sphere_directions(s.max(1)),
+            weights: HashMap::new(),
+            rows: 0,
+        }
+    }
+
+    /// Pairs with their direction weights (each pair's binaries are added once).
+    pub fn pairs(&self) -> usize {
+        self.weights.len()
+    }
+
+    /// A link point `b` (in link `l`'s frame) as the model moves it: the
+    /// interpolation over the finger's grid of its pose, or the fixed pose of
+    /// a link on no finger. Returns the expressions and a bound on their size.
+    fn link_point(
+        ik: &IkModel,
+        gripper: &Gripper,
+        l: usize,
+        b: &Point3<f64>,
+    ) -> Result<(Vec<LinExpr>, f64), GraspError> {
+        let finger =
+            (0..gripper.fingertips.len()).find(|&f| gripper.finger_chain(f).contains(&l) && l != 0);
+        let grid = finger.and_then(|f| ik.finger_grids[f].1.as_ref().map(|g| (f, g)));
+        match grid {
+            None => {
+                let p = gripper.forward(&ik.mid)?.links[l] * b;
+                Ok((
+                    (0..3).map(|c| LinExpr::from(p[c])).collect(),
+                    p.coords.norm(),
+                ))
+            }
+            Some((f, g)) => {
+                let dofs = &ik.finger_grids[f].0;
+                let mut bound: f64 = 0.0;
+                let mut exprs = vec![LinExpr::new(); 3];
+                for (idx, w) in g.points() {
+                    let coords = g.coordinates(&idx).expect("a grid point");
+                    let mut q = ik.mid.clone();
+                    for (&d, &c) in dofs.iter().zip(&coords) {
+                        q[d] = c;
+                    }
+                    let p = gripper.forward(&q)?.links[l] * b;
+                    bound = bound.max(p.coords.norm());
+                    for c in 0..3 {
+                        exprs[c] += p[c] * w;
+                    }
+                }
+                Ok((exprs, bound))
+            }
+        }
+    }
+
+    /// Adds the rows of Eqs. 9-10 for one hit to the model.
+    pub fn add(
+        &mut self,
+        ik: &mut IkModel,
+        gripper: &Gripper,
+        hit: &Hit,
+    ) -> Result<(), GraspError> {
+        let err = |e: mixcone::ModelError| GraspError::Solve {
+            what: "collision rows".into(),
+            message: e.to_string(),
+        };
+        // the first body: the object's point R a + t, or the first link's point
+        let (first, first_bound) = match hit.pair {
+            Pair::LinkObject { .. } => {
+                let e: Vec<LinExpr> = (0..3)
+                    .map(|c| {
+                        (0..3)
+                            .map(|j| hit.a[j] * ik.r[c][j].clone())
+                            .sum::<LinExpr>()
+                            + ik.t[c]
+                    })
+                    .collect();
+                (e, hit.a.coords.norm() + 3f64.sqrt() * ik.span)
+            }
+            Pair::LinkLink { a: (la, _), .. } => Self::link_point(ik, gripper, la, &hit.a)?,
+        };
+        let second_link = match hit.pair {
+            Pair::LinkObject { link, .. } => link,
+            Pair::LinkLink { b: (lb, _), .. } => lb,
+        };
+        let (second, second_bound) = Self::link_point(ik, gripper, second_link, &hit.b)?;
+        let big_m = first_bound + second_bound + hit.depth;
+        let s = self.directions.len();
+        let gammas = match self.weights.get(&hit.pair) {
+            Some(g) => g.clone(),
+            None => {
+                let g = ik
+                    .model
+                    .add_vars(s, VarDef::continuous().bounds(0.0, 1.0))
+                    .map_err(err)?;
+                let total: LinExpr = g.iter().map(|&v| LinExpr::from(v)).sum();
+                ik.model.add(total.equals(1.0)).map_err(err)?;
+                ik.model
+                    .add(Constraint::sos1(
+                        g.clone(),
+                        (1..=s).map(|k| k as f64).collect::<Vec<f64>>(),
+                    ))
+                    .map_err(err)?;
+                self.weights.insert(hit.pair, g.clone());
+                g
+            }
+        };
+        for (k, dir) in self.directions.iter().enumerate() {
+            // s'(A) + D <= s'(B) + (1 - gamma) M
+            let lhs: LinExpr = (0..3)
+                .map(|c| dir[c] * (first[c].clone() - second[c].clone()))
+                .sum();
+            ik.model
+                .add((lhs + big_m * gammas[k]).leq(big_m - hit.depth))
+                .map_err(err)?;
+            self.rows += 1;
+        }
+        Ok(())
+    }
+}
+
+/// What the collision loop did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CollisionReport {
+    /// Collisions turned into rows.
+    pub collisions_added: usize,
+    /// Pairs that got direction weights (binaries).
+    pub pairs: usize,
+    /// Solves.
+    pub solves: usize,
+}
+
+/// Solves the IK, then detects collisions at the reconstructed configuration
+/// and adds their rows, until collision-free (`Some`) or infeasible (`None`).
+/// More than `max_solves` solves is an error, never taken for infeasible.
+pub fn solve_ik_collision_free(
+    gripper: &Gripper,
+    object: &Object,
+    targets: &[crate::Contact],
+    options: &crate::IkOptions,
+    directions: usize,
+    max_solves: usize,
+) -> Result<Option<(crate::IkAnswer, CollisionReport)>, GraspError> {
+    let mut ik = IkModel::build(gripper, targets, options)?;
+    let mut rows = CollisionRows::new(directions);
+    let mut report = CollisionReport::default();
+    while report.solves < max_solves {
+        report.solves += 1;
+        let s = ik.model.solve().map_err(|e| GraspError::Solve {
+            what: "IK".into(),
+            message: e.to_string(),
+        })?;
+        let values = match s.status {
+            mixcone::Status::Optimal => s.values.ok_or_else(|| GraspError::Solve {
+                what: "IK".into(),
+                message: "an optimal answer without values".into(),
+            })?,
+            mixcone::Status::Infeasible => return Ok(None),
+            other => {
+                return Err(GraspError::Solve {
+                    what: "IK".into(),
+                    message: format!("ended {} without proof", other.as_str()),
+                })
+            }
+        };
+        let answer = ik.reconstruct(gripper, targets, &values)?;
+        let kin = gripper.forward(&answer.joints)?;
+        let hits = detect(gripper, object, &kin, &answer.rotation, &answer.translation);
+        if hits.is_empty() {
+            report.pairs = rows.pairs();
+            return Ok(Some((answer, report)));
+        }
+        for h in &hits {
+            rows.add(&mut ik, gripper, h)?;
+            report.collisions_added += 1;
+        }
+        report.pairs = rows.pairs();
+    }
+    Err(GraspError::Solve {
+        what: "IK".into(),
+        message: format!("still colliding after {max_solves} solves"),
+    })
+}

@@ -1,0 +1,99 @@
+//! Collision detection and the lazy rows of Eqs. 9-10 (without solves: the
+//! end-to-end loop is too slow for the test suite yet, see ARCHITECTURE.md).
+
+use mixcone_grasp::collision::{detect, CollisionRows, Pair};
+use mixcone_grasp::{Contact, Gripper, IkModel, IkOptions, Mesh, Object};
+use nalgebra::{Point3, Rotation3, Vector3};
+
+/// A cube of half side `h` centred at the origin, as an object.
+fn cube(h: f64) -> Object {
+    let mut text = String::new();
+    for z in [-h, h] {
+        for (x, y) in [(-h, -h), (h, -h), (h, h), (-h, h)] {
+            text += &format!("v {x} {y} {z}\n");
+        }
+    }
+    text += "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+    let mut mesh = Mesh::from_obj(&text, "cube").unwrap();
+    mesh.orient_outward();
+    Object::from_mesh(mesh, "cube").unwrap()
+}
+
+#[test]
+fn a_cube_pressed_into_the_palm_is_detected_with_its_depth() {
+    let g = Gripper::builtin("three-finger").unwrap();
+    let kin = g.forward(&[0.0; 9]).unwrap();
+    let object = cube(0.01);
+    assert_eq!(object.parts.len(), 1);
+    let r = Rotation3::identity();
+    // the cube spans z in [-0.005, 0.015]; the palm's top face is z = 0
+    let hits = detect(&g, &object, &kin, &r, &Vector3::new(0.0, 0.0, 0.005));
+    assert_eq!(hits.len(), 1, "{hits:?}");
+    let h = hits[0];
+    assert_eq!(
+        h.pair,
+        Pair::LinkObject {
+            link: 0,
+            shape: 0,
+            part: 0
+        }
+    );
+    assert!((h.depth - 0.005).abs() < 1e-6, "{}", h.depth);
+    // the witness on the cube is its bottom face, in the cube's own frame
+    assert!((h.a.z + 0.01).abs() < 1e-6, "{}", h.a);
+    // lifted clear of the palm and between the straight fingers: no collision
+    assert!(detect(&g, &object, &kin, &r, &Vector3::new(0.0, 0.0, 0.02)).is_empty());
+    // fingertip links never count: a cube around a fingertip is no hit
+    let tip = kin.tip_points[0];
+    let at_tip = detect(&g, &cube(0.004), &kin, &r, &tip.coords);
+    assert!(at_tip.iter().all(
+        |h| !matches!(h.pair, Pair::LinkObject { link, .. } if g.tip_links().contains(&link))
+    ));
+}
+
+#[test]
+fn each_pair_gets_its_binaries_once_and_rows_every_time() {
+    let g = Gripper::builtin("three-finger").unwrap();
+    let kin = g.forward(&g.mid()).unwrap();
+    let targets: Vec<Contact> = kin
+        .tip_points
+        .iter()
+        .zip(&kin.tip_normals)
+        .map(|(p, n)| Contact {
+            point: *p,
+            inward_normal: *n,
+        })
+        .collect();
+    let mut ik = IkModel::build(&g, &targets, &IkOptions::default()).unwrap();
+    let before = ik.model.stats();
+    let binaries = |ik: &IkModel| {
+        ik.model
+            .encode(&Default::default())
+            .unwrap()
+            .model
+            .stats()
+            .binaries
+    };
+    let b0 = binaries(&ik);
+    let mut rows = CollisionRows::new(8);
+    let hit = mixcone_grasp::collision::Hit {
+        pair: Pair::LinkObject {
+            link: 0,
+            shape: 0,
+            part: 0,
+        },
+        a: Point3::new(0.0, 0.0, -0.01),
+        b: Point3::new(0.0, 0.0, 0.0),
+        depth: 0.005,
+    };
+    rows.add(&mut ik, &g, &hit).unwrap();
+    let once = ik.model.stats();
+    assert_eq!(once.sos1, before.sos1 + 1);
+    assert_eq!(once.rows, before.rows + 1 + 8); // sum of weights, one row per direction
+    assert_eq!(binaries(&ik), b0 + 3); // ceil(log2 8)
+    rows.add(&mut ik, &g, &hit).unwrap();
+    let twice = ik.model.stats();
+    assert_eq!((twice.sos1, twice.rows), (once.sos1, once.rows + 8));
+    assert_eq!(binaries(&ik), b0 + 3);
+    assert_eq!((rows.pairs(), rows.rows), (1, 16));
+}
