@@ -2,8 +2,8 @@
 //! error (never a panic), and a model that parsed writes back in the same
 //! format and parses again to a model with the same counts.
 
-use mixcone::EncodingOptions;
 use mixcone::io::{parse, to_text, Format};
+use mixcone::EncodingOptions;
 
 pub fn check_reader(data: &[u8], format: Format) {
     let Ok(text) = std::str::from_utf8(data) else {
