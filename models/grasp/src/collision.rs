@@ -350,22 +350,8 @@ pub fn solve_ik_collision_free(
     let mut report = CollisionReport::default();
     while report.solves < max_solves {
         report.solves += 1;
-        let s = ik.model.solve().map_err(|e| GraspError::Solve {
-            what: "IK".into(),
-            message: e.to_string(),
-        })?;
-        let values = match s.status {
-            mixcone::Status::Optimal => s.values.ok_or_else(|| GraspError::Solve {
-                what: "IK".into(),
-                message: "an optimal answer without values".into(),
-            })?,
-            mixcone::Status::Infeasible => return Ok(None),
-            other => {
-                return Err(GraspError::Solve {
-                    what: "IK".into(),
-                    message: format!("ended {} without proof", other.as_str()),
-                })
-            }
+        let Some((values, _)) = ik.solve()? else {
+            return Ok(None);
         };
         let answer = ik.reconstruct(gripper, targets, &values)?;
         let kin = gripper.forward(&answer.joints)?;

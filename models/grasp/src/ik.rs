@@ -428,6 +428,30 @@ impl IkModel {
     }
 }
 
+impl IkModel {
+    /// Solves the model with the default registry: `Some` with the values
+    /// and the solution when optimal (feasible), `None` when proven
+    /// infeasible, an error when the solve ends without proof.
+    pub fn solve(&self) -> Result<Option<(Vec<f64>, ModelSolution)>, GraspError> {
+        let fail = |message: String| GraspError::Solve {
+            what: "IK".into(),
+            message,
+        };
+        let s = self.model.solve().map_err(|e| fail(e.to_string()))?;
+        match s.status {
+            Status::Optimal => {
+                let values = s
+                    .values
+                    .clone()
+                    .ok_or_else(|| fail("an optimal answer without values".into()))?;
+                Ok(Some((values, s)))
+            }
+            Status::Infeasible => Ok(None),
+            other => Err(fail(format!("ended {} without proof", other.as_str()))),
+        }
+    }
+}
+
 /// Builds and solves the IK model with the default registry; `None` when the
 /// model is proven infeasible, an error when the solve ends without proof.
 pub fn solve_ik(
@@ -436,23 +460,9 @@ pub fn solve_ik(
     options: &IkOptions,
 ) -> Result<Option<(IkAnswer, ModelSolution)>, GraspError> {
     let ik = IkModel::build(gripper, targets, options)?;
-    let s = ik.model.solve().map_err(|e| GraspError::Solve {
-        what: "IK".into(),
-        message: e.to_string(),
-    })?;
-    match s.status {
-        Status::Optimal => {
-            let values = s.values.clone().ok_or_else(|| GraspError::Solve {
-                what: "IK".into(),
-                message: "an optimal answer without values".into(),
-            })?;
-            Ok(Some((ik.reconstruct(gripper, targets, &values)?, s)))
-        }
-        Status::Infeasible => Ok(None),
-        other => Err(GraspError::Solve {
-            what: "IK".into(),
-            message: format!("ended {} without proof", other.as_str()),
-        }),
+    match ik.solve()? {
+        Some((values, s)) => Ok(Some((ik.reconstruct(gripper, targets, &values)?, s))),
+        None => Ok(None),
     }
 }
 
@@ -464,17 +474,7 @@ pub fn node_feasible(
     targets: &[FingerTarget],
     options: &IkOptions,
 ) -> Result<Option<ModelSolution>, GraspError> {
-    let ik = IkModel::build_node(gripper, targets, options)?;
-    let s = ik.model.solve().map_err(|e| GraspError::Solve {
-        what: "IK".into(),
-        message: e.to_string(),
-    })?;
-    match s.status {
-        Status::Optimal => Ok(Some(s)),
-        Status::Infeasible => Ok(None),
-        other => Err(GraspError::Solve {
-            what: "IK".into(),
-            message: format!("ended {} without proof", other.as_str()),
-        }),
-    }
+    Ok(IkModel::build_node(gripper, targets, options)?
+        .solve()?
+        .map(|(_, s)| s))
 }

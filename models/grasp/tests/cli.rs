@@ -35,31 +35,16 @@ fn temp(name: &str) -> std::path::PathBuf {
 
 #[test]
 fn sample_prints_points_normals_and_spacing() {
-    let v = json(&[
-        "sample",
-        "--object",
-        &object("cylinder.obj"),
-        "--points",
-        "20",
-        "--seed",
-        "3",
-        "--json",
-    ]);
+    let cylinder = object("cylinder.obj");
+    let args = [
+        "sample", "--object", &cylinder, "--points", "20", "--seed", "3", "--json",
+    ];
+    let v = json(&args);
     assert_eq!(v["points"].as_array().unwrap().len(), 20);
     assert_eq!(v["outward_normals"].as_array().unwrap().len(), 20);
     assert!(v["min_distance"].as_f64().unwrap() > 0.0);
     // deterministic for a seed
-    let w = json(&[
-        "sample",
-        "--object",
-        &object("cylinder.obj"),
-        "--points",
-        "20",
-        "--seed",
-        "3",
-        "--json",
-    ]);
-    assert_eq!(v, w);
+    assert_eq!(v, json(&args));
 }
 
 #[test]
