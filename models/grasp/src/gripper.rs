@@ -148,8 +148,10 @@ pub struct Fingertip {
     pub normal: [f64; 3],
 }
 
-/// A gripper.
+/// A gripper. Deserialising one checks it as [`Gripper::from_json`] does,
+/// so every `Gripper` value has resolved parents, dofs and fingertips.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "GripperFile")]
 pub struct Gripper {
     /// Its name.
     pub name: String,
@@ -164,6 +166,35 @@ pub struct Gripper {
     pub fingertips: Vec<Fingertip>,
     #[serde(skip)]
     resolved: Resolved,
+}
+
+/// A gripper document as written, before its names are checked and resolved.
+#[derive(Deserialize)]
+struct GripperFile {
+    name: String,
+    #[serde(default)]
+    description: String,
+    dofs: Vec<Dof>,
+    links: Vec<Link>,
+    fingertips: Vec<Fingertip>,
+}
+
+impl TryFrom<GripperFile> for Gripper {
+    type Error = GraspError;
+
+    fn try_from(f: GripperFile) -> Result<Gripper, GraspError> {
+        let mut g = Gripper {
+            name: f.name,
+            description: f.description,
+            dofs: f.dofs,
+            links: f.links,
+            fingertips: f.fingertips,
+            resolved: Resolved::default(),
+        };
+        let name = g.name.clone();
+        g.resolve(&name)?;
+        Ok(g)
+    }
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -246,11 +277,17 @@ impl Gripper {
 
     /// Parses and checks a gripper document; `name` is used in errors.
     pub fn from_json(text: &str, name: &str) -> Result<Gripper, GraspError> {
-        let mut g: Gripper = serde_json::from_str(text).map_err(|e| GraspError::Gripper {
+        let file: GripperFile = serde_json::from_str(text).map_err(|e| GraspError::Gripper {
             name: name.to_string(),
             message: format!("line {}: {e}", e.line()),
         })?;
-        g.resolve(name)?;
+        let g = Gripper::try_from(file).map_err(|e| match e {
+            GraspError::Gripper { message, .. } => GraspError::Gripper {
+                name: name.to_string(),
+                message,
+            },
+            other => other,
+        })?;
         Ok(g)
     }
 
@@ -393,12 +430,24 @@ impl Gripper {
     }
 
     /// The angle of every link's joint for the given dof values.
-    pub fn joint_angles(&self, dofs: &[f64]) -> Vec<f64> {
-        self.links
+    pub fn joint_angles(&self, dofs: &[f64]) -> Result<Vec<f64>, GraspError> {
+        if dofs.len() != self.dofs.len() {
+            return Err(GraspError::input(
+                "joints",
+                format!(
+                    "gripper {} has {} degrees of freedom, got {} values",
+                    self.name,
+                    self.dofs.len(),
+                    dofs.len()
+                ),
+            ));
+        }
+        Ok(self
+            .links
             .iter()
             .zip(&self.resolved.dof)
             .map(|(l, d)| l.joint.offset + d.map_or(0.0, |d| l.joint.multiplier * dofs[d]))
-            .collect()
+            .collect())
     }
 
     /// Checks a configuration: one finite value per dof, within its limits.
@@ -440,7 +489,7 @@ impl Gripper {
     /// ```
     pub fn forward(&self, dofs: &[f64]) -> Result<Kinematics, GraspError> {
         self.check_configuration(dofs)?;
-        let angles = self.joint_angles(dofs);
+        let angles = self.joint_angles(dofs)?;
         let mut poses: Vec<Isometry3<f64>> = Vec::with_capacity(self.links.len());
         for (i, l) in self.links.iter().enumerate() {
             let parent = self.resolved.parent[i].map_or(Isometry3::identity(), |p| poses[p]);

@@ -136,7 +136,8 @@ fn barrett_matches_its_dh_table() {
     let (a, b) = (k.tip_points[0], k.tip_points[1]);
     assert!((a.x + b.x).abs() < 1e-12 && (a.y - b.y).abs() < 1e-12 && (a.z - b.z).abs() < 1e-12);
     // the distal joint follows its proximal one: theta = flex / 3 + 40 degrees
-    let angles = g.joint_angles(&[0.0, 0.9, 0.0, 0.0]);
+    let angles = g.joint_angles(&[0.0, 0.9, 0.0, 0.0]).unwrap();
+    assert!(g.joint_angles(&[0.0]).is_err());
     let distal = g.links.iter().position(|l| l.name == "f1_distal").unwrap();
     assert!((angles[distal] - (0.3 + 40f64.to_radians())).abs() < 1e-9);
     // closing the fingers brings the tips together above the palm
@@ -185,4 +186,15 @@ fn malformed_gripper_files_name_the_problem() {
         .to_string();
     assert!(e.contains("line 2"), "{e}");
     assert!(Gripper::builtin("four-finger").is_err());
+    // deserialising directly checks the document too: no unresolved gripper exists
+    assert!(serde_json::from_str::<Gripper>(bad_parent).is_err());
+    let text = serde_json::to_string(&Gripper::builtin("barrett").unwrap()).unwrap();
+    let again: Gripper = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        again.forward(&again.mid()).unwrap(),
+        Gripper::builtin("barrett")
+            .unwrap()
+            .forward(&again.mid())
+            .unwrap()
+    );
 }
