@@ -28,6 +28,7 @@
 
 #![warn(missing_docs)]
 
+pub mod backends;
 mod check;
 mod constraint;
 mod encode;
@@ -39,6 +40,7 @@ mod lower;
 mod model;
 pub mod schema;
 mod solve;
+mod start;
 mod stats;
 mod validate;
 mod var;

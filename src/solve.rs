@@ -2,12 +2,9 @@
 //! against the original model before it is reported.
 
 use mixcone_api::{Backend, BackendError, SolveOptions, Status};
-use mixcone_bnb::BranchAndBound;
-use mixcone_clarabel::ClarabelBackend;
-use mixcone_highs::HighsBackend;
-use mixcone_oa::OuterApproximation;
 use thiserror::Error;
 
+use crate::backends;
 use crate::check::CheckReport;
 use crate::encode::{EncodeError, EncodingOptions};
 use crate::error::{LowerError, ModelError};
@@ -92,13 +89,10 @@ impl Default for Registry {
     fn default() -> Self {
         Registry {
             backends: vec![
-                Box::new(ClarabelBackend::default()),
-                Box::new(HighsBackend::default()),
-                Box::new(OuterApproximation::new(
-                    Box::new(HighsBackend::default()),
-                    Box::new(ClarabelBackend::default()),
-                )),
-                Box::new(BranchAndBound::new(Box::new(ClarabelBackend::default()))),
+                backends::clarabel(),
+                backends::highs(),
+                backends::outer_approximation(),
+                backends::branch_and_bound(),
             ],
         }
     }
@@ -164,6 +158,7 @@ impl Model {
             |form| registry.choose(form),
             options,
             &EncodingOptions::default(),
+            None,
         )
     }
 
@@ -174,7 +169,7 @@ impl Model {
         options: &SolveOptions,
         encoding: &EncodingOptions,
     ) -> Result<ModelSolution, SolveError> {
-        self.solve_encoded(|form| registry.choose(form), options, encoding)
+        self.solve_encoded(|form| registry.choose(form), options, encoding, None)
     }
 
     /// Solves with one given backend: swapping a backend is this one call.
@@ -203,7 +198,48 @@ impl Model {
         options: &SolveOptions,
         encoding: &EncodingOptions,
     ) -> Result<ModelSolution, SolveError> {
-        self.solve_encoded(|_| Ok(backend), options, encoding)
+        self.solve_encoded(|_| Ok(backend), options, encoding, None)
+    }
+
+    /// Solves starting from `start`, one value per variable of this model (by
+    /// index): the point is completed to the encoding's auxiliary variables
+    /// and handed to the backend as a MIP start (branch-and-bound and outer
+    /// approximation take a feasible one as their first incumbent; HiGHS as
+    /// its start). A start that cannot be completed (it violates the model) is
+    /// dropped, never an error. `backend: None` uses the default registry.
+    ///
+    /// ```
+    /// use mixcone::{Model, SolveOptions, Status};
+    /// let mut m = Model::new();
+    /// let x = m.integer(0.0, 10.0).unwrap();
+    /// let y = m.integer(0.0, 10.0).unwrap();
+    /// m.add((2.0 * x + 3.0 * y).leq(12.0)).unwrap();
+    /// m.maximize(x + y).unwrap();
+    /// let s = m.solve_from(None, &SolveOptions::default(), &[6.0, 0.0]).unwrap();
+    /// assert_eq!(s.status, Status::Optimal);
+    /// assert!((s.objective.unwrap() - 6.0).abs() < 1e-6);
+    /// ```
+    pub fn solve_from(
+        &self,
+        backend: Option<&dyn Backend>,
+        options: &SolveOptions,
+        start: &[f64],
+    ) -> Result<ModelSolution, SolveError> {
+        let registry;
+        match backend {
+            Some(b) => {
+                self.solve_encoded(|_| Ok(b), options, &EncodingOptions::default(), Some(start))
+            }
+            None => {
+                registry = Registry::default();
+                self.solve_encoded(
+                    |form| registry.choose(form),
+                    options,
+                    &EncodingOptions::default(),
+                    Some(start),
+                )
+            }
+        }
     }
 
     /// Encodes (when the model needs it), lowers, lets `choose` pick the backend
@@ -214,6 +250,7 @@ impl Model {
         choose: impl FnOnce(&mixcone_api::StandardForm) -> Result<&'b dyn Backend, SolveError>,
         options: &SolveOptions,
         encoding: &EncodingOptions,
+        start: Option<&[f64]>,
     ) -> Result<ModelSolution, SolveError> {
         let encoded = if self.stats().needs_encoding() {
             Some(self.encode(encoding)?)
@@ -225,7 +262,8 @@ impl Model {
             None => self.lower()?,
         };
         let backend = choose(&lowered.form)?;
-        let raw = backend.solve(&lowered.form, options)?;
+        let columns = start.and_then(|v| self.start_columns(encoded.as_ref(), &lowered, v));
+        let raw = backend.solve(&lowered.form, &crate::start::with_start(options, columns))?;
         let values = raw.x.as_ref().map(|x| {
             let v = lowered.model_values(x);
             match &encoded {

@@ -112,12 +112,12 @@ fn penetration(
 /// fingers are mounted on it).
 pub fn detect(
     gripper: &Gripper,
-    object: &Object,
+    object: Option<&Object>,
     kin: &Kinematics,
     rotation: &Rotation3<f64>,
     translation: &Vector3<f64>,
 ) -> Vec<Hit> {
-    let tol = 1e-6 * object.r_max.max(1e-3);
+    let tol = 1e-6 * object.map_or(1e-3, |o| o.r_max.max(1e-3));
     let finger_of: Vec<Option<usize>> = (0..gripper.links.len())
         .map(|l| {
             (0..gripper.fingertips.len()).find(|&f| l != 0 && gripper.finger_chain(f).contains(&l))
@@ -126,7 +126,7 @@ pub fn detect(
     let tips = gripper.tip_links();
     let mut hits = Vec::new();
     let parts: Vec<Option<ConvexPolyhedron>> = object
-        .parts
+        .map_or(&[][..], |o| &o.parts[..])
         .iter()
         .map(|p| {
             let pts: Vec<_> = p
@@ -193,6 +193,20 @@ pub fn detect(
     hits
 }
 
+/// A random in-range configuration whose links of different fingers do not
+/// collide: the first of `gripper.random(seed), gripper.random(seed + 1), ...`
+/// that is free, `None` after `tries` configurations.
+pub fn random_free_configuration(gripper: &Gripper, seed: u64, tries: usize) -> Option<Vec<f64>> {
+    let id = Rotation3::identity();
+    (0..tries as u64).find_map(|i| {
+        let q = gripper.random(seed.wrapping_add(i.wrapping_mul(0x9E37_79B9)));
+        let kin = gripper.forward(&q).ok()?;
+        detect(gripper, None, &kin, &id, &Vector3::zeros())
+            .is_empty()
+            .then_some(q)
+    })
+}
+
 /// The lazy rows' state: one SOS1 of direction weights per pair seen.
 pub struct CollisionRows {
     directions: Vec<Vector3<f64>>,
@@ -214,6 +228,20 @@ impl CollisionRows {
     /// Pairs with their direction weights (each pair's binaries are added once).
     pub fn pairs(&self) -> usize {
         self.weights.len()
+    }
+
+    /// A start for the model after new rows: `values` (the last solution)
+    /// with every new pair's weight on its first direction. The solve drops
+    /// it when it violates the new rows, which it does where the pair
+    /// collided; it keeps the binaries of the pairs that did not.
+    pub fn extend_start(&self, mut values: Vec<f64>, num_vars: usize) -> Vec<f64> {
+        values.resize(num_vars, 0.0);
+        for g in self.weights.values() {
+            if g.iter().all(|v| values[v.index()] == 0.0) {
+                values[g[0].index()] = 1.0;
+            }
+        }
+        values
     }
 
     /// A link point `b` (in link `l`'s frame) as the model moves it: the
@@ -321,53 +349,4 @@ impl CollisionRows {
         }
         Ok(())
     }
-}
-
-/// What the collision loop did.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct CollisionReport {
-    /// Collisions turned into rows.
-    pub collisions_added: usize,
-    /// Pairs that got direction weights (binaries).
-    pub pairs: usize,
-    /// Solves.
-    pub solves: usize,
-}
-
-/// Solves the IK, then detects collisions at the reconstructed configuration
-/// and adds their rows, until collision-free (`Some`) or infeasible (`None`).
-/// More than `max_solves` solves is an error, never taken for infeasible.
-pub fn solve_ik_collision_free(
-    gripper: &Gripper,
-    object: &Object,
-    targets: &[crate::Contact],
-    options: &crate::IkOptions,
-    directions: usize,
-    max_solves: usize,
-) -> Result<Option<(crate::IkAnswer, CollisionReport)>, GraspError> {
-    let mut ik = IkModel::build(gripper, targets, options)?;
-    let mut rows = CollisionRows::new(directions);
-    let mut report = CollisionReport::default();
-    while report.solves < max_solves {
-        report.solves += 1;
-        let Some((values, _)) = ik.solve()? else {
-            return Ok(None);
-        };
-        let answer = ik.reconstruct(gripper, targets, &values)?;
-        let kin = gripper.forward(&answer.joints)?;
-        let hits = detect(gripper, object, &kin, &answer.rotation, &answer.translation);
-        if hits.is_empty() {
-            report.pairs = rows.pairs();
-            return Ok(Some((answer, report)));
-        }
-        for h in &hits {
-            rows.add(&mut ik, gripper, h)?;
-            report.collisions_added += 1;
-        }
-        report.pairs = rows.pairs();
-    }
-    Err(GraspError::Solve {
-        what: "IK".into(),
-        message: format!("still colliding after {max_solves} solves"),
-    })
 }

@@ -553,4 +553,9 @@ impl Gripper {
     pub fn link_dofs(&self) -> &[Option<usize>] {
         &self.resolved.dof
     }
+
+    /// Each link's joint axis (unit, in the joint frame).
+    pub fn axes(&self) -> &[Unit<Vector3<f64>>] {
+        &self.resolved.axis
+    }
 }

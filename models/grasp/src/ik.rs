@@ -112,6 +112,11 @@ pub struct IkOptions {
     pub cells: usize,
     /// Normal threshold eps of Eq. 7 (squared chord; default 0.05).
     pub eps: f64,
+    /// The mixed-integer conic algorithm (default: the registry's choice).
+    pub algorithm: MicpAlgorithm,
+    /// Seconds per solve (default none). A solve stopped by it is an error,
+    /// never taken for infeasible.
+    pub time_limit: Option<f64>,
 }
 
 impl Default for IkOptions {
@@ -119,6 +124,31 @@ impl Default for IkOptions {
         IkOptions {
             cells: 2,
             eps: 0.05,
+            algorithm: MicpAlgorithm::Auto,
+            time_limit: None,
+        }
+    }
+}
+
+/// Which of mixcone's mixed-integer conic algorithms solves the IK models.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MicpAlgorithm {
+    /// The default registry's choice (outer approximation).
+    #[default]
+    Auto,
+    /// Branch-and-bound over Clarabel relaxations.
+    Bnb,
+    /// Outer approximation over a HiGHS master.
+    Oa,
+}
+
+impl MicpAlgorithm {
+    fn backend(self) -> Option<Box<dyn mixcone::Backend>> {
+        match self {
+            MicpAlgorithm::Auto => None,
+            MicpAlgorithm::Bnb => Some(mixcone::backends::branch_and_bound()),
+            MicpAlgorithm::Oa => Some(mixcone::backends::outer_approximation()),
         }
     }
 }
@@ -399,56 +429,111 @@ impl IkModel {
             joints[d] = joints[d].clamp(lo[d], hi[d]);
         }
         let w = Vector3::from_fn(|c, _| value(&self.rotation_grid.interpolate(|p| p[c])));
-        let rotation = rotation::exp(&w);
-        let kin = gripper.forward(&joints)?;
-        // the translation that best places the targets for this rotation
-        let translation = targets
-            .iter()
-            .zip(&kin.tip_points)
-            .map(|(t, tip)| tip.coords - rotation * t.point.coords)
-            .sum::<Vector3<f64>>()
-            / targets.len().max(1) as f64;
-        let position_residual = targets
-            .iter()
-            .zip(&kin.tip_points)
-            .map(|(t, tip)| (tip.coords - (rotation * t.point.coords + translation)).norm())
-            .fold(0.0, f64::max);
-        let normal_residual = targets
-            .iter()
-            .zip(&kin.tip_normals)
-            .map(|(t, n)| (n - rotation * t.inward_normal.normalize()).norm_squared())
-            .fold(0.0, f64::max);
-        Ok(IkAnswer {
-            joints,
-            rotation,
-            translation,
-            position_residual,
-            normal_residual,
-        })
+        answer_at(gripper, targets, joints, rotation::exp(&w))
+    }
+}
+
+/// The answer at joint values and an object rotation: the translation that
+/// best places the targets, and the exact residuals there.
+pub(crate) fn answer_at(
+    gripper: &Gripper,
+    targets: &[Contact],
+    joints: Vec<f64>,
+    rotation: Rotation3<f64>,
+) -> Result<IkAnswer, GraspError> {
+    let kin = gripper.forward(&joints)?;
+    let translation = targets
+        .iter()
+        .zip(&kin.tip_points)
+        .map(|(t, tip)| tip.coords - rotation * t.point.coords)
+        .sum::<Vector3<f64>>()
+        / targets.len().max(1) as f64;
+    let position_residual = targets
+        .iter()
+        .zip(&kin.tip_points)
+        .map(|(t, tip)| (tip.coords - (rotation * t.point.coords + translation)).norm())
+        .fold(0.0, f64::max);
+    let normal_residual = targets
+        .iter()
+        .zip(&kin.tip_normals)
+        .map(|(t, n)| (n - rotation * t.inward_normal.normalize()).norm_squared())
+        .fold(0.0, f64::max);
+    Ok(IkAnswer {
+        joints,
+        rotation,
+        translation,
+        position_residual,
+        normal_residual,
+    })
+}
+
+/// Solves a feasibility model with `options`' algorithm and time limit,
+/// from `start` when given: `Some` with the values when optimal, `None`
+/// when proven infeasible, an error when the solve ends without proof.
+pub(crate) fn solve_model(
+    model: &Model,
+    options: &IkOptions,
+    start: Option<&[f64]>,
+) -> Result<Option<(Vec<f64>, ModelSolution)>, GraspError> {
+    let fail = |message: String| GraspError::Solve {
+        what: "IK".into(),
+        message,
+    };
+    let solve_options = mixcone::SolveOptions {
+        time_limit: options.time_limit,
+        ..Default::default()
+    };
+    let backend = options.algorithm.backend();
+    let s = match start {
+        Some(x) => model.solve_from(backend.as_deref(), &solve_options, x),
+        None => match &backend {
+            Some(b) => model.solve_with(b.as_ref(), &solve_options),
+            None => model.solve_in(&mixcone::Registry::default(), &solve_options),
+        },
+    }
+    .map_err(|e| fail(e.to_string()))?;
+    match s.status {
+        Status::Optimal => {
+            let values = s
+                .values
+                .clone()
+                .ok_or_else(|| fail("an optimal answer without values".into()))?;
+            Ok(Some((values, s)))
+        }
+        Status::Infeasible => Ok(None),
+        other => Err(fail(format!("ended {} without proof", other.as_str()))),
     }
 }
 
 impl IkModel {
-    /// Solves the model with the default registry: `Some` with the values
-    /// and the solution when optimal (feasible), `None` when proven
-    /// infeasible, an error when the solve ends without proof.
+    /// Solves the model with `options`' algorithm and time limit, from
+    /// `start` (values of the model's variables, e.g. an earlier solution; a
+    /// start that violates the model is dropped): `Some` with the values and
+    /// the solution when feasible, `None` when proven infeasible, an error
+    /// when the solve ends without proof.
+    pub fn solve_from(
+        &self,
+        options: &IkOptions,
+        start: Option<&[f64]>,
+    ) -> Result<Option<(Vec<f64>, ModelSolution)>, GraspError> {
+        solve_model(&self.model, options, start)
+    }
+
+    /// Binaries of the model once encoded (logarithmic SOS encodings).
+    pub fn binaries(&self) -> Result<usize, GraspError> {
+        let encoded = self
+            .model
+            .encode(&mixcone::EncodingOptions::default())
+            .map_err(|e| GraspError::Solve {
+                what: "IK model".into(),
+                message: e.to_string(),
+            })?;
+        Ok(encoded.model.stats().binaries)
+    }
+
+    /// [`IkModel::solve_from`] with default options and no start.
     pub fn solve(&self) -> Result<Option<(Vec<f64>, ModelSolution)>, GraspError> {
-        let fail = |message: String| GraspError::Solve {
-            what: "IK".into(),
-            message,
-        };
-        let s = self.model.solve().map_err(|e| fail(e.to_string()))?;
-        match s.status {
-            Status::Optimal => {
-                let values = s
-                    .values
-                    .clone()
-                    .ok_or_else(|| fail("an optimal answer without values".into()))?;
-                Ok(Some((values, s)))
-            }
-            Status::Infeasible => Ok(None),
-            other => Err(fail(format!("ended {} without proof", other.as_str()))),
-        }
+        self.solve_from(&IkOptions::default(), None)
     }
 }
 
@@ -460,7 +545,7 @@ pub fn solve_ik(
     options: &IkOptions,
 ) -> Result<Option<(IkAnswer, ModelSolution)>, GraspError> {
     let ik = IkModel::build(gripper, targets, options)?;
-    match ik.solve()? {
+    match ik.solve_from(options, None)? {
         Some((values, s)) => Ok(Some((ik.reconstruct(gripper, targets, &values)?, s))),
         None => Ok(None),
     }
@@ -475,6 +560,6 @@ pub fn node_feasible(
     options: &IkOptions,
 ) -> Result<Option<ModelSolution>, GraspError> {
     Ok(IkModel::build_node(gripper, targets, options)?
-        .solve()?
+        .solve_from(options, None)?
         .map(|(_, s)| s))
 }

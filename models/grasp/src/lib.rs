@@ -27,11 +27,14 @@
 
 pub mod bounds;
 pub mod collision;
+pub mod dai;
 pub mod directions;
 mod error;
 pub mod gripper;
 pub mod ik;
+pub mod ik_solve;
 pub mod kdtree;
+pub mod local;
 pub mod mesh;
 pub mod metric;
 pub mod object;
@@ -42,10 +45,13 @@ pub mod sampling;
 pub mod tree_bounds;
 
 pub use bounds::{bounding_sphere, eps_prime, normal_cone, NormalCone, Sphere};
+pub use dai::{solve_dai_ik, DaiModel};
 pub use error::GraspError;
 pub use gripper::{Fingertip, Gripper, Kinematics};
-pub use ik::{node_feasible, solve_ik, FingerTarget, IkAnswer, IkModel, IkOptions};
+pub use ik::{node_feasible, solve_ik, FingerTarget, IkAnswer, IkModel, IkOptions, MicpAlgorithm};
+pub use ik_solve::{solve_grasp_ik, IkOutcome, IkRequest};
 pub use kdtree::{KdNode, KdTree};
+pub use local::{solve_local, LocalOptions, LocalStart};
 pub use mesh::Mesh;
 pub use metric::{Contact, WrenchSpace, DEFAULT_DIRECTIONS, DEFAULT_MU};
 pub use mixcone;

@@ -230,3 +230,120 @@ fn bad_input_is_one_line_and_exit_code_2() {
         }
     }
 }
+
+/// A targets file for the fingertips of `gripper` at `joints`, and the file's path.
+fn targets_at(gripper: &str, joints: &str, name: &str) -> String {
+    let fk = json(&["fk", "--gripper", gripper, "--joints", joints, "--json"]);
+    let tips = fk["fingertips"].as_array().unwrap();
+    let v = serde_json::json!({
+        "points": tips.iter().map(|t| t["point"].clone()).collect::<Vec<_>>(),
+        "inward_normals": tips.iter().map(|t| t["normal"].clone()).collect::<Vec<_>>(),
+    });
+    let path = temp(name);
+    std::fs::write(&path, v.to_string()).unwrap();
+    path.display().to_string()
+}
+
+#[test]
+fn ik_prints_the_contract_keys_and_exports_the_micp() {
+    let targets = targets_at("three-finger", "random:16", "ik-targets.json");
+    let cbf = temp("ik.cbf");
+    let cbf = cbf.to_str().unwrap();
+    let v = json(&[
+        "ik",
+        "--gripper",
+        "three-finger",
+        "--targets",
+        &targets,
+        "--cells",
+        "2",
+        "--json",
+        "--export",
+        cbf,
+    ]);
+    for key in [
+        "feasible",
+        "joints",
+        "object_pose",
+        "binaries",
+        "seconds",
+        "collisions_added",
+        "residuals",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    assert_eq!(v["feasible"], true);
+    assert_eq!(v["binaries"], 12);
+    assert_eq!(v["joints"].as_array().unwrap().len(), 9);
+    let rotation = &v["object_pose"]["rotation"];
+    assert_eq!(rotation.as_array().unwrap().len(), 3);
+    assert_eq!(v["object_pose"]["translation"].as_array().unwrap().len(), 3);
+    assert!(v["residuals"]["position"].as_f64().unwrap() < 1e-4);
+    // the exported MICP reads back with the same binaries
+    let model = mixcone::io::read_model(cbf).unwrap();
+    // (CBF has integer columns; the 0/1 bounds make them binaries)
+    let stats = model.stats();
+    assert_eq!(stats.binaries + stats.integers, 12);
+    assert!(stats.cones >= 3);
+    // straight to the MICP with branch-and-bound: feasible too, in one or more solves
+    let v = json(&[
+        "ik",
+        "--gripper",
+        "three-finger",
+        "--targets",
+        &targets,
+        "--cells",
+        "2",
+        "--json",
+        "--no-local",
+        "--backend",
+        "bnb",
+    ]);
+    assert_eq!(v["feasible"], true, "{v}");
+    assert!(v["micp_solves"].as_u64().unwrap() >= 1);
+}
+
+#[test]
+fn ik_proves_targets_beyond_reach_infeasible_with_both_formulations() {
+    let far = temp("ik-far.json");
+    std::fs::write(
+        &far,
+        r#"{"points": [[0.0, 0.5, 0.0], [0.0, -0.5, 0.0]], "inward_normals": [[0, -1, 0], [0, 1, 0]]}"#,
+    )
+    .unwrap();
+    let far = far.to_str().unwrap();
+    let two = env!("CARGO_MANIFEST_DIR").to_string() + "/tests/data/two-finger.json";
+    for formulation in ["ours", "dai"] {
+        let v = json(&[
+            "ik",
+            "--gripper",
+            &two,
+            "--targets",
+            far,
+            "--cells",
+            "2",
+            "--formulation",
+            formulation,
+            "--json",
+        ]);
+        assert_eq!(v["feasible"], false, "{formulation}: {v}");
+        assert!(v["joints"].is_null());
+    }
+    // a target count that does not match the fingers
+    let (code, _, err) = run(&["ik", "--gripper", "three-finger", "--targets", far]);
+    assert_eq!(code, 2);
+    assert!(err.contains("3 fingers"), "{err}");
+    // the Dai et al. formulation refuses coupled joints
+    let targets = targets_at("barrett", "mid", "ik-barrett.json");
+    let (code, _, err) = run(&[
+        "ik",
+        "--gripper",
+        "barrett",
+        "--targets",
+        &targets,
+        "--formulation",
+        "dai",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("own degree of freedom"), "{err}");
+}

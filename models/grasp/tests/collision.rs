@@ -27,7 +27,7 @@ fn a_cube_pressed_into_the_palm_is_detected_with_its_depth() {
     assert_eq!(object.parts.len(), 1);
     let r = Rotation3::identity();
     // the cube spans z in [-0.005, 0.015]; the palm's top face is z = 0
-    let hits = detect(&g, &object, &kin, &r, &Vector3::new(0.0, 0.0, 0.005));
+    let hits = detect(&g, Some(&object), &kin, &r, &Vector3::new(0.0, 0.0, 0.005));
     assert_eq!(hits.len(), 1, "{hits:?}");
     let h = hits[0];
     assert_eq!(
@@ -42,10 +42,10 @@ fn a_cube_pressed_into_the_palm_is_detected_with_its_depth() {
     // the witness on the cube is its bottom face, in the cube's own frame
     assert!((h.a.z + 0.01).abs() < 1e-6, "{}", h.a);
     // lifted clear of the palm and between the straight fingers: no collision
-    assert!(detect(&g, &object, &kin, &r, &Vector3::new(0.0, 0.0, 0.02)).is_empty());
+    assert!(detect(&g, Some(&object), &kin, &r, &Vector3::new(0.0, 0.0, 0.02)).is_empty());
     // fingertip links never count: a cube around a fingertip is no hit
     let tip = kin.tip_points[0];
-    let at_tip = detect(&g, &cube(0.004), &kin, &r, &tip.coords);
+    let at_tip = detect(&g, Some(&cube(0.004)), &kin, &r, &tip.coords);
     assert!(at_tip.iter().all(
         |h| !matches!(h.pair, Pair::LinkObject { link, .. } if g.tip_links().contains(&link))
     ));
@@ -96,4 +96,56 @@ fn each_pair_gets_its_binaries_once_and_rows_every_time() {
     assert_eq!((twice.sos1, twice.rows), (once.sos1, once.rows + 8));
     assert_eq!(binaries(&ik), b0 + 3);
     assert_eq!((rows.pairs(), rows.rows), (1, 16));
+}
+
+#[test]
+fn a_detected_penetration_is_removed_by_the_collision_rows() {
+    use mixcone_grasp::collision::{detect, random_free_configuration};
+    use mixcone_grasp::rng::SplitMix64;
+    use mixcone_grasp::{rotation, solve_grasp_ik, IkRequest};
+    // two opposed fingers; at N = 2 the first MICP answer of these targets has
+    // the fingers crossing, the rows of that collision send them apart
+    let g = Gripper::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/two-finger.json"
+    ))
+    .unwrap();
+    let seed = 3;
+    let q = random_free_configuration(&g, seed, 1000).unwrap();
+    let k = g.forward(&q).unwrap();
+    let mut rng = SplitMix64::new(seed);
+    let r = rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
+    let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
+    let targets: Vec<Contact> = k
+        .tip_points
+        .iter()
+        .zip(&k.tip_normals)
+        .map(|(p, n)| Contact {
+            point: r.inverse() * (p - t),
+            inward_normal: r.inverse() * n,
+        })
+        .collect();
+    let request = IkRequest {
+        ik: IkOptions {
+            cells: 2,
+            ..Default::default()
+        },
+        local: None,
+        ..Default::default()
+    };
+    // the first solve alone collides
+    let first = IkModel::build(&g, &targets, &request.ik).unwrap();
+    let (values, _) = first.solve_from(&request.ik, None).unwrap().unwrap();
+    let a = first.reconstruct(&g, &targets, &values).unwrap();
+    let kin = g.forward(&a.joints).unwrap();
+    assert!(!detect(&g, None, &kin, &a.rotation, &a.translation).is_empty());
+    // the loop adds rows and ends collision-free
+    let outcome = solve_grasp_ik(&g, None, &targets, &request).unwrap();
+    assert!(
+        outcome.collisions_added >= 1 && outcome.micp_solves >= 2,
+        "{outcome:?}"
+    );
+    let a = outcome.answer.unwrap();
+    let kin = g.forward(&a.joints).unwrap();
+    assert!(detect(&g, None, &kin, &a.rotation, &a.translation).is_empty());
 }

@@ -32,7 +32,16 @@ fn the_model_has_twelve_binaries_per_log2_cells() {
     let g = Gripper::builtin("three-finger").unwrap();
     let (_, ts) = targets(&g, 1);
     for (cells, bits) in [(2, 1), (4, 2), (8, 3)] {
-        let ik = IkModel::build(&g, &ts, &IkOptions { cells, eps: 0.05 }).unwrap();
+        let ik = IkModel::build(
+            &g,
+            &ts,
+            &IkOptions {
+                cells,
+                eps: 0.05,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         let enc = ik.model.encode(&Default::default()).unwrap();
         assert_eq!(enc.model.stats().binaries, 12 * bits, "N = {cells}");
     }
@@ -49,6 +58,7 @@ fn reachable_targets_are_found_and_reconstructed() {
             &IkOptions {
                 cells: 2,
                 eps: 0.05,
+                ..Default::default()
             },
         )
         .unwrap()
@@ -70,6 +80,7 @@ fn reachable_targets_are_found_and_reconstructed() {
                 &IkOptions {
                     cells: 4,
                     eps: 0.05,
+                    ..Default::default()
                 },
             )
             .unwrap()
@@ -92,16 +103,7 @@ fn targets_wider_than_the_gripper_are_infeasible() {
         inward_normal: Vector3::new(-x, -y, 0.0).normalize(),
     };
     let ts = [far(1.0, 0.0), far(-0.5, 0.87), far(-0.5, -0.87)];
-    assert!(solve_ik(
-        &g,
-        &ts,
-        &IkOptions {
-            cells: 2,
-            eps: 0.05
-        }
-    )
-    .unwrap()
-    .is_none());
+    assert!(solve_ik(&g, &ts, &IkOptions::default()).unwrap().is_none());
 }
 
 #[test]
@@ -111,6 +113,7 @@ fn a_region_around_reachable_targets_is_feasible_and_one_around_far_targets_is_n
     let opts = IkOptions {
         cells: 2,
         eps: 0.05,
+        ..Default::default()
     };
     let region = |ts: &[Contact]| -> Vec<FingerTarget> {
         ts.iter()

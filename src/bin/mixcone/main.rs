@@ -211,16 +211,11 @@ fn solve(
                 .solve_in_with_encoding(&mixcone::Registry::default(), options, encoding)
                 .map_err(|e| e.to_string())
         }
-        BackendChoice::Clarabel => Box::new(mixcone_clarabel::ClarabelBackend::default()),
-        BackendChoice::Highs => Box::new(mixcone_highs::HighsBackend::default()),
-        BackendChoice::Bnb => Box::new(mixcone_bnb::BranchAndBound::new(Box::new(
-            mixcone_clarabel::ClarabelBackend::default(),
-        ))),
-        BackendChoice::GoodLp => Box::new(mixcone_good_lp::GoodLpBackend::default()),
-        BackendChoice::Oa => Box::new(mixcone_oa::OuterApproximation::new(
-            Box::new(mixcone_highs::HighsBackend::default()),
-            Box::new(mixcone_clarabel::ClarabelBackend::default()),
-        )),
+        BackendChoice::Clarabel => mixcone::backends::clarabel(),
+        BackendChoice::Highs => mixcone::backends::highs(),
+        BackendChoice::Bnb => mixcone::backends::branch_and_bound(),
+        BackendChoice::GoodLp => mixcone::backends::by_name("good_lp").expect("a shipped backend"),
+        BackendChoice::Oa => mixcone::backends::outer_approximation(),
     };
     model
         .solve_with_encoding(backend.as_ref(), options, encoding)

@@ -25,7 +25,7 @@ fn samples(object: &Object, args: &SampleArgs) -> Result<SurfaceSamples, GraspEr
     )
 }
 
-fn pretty(v: &Value) -> String {
+pub fn pretty(v: &Value) -> String {
     serde_json::to_string_pretty(v).expect("JSON values serialise")
 }
 
@@ -98,7 +98,7 @@ pub fn tree(
     ))
 }
 
-fn read_contacts(path: &str) -> Result<Vec<Contact>, GraspError> {
+pub fn read_contacts(path: &str) -> Result<Vec<Contact>, GraspError> {
     let bad = |message: String| GraspError::Input {
         what: path.to_string(),
         message,

@@ -5,15 +5,18 @@
 //! mixcone-grasp tree   --object PATH [--scale S] [--points P] [--seed K] [--eps E] [--json]
 //! mixcone-grasp metric --object PATH [--scale S] --contacts FILE [--mu M] [--json]
 //! mixcone-grasp fk     --gripper NAME|PATH --joints a,b,c,...|mid|random:SEED [--json]
+//! mixcone-grasp ik     --gripper NAME|PATH --targets FILE [--cells N] [--formulation ours|dai]
+//!                      [--backend bnb|oa] [--json] [--export FILE.cbf] [--object PATH [--scale S]]
 //! ```
 //! Bad files or arguments: a one-line error and exit code 2.
 
 mod commands;
+mod ik_command;
 mod output;
 
 use std::process::ExitCode;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 
 #[derive(Parser)]
 #[command(
@@ -101,6 +104,69 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Inverse kinematics: the gripper's fingertips on given object points
+    /// (a local exact solve first, then the MICP with lazy collision rows).
+    Ik {
+        /// A built-in gripper (three-finger, three-finger-small, barrett) or a gripper file.
+        #[arg(long)]
+        gripper: String,
+        /// JSON file with "points" and "inward_normals", one per finger in finger order, object coordinates.
+        #[arg(long)]
+        targets: String,
+        /// Grid cells per axis, N.
+        #[arg(long, default_value_t = 4)]
+        cells: usize,
+        /// The model: the paper's (ours) or Dai et al.'s.
+        #[arg(long, value_enum, default_value = "ours")]
+        formulation: Formulation,
+        /// The mixed-integer conic algorithm.
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: MicpBackend,
+        /// Normal threshold eps (squared chord).
+        #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
+        eps: f64,
+        /// Writes the MICP (before any collision rows) to this file: .cbf, .json or .mps.
+        #[arg(long)]
+        export: Option<String>,
+        /// An object mesh to keep the links out of (with --scale).
+        #[arg(long)]
+        object: Option<String>,
+        /// Multiplies the object's coordinates.
+        #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+        scale: f64,
+        /// Skips the local exact solve and goes straight to the MICP.
+        #[arg(long)]
+        no_local: bool,
+        /// Separating directions per colliding pair, S.
+        #[arg(long, default_value_t = 8)]
+        directions: usize,
+        /// Seconds per MICP solve.
+        #[arg(long)]
+        time_limit: Option<f64>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Which IK model `ik` builds.
+#[derive(Clone, Copy, ValueEnum)]
+enum Formulation {
+    /// The seed paper's: grids of joint values and rotation vectors.
+    Ours,
+    /// Dai, Izatt and Tedrake's: mixed-integer SO(3) relaxations of every link frame.
+    Dai,
+}
+
+/// Which mixed-integer conic algorithm solves it.
+#[derive(Clone, Copy, ValueEnum)]
+enum MicpBackend {
+    /// The default registry's choice (outer approximation).
+    Auto,
+    /// Branch-and-bound over Clarabel relaxations.
+    Bnb,
+    /// Outer approximation over a HiGHS master.
+    Oa,
 }
 
 fn main() -> ExitCode {
@@ -129,6 +195,38 @@ fn main() -> ExitCode {
             joints,
             json,
         } => commands::fk(&gripper, &joints, json),
+        Command::Ik {
+            gripper,
+            targets,
+            cells,
+            formulation,
+            backend,
+            eps,
+            export,
+            object,
+            scale,
+            no_local,
+            directions,
+            time_limit,
+            json,
+        } => ik_command::ik(&ik_command::IkArgs {
+            gripper,
+            targets,
+            object: object.map(|o| (o, scale)),
+            cells,
+            eps,
+            dai: matches!(formulation, Formulation::Dai),
+            algorithm: match backend {
+                MicpBackend::Auto => mixcone_grasp::MicpAlgorithm::Auto,
+                MicpBackend::Bnb => mixcone_grasp::MicpAlgorithm::Bnb,
+                MicpBackend::Oa => mixcone_grasp::MicpAlgorithm::Oa,
+            },
+            export,
+            local: !no_local,
+            directions,
+            time_limit,
+            json,
+        }),
     };
     match result {
         Ok(text) => {

@@ -1,0 +1,241 @@
+//! `mixcone-grasp-bench`: the grasp planner's experiments as tables under
+//! `docs/results/`.
+//!
+//! ```text
+//! mixcone-grasp-bench ik-table2 [--trials 30] [--cells 2,4,8] [--time-limit 60] [--out docs/results/ik-table2.md]
+//! ```
+//! `ik-table2` is the seed paper's Table II: random IK trials with the
+//! 3-finger gripper (targets by forward kinematics of a random collision-free
+//! configuration under a random object pose), one MICP solve each (no local
+//! solve, no collision rows), for our formulation with each mixed-integer
+//! conic algorithm and for Dai et al.'s with the default one.
+
+use std::fmt::Write as _;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::{Parser, Subcommand};
+use mixcone_grasp::collision::random_free_configuration;
+use mixcone_grasp::rng::SplitMix64;
+use mixcone_grasp::{rotation, Contact, DaiModel, Gripper, IkModel, IkOptions, MicpAlgorithm};
+use nalgebra::Vector3;
+
+#[derive(Parser)]
+#[command(
+    name = "mixcone-grasp-bench",
+    about = "The grasp planner's experiments as tables"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Table II: IK solve times of both formulations.
+    IkTable2 {
+        /// Trials per N.
+        #[arg(long, default_value_t = 30)]
+        trials: usize,
+        /// The grid sizes N, comma-separated.
+        #[arg(long, default_value = "2,4,8", value_delimiter = ',')]
+        cells: Vec<usize>,
+        /// Seconds per solve; a solve stopped by it counts at the limit.
+        #[arg(long, default_value_t = 60.0)]
+        time_limit: f64,
+        /// The gripper.
+        #[arg(long, default_value = "three-finger")]
+        gripper: String,
+        /// Where the table goes.
+        #[arg(long, default_value = "docs/results/ik-table2.md")]
+        out: String,
+    },
+}
+
+/// One column of the table: a formulation with an algorithm.
+#[derive(Clone, Copy)]
+struct Variant {
+    name: &'static str,
+    dai: bool,
+    algorithm: MicpAlgorithm,
+}
+
+const VARIANTS: [Variant; 3] = [
+    Variant {
+        name: "ours, outer approximation",
+        dai: false,
+        algorithm: MicpAlgorithm::Oa,
+    },
+    Variant {
+        name: "ours, branch-and-bound",
+        dai: false,
+        algorithm: MicpAlgorithm::Bnb,
+    },
+    Variant {
+        name: "Dai et al., outer approximation",
+        dai: true,
+        algorithm: MicpAlgorithm::Oa,
+    },
+];
+
+#[derive(Default)]
+struct Tally {
+    binaries: usize,
+    seconds: Vec<f64>,
+    feasible: usize,
+    infeasible: usize,
+    limit: usize,
+}
+
+fn targets(g: &Gripper, seed: u64) -> Option<Vec<Contact>> {
+    let q = random_free_configuration(g, seed, 1000)?;
+    let k = g.forward(&q).ok()?;
+    let mut rng = SplitMix64::new(seed ^ 0x7AB1E2);
+    let r = rotation::exp(&Vector3::from_fn(|_, _| {
+        (rng.uniform() - 0.5) * 2.0 * std::f64::consts::PI
+    }));
+    let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
+    Some(
+        k.tip_points
+            .iter()
+            .zip(&k.tip_normals)
+            .map(|(p, n)| Contact {
+                point: r.inverse() * (p - t),
+                inward_normal: r.inverse() * n,
+            })
+            .collect(),
+    )
+}
+
+fn median(v: &[f64]) -> f64 {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        s[n / 2]
+    } else {
+        0.5 * (s[n / 2 - 1] + s[n / 2])
+    }
+}
+
+fn run_trial(
+    g: &Gripper,
+    ts: &[Contact],
+    v: Variant,
+    options: &IkOptions,
+    tally: &mut Tally,
+) -> Result<(), String> {
+    let clock = Instant::now();
+    let result = if v.dai {
+        let d = DaiModel::build(g, ts, options).map_err(|e| e.to_string())?;
+        tally.binaries = d.binaries().map_err(|e| e.to_string())?;
+        d.solve(options)
+    } else {
+        let m = IkModel::build(g, ts, options).map_err(|e| e.to_string())?;
+        tally.binaries = m.binaries().map_err(|e| e.to_string())?;
+        m.solve_from(options, None)
+    };
+    let seconds = clock.elapsed().as_secs_f64();
+    match result {
+        Ok(Some(_)) => tally.feasible += 1,
+        Ok(None) => tally.infeasible += 1,
+        Err(_) => tally.limit += 1,
+    }
+    tally
+        .seconds
+        .push(seconds.min(options.time_limit.unwrap_or(f64::INFINITY)));
+    Ok(())
+}
+
+fn ik_table2(
+    trials: usize,
+    cells: &[usize],
+    time_limit: f64,
+    gripper: &str,
+    out: &str,
+) -> Result<(), String> {
+    let g = Gripper::named_or_file(gripper).map_err(|e| e.to_string())?;
+    let mut table = String::new();
+    writeln!(table, "# IK solve times (the seed paper's Table II)\n").unwrap();
+    writeln!(
+        table,
+        "Written by `mixcone-grasp-bench ik-table2 --trials {trials} --cells {} --time-limit {time_limit} --gripper {gripper}` \
+         (release build, {} cores). Each trial: the fingertips of a random collision-free configuration of the \
+         {} gripper under a random object pose as targets, eps = 0.05, one MICP solve (no local solve, no \
+         collision rows). A solve stopped by the time limit counts at the limit, so a median or mean with stopped \
+         solves is a lower bound. The paper (Gurobi, 6 cores): 0.034 / 1.231 / 48.4 s with its formulation at \
+         N = 2 / 4 / 8, 23 / 288 / 8632 s with Dai et al.'s.\n",
+        cells.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(","),
+        std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+        g.name,
+    )
+    .unwrap();
+    writeln!(table, "| N | formulation, algorithm | binaries | median s | mean s | feasible | infeasible | time limit |").unwrap();
+    writeln!(table, "|---|---|---|---|---|---|---|---|").unwrap();
+    for &n in cells {
+        let mut tallies: Vec<Tally> = VARIANTS.iter().map(|_| Tally::default()).collect();
+        for trial in 0..trials {
+            let Some(ts) = targets(&g, 1000 * n as u64 + trial as u64) else {
+                return Err("no collision-free configuration found".into());
+            };
+            for (v, tally) in VARIANTS.iter().zip(&mut tallies) {
+                let options = IkOptions {
+                    cells: n,
+                    algorithm: v.algorithm,
+                    time_limit: Some(time_limit),
+                    ..Default::default()
+                };
+                run_trial(&g, &ts, *v, &options, tally)?;
+                eprintln!(
+                    "N = {n}, trial {trial}, {}: {:.3} s",
+                    v.name,
+                    tally.seconds.last().unwrap()
+                );
+            }
+        }
+        for (v, t) in VARIANTS.iter().zip(&tallies) {
+            let mean = t.seconds.iter().sum::<f64>() / t.seconds.len().max(1) as f64;
+            let bound = if t.limit > 0 { ">= " } else { "" };
+            writeln!(
+                table,
+                "| {n} | {} | {} | {bound}{:.3} | {bound}{:.3} | {} | {} | {} |",
+                v.name,
+                t.binaries,
+                median(&t.seconds),
+                mean,
+                t.feasible,
+                t.infeasible,
+                t.limit
+            )
+            .unwrap();
+        }
+    }
+    if let Some(dir) = std::path::Path::new(out).parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    std::fs::write(out, &table).map_err(|e| format!("{out}: {e}"))?;
+    print!("{table}");
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::IkTable2 {
+            trials,
+            cells,
+            time_limit,
+            gripper,
+            out,
+        } => ik_table2(trials, &cells, time_limit, &gripper, &out),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("mixcone-grasp-bench: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

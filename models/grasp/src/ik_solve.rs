@@ -1,0 +1,152 @@
+//! The IK as the planner runs it: the local exact solve first (Section V),
+//! then the MICP with lazy collision rows (Sections IV-C to IV-F), each MICP
+//! answer polished by the local solve from its configuration.
+
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use crate::collision::{detect, CollisionRows};
+use crate::ik::{FingerTarget, IkModel};
+use crate::local::{solve_local, LocalOptions, LocalStart};
+use crate::{Contact, GraspError, Gripper, IkAnswer, IkOptions, Object};
+
+/// How to solve one IK problem.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct IkRequest {
+    /// The MICP's options (cells N, eps, algorithm, time limit).
+    pub ik: IkOptions,
+    /// The local solve tried first (`None`: straight to the MICP).
+    pub local: Option<LocalOptions>,
+    /// Separating directions per colliding pair, S (default 8).
+    pub directions: usize,
+    /// Most MICP solves of the collision loop (default 30); more is an error.
+    pub max_solves: usize,
+}
+
+impl Default for IkRequest {
+    fn default() -> Self {
+        IkRequest {
+            ik: IkOptions::default(),
+            local: Some(LocalOptions::default()),
+            directions: 8,
+            max_solves: 30,
+        }
+    }
+}
+
+/// What one IK solve found and did.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IkOutcome {
+    /// The configuration (`None`: proven infeasible by the MICP).
+    pub answer: Option<IkAnswer>,
+    /// `answer` meets the exact constraints (from the local solve or the
+    /// polish of an MICP answer); otherwise it is the MICP's reconstruction,
+    /// within the grid's resolution.
+    pub exact: bool,
+    /// The local solve found the answer and the MICP was skipped.
+    pub local_hit: bool,
+    /// MICP solves.
+    pub micp_solves: usize,
+    /// Collisions turned into rows.
+    pub collisions_added: usize,
+    /// Binaries of the last MICP once encoded (SOS2 grids and collision SOS1s).
+    pub binaries: usize,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+}
+
+/// Solves the IK of `gripper` reaching `targets` (object coordinates), free
+/// of collisions with `object` (when given) and between fingers.
+///
+/// ```no_run
+/// use mixcone_grasp::{solve_grasp_ik, Contact, Gripper, IkRequest};
+/// let g = Gripper::builtin("three-finger").unwrap();
+/// let kin = g.forward(&g.mid()).unwrap();
+/// let targets: Vec<Contact> = kin.tip_points.iter().zip(&kin.tip_normals)
+///     .map(|(p, n)| Contact { point: *p, inward_normal: *n }).collect();
+/// let outcome = solve_grasp_ik(&g, None, &targets, &IkRequest::default()).unwrap();
+/// assert!(outcome.answer.is_some());
+/// ```
+pub fn solve_grasp_ik(
+    gripper: &Gripper,
+    object: Option<&Object>,
+    targets: &[Contact],
+    request: &IkRequest,
+) -> Result<IkOutcome, GraspError> {
+    let clock = Instant::now();
+    let finger_targets: Vec<FingerTarget> =
+        targets.iter().map(|&c| FingerTarget::Point(c)).collect();
+    let mut outcome = IkOutcome {
+        answer: None,
+        exact: false,
+        local_hit: false,
+        micp_solves: 0,
+        collisions_added: 0,
+        binaries: 0,
+        seconds: 0.0,
+    };
+    let local = request.local.clone().map(|l| LocalOptions {
+        eps: request.ik.eps,
+        ..l
+    });
+    if let Some(l) = &local {
+        if let Some(a) = solve_local(gripper, &finger_targets, object, None, l)? {
+            outcome.answer = Some(a);
+            outcome.exact = true;
+            outcome.local_hit = true;
+            outcome.seconds = clock.elapsed().as_secs_f64();
+            return Ok(outcome);
+        }
+    }
+    let mut ik = IkModel::build(gripper, targets, &request.ik)?;
+    let mut rows = CollisionRows::new(request.directions);
+    let mut last: Option<Vec<f64>> = None;
+    let polish = LocalOptions {
+        starts: 1,
+        ..local.unwrap_or(LocalOptions {
+            eps: request.ik.eps,
+            ..Default::default()
+        })
+    };
+    while outcome.micp_solves < request.max_solves {
+        outcome.micp_solves += 1;
+        let solved = ik.solve_from(&request.ik, last.as_deref())?;
+        outcome.binaries = ik.binaries()?;
+        let Some((values, _)) = solved else {
+            outcome.seconds = clock.elapsed().as_secs_f64();
+            return Ok(outcome);
+        };
+        let answer = ik.reconstruct(gripper, targets, &values)?;
+        let warm = LocalStart {
+            joints: answer.joints.clone(),
+            rotation: answer.rotation,
+            translation: answer.translation,
+        };
+        if let Some(exact) = solve_local(gripper, &finger_targets, object, Some(&warm), &polish)? {
+            outcome.answer = Some(exact);
+            outcome.exact = true;
+            break;
+        }
+        let kin = gripper.forward(&answer.joints)?;
+        let hits = detect(gripper, object, &kin, &answer.rotation, &answer.translation);
+        if hits.is_empty() {
+            outcome.answer = Some(answer);
+            break;
+        }
+        for h in &hits {
+            rows.add(&mut ik, gripper, h)?;
+            outcome.collisions_added += 1;
+        }
+        last = Some(rows.extend_start(values, ik.model.num_vars()));
+    }
+    outcome.seconds = clock.elapsed().as_secs_f64();
+    if outcome.answer.is_none() {
+        return Err(GraspError::Solve {
+            what: "IK".into(),
+            message: format!("still colliding after {} MICP solves", request.max_solves),
+        });
+    }
+    Ok(outcome)
+}

@@ -1,0 +1,115 @@
+//! The local exact IK (Section V): targets made by forward kinematics under a
+//! random object pose are met exactly; a found answer always meets every
+//! exact constraint; far targets are never claimed.
+
+use mixcone_grasp::collision::random_free_configuration;
+use mixcone_grasp::rng::SplitMix64;
+use mixcone_grasp::{
+    rotation, solve_local, Contact, FingerTarget, Gripper, LocalOptions, LocalStart,
+};
+use nalgebra::Vector3;
+
+fn targets(g: &Gripper, seed: u64) -> Vec<FingerTarget> {
+    let q = random_free_configuration(g, seed, 1000).unwrap();
+    let k = g.forward(&q).unwrap();
+    let mut rng = SplitMix64::new(seed ^ 0x5EED);
+    let r = rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
+    let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
+    k.tip_points
+        .iter()
+        .zip(&k.tip_normals)
+        .map(|(p, n)| {
+            FingerTarget::Point(Contact {
+                point: r.inverse() * (p - t),
+                inward_normal: r.inverse() * n,
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn reachable_targets_are_met_exactly() {
+    for name in ["three-finger", "barrett"] {
+        let g = Gripper::builtin(name).unwrap();
+        let mut found = 0;
+        for seed in 0..6 {
+            let ts = targets(&g, seed);
+            if let Some(a) = solve_local(&g, &ts, None, None, &LocalOptions::default()).unwrap() {
+                found += 1;
+                assert!(
+                    a.position_residual <= 1e-5,
+                    "{name} {seed}: {}",
+                    a.position_residual
+                );
+                assert!(a.normal_residual <= 0.05);
+                assert!(g.check_configuration(&a.joints).is_ok());
+                // recomputed independently from the answer
+                let kin = g.forward(&a.joints).unwrap();
+                for (f, t) in ts.iter().enumerate() {
+                    let FingerTarget::Point(c) = t else {
+                        unreachable!()
+                    };
+                    let want = a.rotation * c.point.coords + a.translation;
+                    assert!((kin.tip_points[f].coords - want).norm() <= 1e-5);
+                }
+            }
+        }
+        assert!(
+            found >= 4,
+            "{name}: only {found} of 6 reachable target sets met"
+        );
+    }
+}
+
+#[test]
+fn a_warm_start_at_the_answer_is_kept() {
+    let g = Gripper::builtin("three-finger").unwrap();
+    let q = random_free_configuration(&g, 11, 1000).unwrap();
+    let kin = g.forward(&q).unwrap();
+    let ts: Vec<FingerTarget> = kin
+        .tip_points
+        .iter()
+        .zip(&kin.tip_normals)
+        .map(|(p, n)| {
+            FingerTarget::Point(Contact {
+                point: *p,
+                inward_normal: *n,
+            })
+        })
+        .collect();
+    let warm = LocalStart {
+        joints: q.clone(),
+        rotation: nalgebra::Rotation3::identity(),
+        translation: Vector3::zeros(),
+    };
+    let options = LocalOptions {
+        starts: 1,
+        ..Default::default()
+    };
+    let a = solve_local(&g, &ts, None, Some(&warm), &options)
+        .unwrap()
+        .unwrap();
+    assert!(a.position_residual < 1e-9);
+}
+
+#[test]
+fn targets_wider_than_the_hand_are_not_claimed() {
+    let g = Gripper::builtin("three-finger").unwrap();
+    let far = |x: f64, y: f64| {
+        FingerTarget::Point(Contact {
+            point: [x, y, 0.0].into(),
+            inward_normal: Vector3::new(-x, -y, 0.0).normalize(),
+        })
+    };
+    let ts = [far(1.0, 0.0), far(-0.5, 0.87), far(-0.5, -0.87)];
+    assert!(solve_local(&g, &ts, None, None, &LocalOptions::default())
+        .unwrap()
+        .is_none());
+}
+
+#[test]
+fn a_wrong_number_of_targets_is_an_error() {
+    let g = Gripper::builtin("three-finger").unwrap();
+    let ts = targets(&g, 1);
+    assert!(solve_local(&g, &ts[..2], None, None, &LocalOptions::default()).is_err());
+}
