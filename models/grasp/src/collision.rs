@@ -15,7 +15,7 @@
 use std::collections::HashMap;
 
 use mixcone::{Constraint, LinExpr, Var, VarDef};
-use nalgebra::{Isometry3, Point3, Rotation3, Vector3};
+use nalgebra::{Point3, Rotation3, Vector3};
 use parry3d_f64::math::Pose;
 use parry3d_f64::shape::{Capsule, ConvexPolyhedron, Shape as ParryShape};
 
@@ -59,15 +59,11 @@ pub struct Hit {
     pub depth: f64,
 }
 
-/// A link shape in the palm frame, for parry.
-fn world_shape(shape: &Shape, pose: &Isometry3<f64>) -> Option<Box<dyn ParryShape>> {
-    let pt = |p: &[f64; 3]| pose * Point3::from(*p);
+/// A link shape in its link's frame, for parry.
+fn link_shape(shape: &Shape) -> Option<Box<dyn ParryShape>> {
+    let pt = |p: &[f64; 3]| to_parry(&Point3::from(*p));
     match shape {
-        Shape::Capsule { a, b, radius } => Some(Box::new(Capsule::new(
-            to_parry(&pt(a)),
-            to_parry(&pt(b)),
-            *radius,
-        ))),
+        Shape::Capsule { a, b, radius } => Some(Box::new(Capsule::new(pt(a), pt(b), *radius))),
         Shape::Box {
             center,
             half_extents,
@@ -76,33 +72,40 @@ fn world_shape(shape: &Shape, pose: &Isometry3<f64>) -> Option<Box<dyn ParryShap
             for sx in [-1.0, 1.0] {
                 for sy in [-1.0, 1.0] {
                     for sz in [-1.0, 1.0] {
-                        let c = [
+                        corners.push(pt(&[
                             center[0] + sx * half_extents[0],
                             center[1] + sy * half_extents[1],
                             center[2] + sz * half_extents[2],
-                        ];
-                        corners.push(to_parry(&pt(&c)));
+                        ]));
                     }
                 }
             }
             ConvexPolyhedron::from_convex_hull(&corners).map(|s| Box::new(s) as Box<dyn ParryShape>)
         }
         Shape::Hull { points } => {
-            let pts: Vec<_> = points.iter().map(|p| to_parry(&pt(p))).collect();
+            let pts: Vec<_> = points.iter().map(pt).collect();
             ConvexPolyhedron::from_convex_hull(&pts).map(|s| Box::new(s) as Box<dyn ParryShape>)
         }
     }
 }
 
-/// The deepest penetration between two shapes in the palm frame: (point on
-/// the first, point on the second, depth), when they overlap by more than `tol`.
+/// A rigid motion for parry.
+fn parry_pose(rotation: &Rotation3<f64>, translation: &Vector3<f64>) -> Pose {
+    let t = to_parry(&Point3::from(*translation));
+    let w = to_parry(&Point3::from(rotation.scaled_axis()));
+    Pose::new(t, w)
+}
+
+/// The deepest penetration between two posed shapes: (point on the first,
+/// point on the second, depth) in the palm frame, when they overlap by more than `tol`.
 fn penetration(
+    pa: &Pose,
     a: &dyn ParryShape,
+    pb: &Pose,
     b: &dyn ParryShape,
     tol: f64,
 ) -> Option<(Point3<f64>, Point3<f64>, f64)> {
-    let id = Pose::IDENTITY;
-    let c = parry3d_f64::query::contact(&id, a, &id, b, 0.0).ok()??;
+    let c = parry3d_f64::query::contact(pa, a, pb, b, 0.0).ok()??;
     (c.dist < -tol).then(|| (from_parry(c.point1), from_parry(c.point2), -c.dist))
 }
 
@@ -125,23 +128,17 @@ pub fn detect(
         .collect();
     let tips = gripper.tip_links();
     let mut hits = Vec::new();
-    let parts: Vec<Option<ConvexPolyhedron>> = object
-        .map_or(&[][..], |o| &o.parts[..])
-        .iter()
-        .map(|p| {
-            let pts: Vec<_> = p
-                .vertices
-                .iter()
-                .map(|v| to_parry(&(rotation * v + translation)))
-                .collect();
-            ConvexPolyhedron::from_convex_hull(&pts)
-        })
-        .collect();
+    let parts = object.map_or(&[][..], |o| &o.parts[..]);
+    let object_pose = parry_pose(rotation, translation);
     let shapes: Vec<Vec<Option<Box<dyn ParryShape>>>> = gripper
         .links
         .iter()
-        .zip(&kin.links)
-        .map(|(l, pose)| l.shapes.iter().map(|s| world_shape(s, pose)).collect())
+        .map(|l| l.shapes.iter().map(link_shape).collect())
+        .collect();
+    let poses: Vec<Pose> = kin
+        .links
+        .iter()
+        .map(|p| parry_pose(&p.rotation.to_rotation_matrix(), &p.translation.vector))
         .collect();
     for (l, link_shapes) in shapes.iter().enumerate() {
         if tips.contains(&l) {
@@ -150,8 +147,9 @@ pub fn detect(
         for (si, s) in link_shapes.iter().enumerate() {
             let Some(s) = s else { continue };
             for (pi, part) in parts.iter().enumerate() {
-                let Some(part) = part else { continue };
-                if let Some((on_part, on_link, depth)) = penetration(part, s.as_ref(), tol) {
+                if let Some((on_part, on_link, depth)) =
+                    penetration(&object_pose, &part.shape, &poses[l], s.as_ref(), tol)
+                {
                     hits.push(Hit {
                         pair: Pair::LinkObject {
                             link: l,
@@ -175,7 +173,9 @@ pub fn detect(
             for (sa, a) in shapes[la].iter().enumerate() {
                 for (sb, b) in shapes[lb].iter().enumerate() {
                     let (Some(a), Some(b)) = (a, b) else { continue };
-                    if let Some((pa, pb, depth)) = penetration(a.as_ref(), b.as_ref(), tol) {
+                    if let Some((pa, pb, depth)) =
+                        penetration(&poses[la], a.as_ref(), &poses[lb], b.as_ref(), tol)
+                    {
                         hits.push(Hit {
                             pair: Pair::LinkLink {
                                 a: (la, sa),

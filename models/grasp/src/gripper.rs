@@ -554,6 +554,23 @@ impl Gripper {
         &self.resolved.dof
     }
 
+    /// An upper bound on the distance of finger `f`'s contact point from the
+    /// palm origin over every configuration: the joint offsets along its
+    /// chain plus the contact's offset in the fingertip link (the triangle
+    /// inequality; rotations keep lengths).
+    pub fn tip_reach(&self, f: usize) -> f64 {
+        let links: f64 = self
+            .finger_chain(f)
+            .iter()
+            .map(|&l| {
+                let j = &self.links[l].joint;
+                Vector3::from(j.origin.translation).norm()
+                    + Vector3::from(j.after.translation).norm()
+            })
+            .sum();
+        links + Vector3::from(self.fingertips[f].point).norm()
+    }
+
     /// Each link's joint axis (unit, in the joint frame).
     pub fn axes(&self) -> &[Unit<Vector3<f64>>] {
         &self.resolved.axis

@@ -409,6 +409,29 @@ impl IkModel {
         })
     }
 
+    /// The configuration a solution's values stand for: joints from the grid
+    /// weights (clamped to the limits), the rotation `exp` of the
+    /// interpolated rotation vector, the model's translation.
+    pub fn configuration(&self, gripper: &Gripper, values: &[f64]) -> crate::local::LocalStart {
+        let value = |e: &LinExpr| e.value(values);
+        let mut joints = gripper.mid();
+        for (dofs, g) in &self.finger_grids {
+            let Some(g) = g else { continue };
+            for (a, &d) in dofs.iter().enumerate() {
+                joints[d] = value(&g.interpolate(|p| p[a]));
+            }
+        }
+        for (j, (lo, hi)) in joints.iter_mut().zip(gripper.limits()) {
+            *j = j.clamp(lo, hi);
+        }
+        let w = Vector3::from_fn(|c, _| value(&self.rotation_grid.interpolate(|p| p[c])));
+        crate::local::LocalStart {
+            joints,
+            rotation: rotation::exp(&w),
+            translation: Vector3::from_fn(|c, _| values[self.t[c].index()]),
+        }
+    }
+
     /// Joint values, object pose and exact residuals from a solution's values.
     pub fn reconstruct(
         &self,

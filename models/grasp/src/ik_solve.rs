@@ -1,13 +1,13 @@
 //! The IK as the planner runs it: the local exact solve first (Section V),
-//! then the MICP with lazy collision rows (Sections IV-C to IV-F), each MICP
-//! answer polished by the local solve from its configuration.
+//! then the MICP with lazy collision rows (Sections IV-C to IV-F, Algorithm
+//! 4), each MICP answer polished by the local solve from its configuration.
 
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
 use crate::collision::{detect, CollisionRows};
-use crate::ik::{FingerTarget, IkModel};
+use crate::ik::{answer_at, FingerTarget, IkModel};
 use crate::local::{solve_local, LocalOptions, LocalStart};
 use crate::{Contact, GraspError, Gripper, IkAnswer, IkOptions, Object};
 
@@ -55,6 +55,8 @@ pub struct IkOutcome {
     pub binaries: usize,
     /// Wall-clock seconds.
     pub seconds: f64,
+    /// Of which in MICP solves.
+    pub micp_seconds: f64,
 }
 
 /// Solves the IK of `gripper` reaching `targets` (object coordinates), free
@@ -75,9 +77,26 @@ pub fn solve_grasp_ik(
     targets: &[Contact],
     request: &IkRequest,
 ) -> Result<IkOutcome, GraspError> {
+    let finger: Vec<FingerTarget> = targets.iter().map(|&c| FingerTarget::Point(c)).collect();
+    let mut outcome = solve_node_ik(gripper, object, &finger, request, None)?;
+    // an MICP answer at point targets: residuals with the best-fit translation
+    if let (Some(a), false) = (&outcome.answer, outcome.exact) {
+        outcome.answer = Some(answer_at(gripper, targets, a.joints.clone(), a.rotation)?);
+    }
+    Ok(outcome)
+}
+
+/// [`solve_grasp_ik`] for a BBNode's targets (points at leaves, spheres and
+/// cones above), the local solve starting from `warm` first when given
+/// (e.g. the parent BBNode's answer).
+pub fn solve_node_ik(
+    gripper: &Gripper,
+    object: Option<&Object>,
+    targets: &[FingerTarget],
+    request: &IkRequest,
+    warm: Option<&IkAnswer>,
+) -> Result<IkOutcome, GraspError> {
     let clock = Instant::now();
-    let finger_targets: Vec<FingerTarget> =
-        targets.iter().map(|&c| FingerTarget::Point(c)).collect();
     let mut outcome = IkOutcome {
         answer: None,
         exact: false,
@@ -86,13 +105,19 @@ pub fn solve_grasp_ik(
         collisions_added: 0,
         binaries: 0,
         seconds: 0.0,
+        micp_seconds: 0.0,
     };
     let local = request.local.clone().map(|l| LocalOptions {
         eps: request.ik.eps,
         ..l
     });
     if let Some(l) = &local {
-        if let Some(a) = solve_local(gripper, &finger_targets, object, None, l)? {
+        let warm = warm.map(|a| LocalStart {
+            joints: a.joints.clone(),
+            rotation: a.rotation,
+            translation: a.translation,
+        });
+        if let Some(a) = solve_local(gripper, targets, object, warm.as_ref(), l)? {
             outcome.answer = Some(a);
             outcome.exact = true;
             outcome.local_hit = true;
@@ -100,7 +125,7 @@ pub fn solve_grasp_ik(
             return Ok(outcome);
         }
     }
-    let mut ik = IkModel::build(gripper, targets, &request.ik)?;
+    let mut ik = IkModel::build_node(gripper, targets, &request.ik)?;
     let mut rows = CollisionRows::new(request.directions);
     let mut last: Option<Vec<f64>> = None;
     let polish = LocalOptions {
@@ -112,27 +137,31 @@ pub fn solve_grasp_ik(
     };
     while outcome.micp_solves < request.max_solves {
         outcome.micp_solves += 1;
-        let solved = ik.solve_from(&request.ik, last.as_deref())?;
+        let micp_clock = Instant::now();
+        let solved = ik.solve_from(&request.ik, last.as_deref());
+        outcome.micp_seconds += micp_clock.elapsed().as_secs_f64();
+        let solved = solved?;
         outcome.binaries = ik.binaries()?;
         let Some((values, _)) = solved else {
             outcome.seconds = clock.elapsed().as_secs_f64();
             return Ok(outcome);
         };
-        let answer = ik.reconstruct(gripper, targets, &values)?;
-        let warm = LocalStart {
-            joints: answer.joints.clone(),
-            rotation: answer.rotation,
-            translation: answer.translation,
-        };
-        if let Some(exact) = solve_local(gripper, &finger_targets, object, Some(&warm), &polish)? {
+        let config = ik.configuration(gripper, &values);
+        if let Some(exact) = solve_local(gripper, targets, object, Some(&config), &polish)? {
             outcome.answer = Some(exact);
             outcome.exact = true;
             break;
         }
-        let kin = gripper.forward(&answer.joints)?;
-        let hits = detect(gripper, object, &kin, &answer.rotation, &answer.translation);
+        let kin = gripper.forward(&config.joints)?;
+        let hits = detect(gripper, object, &kin, &config.rotation, &config.translation);
         if hits.is_empty() {
-            outcome.answer = Some(answer);
+            outcome.answer = Some(IkAnswer {
+                joints: config.joints,
+                rotation: config.rotation,
+                translation: config.translation,
+                position_residual: f64::NAN,
+                normal_residual: f64::NAN,
+            });
             break;
         }
         for h in &hits {

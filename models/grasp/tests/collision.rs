@@ -110,7 +110,7 @@ fn a_detected_penetration_is_removed_by_the_collision_rows() {
         "/tests/data/two-finger.json"
     ))
     .unwrap();
-    let seed = 3;
+    let seed = 0;
     let q = random_free_configuration(&g, seed, 1000).unwrap();
     let k = g.forward(&q).unwrap();
     let mut rng = SplitMix64::new(seed);

@@ -1,0 +1,601 @@
+//! The two-level branch-and-bound of the seed paper (Algorithms 2 and 3).
+//!
+//! A BBNode is one KD-tree node `X^i` per finger. Its upper bound is the
+//! monotone metric on the union of the nodes' samples, `Q(X^1 u ... u X^K)`
+//! (Q1 over a fixed direction set: exactly monotone, so no grasp below a
+//! BBNode beats it). BBNodes are explored best-first on that bound; a
+//! non-leaf BBNode is split on its largest `X^i`. A leaf (one sample per
+//! finger) is accepted when the bottom-up kinematics check passes:
+//! memoised feasibility per BBNode (true, false, unknown), a leaf below an
+//! infeasible BBNode cut at once, ancestors marked feasible from a feasible
+//! descendant (Lemma 5.1), and an infeasible leaf sending the check to its
+//! parent BBNode (spheres and cones of Eqs. 6 and 8), each check warm-started
+//! from its child's answer. Before any of that, a BBNode two of whose
+//! fingers' bounding spheres lie further apart than those fingertips can
+//! ever be is cut (the triangle inequality over the finger chains, exact). When the queue empties, the incumbent is
+//! optimal in the restricted space (the samples); with no incumbent, no
+//! feasible grasp exists there.
+//!
+//! A check that ends without proof (time limit, numerical trouble) is never
+//! taken for infeasible: the BBNode counts as unproven and the plan's
+//! status becomes `limit` unless the incumbent beats its bound.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::time::Instant;
+
+use nalgebra::{Rotation3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::ik::FingerTarget;
+use crate::ik_solve::{solve_node_ik, IkRequest};
+use crate::metric::search_directions;
+use crate::{
+    sample_surface, Contact, GraspError, Gripper, IkAnswer, IkOptions, KdTree, LocalOptions,
+    MicpAlgorithm, NodeBounds, Object, SampleOptions, SurfaceSamples, WrenchSpace,
+};
+
+/// The planner's options; the defaults are the paper's (P = 100, N = 8, S = 8, eps = 0.05, Q1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PlanOptions {
+    /// Surface samples, P.
+    pub points: usize,
+    /// Seed of the sampling (the plan is deterministic for a seed).
+    pub seed: u64,
+    /// Grid cells per axis of the IK MICP, N.
+    pub cells: usize,
+    /// Separating directions per colliding pair, S.
+    pub directions: usize,
+    /// Normal threshold eps (squared chord).
+    pub eps: f64,
+    /// Friction coefficient.
+    pub mu: f64,
+    /// Size of the fixed direction set of the monotone Q1.
+    pub metric_directions: usize,
+    /// Wall-clock limit in seconds.
+    pub time_limit: Option<f64>,
+    /// Most BBNodes popped.
+    pub node_limit: Option<u64>,
+    /// Stop at the first grasp whose Q1 reaches this.
+    pub q_threshold: Option<f64>,
+    /// How many best distinct grasps to return (at least 1).
+    pub best: usize,
+    /// Try the local exact solve before every MICP (Section V).
+    pub local: bool,
+    /// The mixed-integer conic algorithm of the IK.
+    pub algorithm: MicpAlgorithm,
+    /// Seconds per MICP solve.
+    pub micp_time_limit: Option<f64>,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        PlanOptions {
+            points: 100,
+            seed: 0,
+            cells: 8,
+            directions: 8,
+            eps: 0.05,
+            mu: crate::DEFAULT_MU,
+            metric_directions: crate::DEFAULT_DIRECTIONS,
+            time_limit: None,
+            node_limit: None,
+            q_threshold: None,
+            best: 1,
+            local: true,
+            algorithm: MicpAlgorithm::Auto,
+            micp_time_limit: None,
+        }
+    }
+}
+
+/// How a plan ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanStatus {
+    /// The best grasp in the restricted space is proven.
+    Optimal,
+    /// No grasp in the restricted space is kinematically feasible.
+    Infeasible,
+    /// A limit (time, nodes, Q threshold) or an unproven check stopped the proof.
+    Limit,
+}
+
+impl PlanStatus {
+    /// The JSON name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PlanStatus::Optimal => "optimal",
+            PlanStatus::Infeasible => "infeasible",
+            PlanStatus::Limit => "limit",
+        }
+    }
+}
+
+/// A grasp: contacts, metric values and the configuration that reaches them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Grasp {
+    /// The sample index of each finger's contact.
+    pub samples: Vec<usize>,
+    /// The contacts in object coordinates, finger order.
+    pub contacts: Vec<Contact>,
+    /// Q1 over the fixed direction set (what the search maximises).
+    pub q1_search: f64,
+    /// Q1 refined by a local search over directions.
+    pub q1: f64,
+    /// The gripper's configuration and the object's pose in the palm frame.
+    pub ik: IkAnswer,
+}
+
+impl Grasp {
+    /// The palm's pose in object coordinates: (rotation, translation).
+    pub fn gripper_pose(&self) -> (Rotation3<f64>, Vector3<f64>) {
+        let r = self.ik.rotation.inverse();
+        (r, -(r * self.ik.translation))
+    }
+}
+
+/// One line of the convergence history.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Progress {
+    /// BBNodes popped so far.
+    pub nodes: u64,
+    /// Seconds since the search began.
+    pub seconds: f64,
+    /// Best Q1 found (0 without one).
+    pub incumbent: f64,
+    /// Best bound of the open BBNodes.
+    pub bound: f64,
+}
+
+/// Seconds per phase.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PhaseSeconds {
+    /// Sampling, KD-tree and bounds.
+    pub precompute: f64,
+    /// The high-level search without the IK.
+    pub search: f64,
+    /// MICP solves.
+    pub micp: f64,
+    /// Local solves.
+    pub local: f64,
+    /// Everything.
+    pub total: f64,
+}
+
+/// What a plan found.
+#[derive(Clone, Debug)]
+pub struct PlanResult {
+    /// How it ended.
+    pub status: PlanStatus,
+    /// The best distinct grasps, best first (empty when none was found).
+    pub grasps: Vec<Grasp>,
+    /// Best bound over the BBNodes not explored (the optimum is at most this).
+    pub bound: f64,
+    /// BBNodes popped.
+    pub nodes: u64,
+    /// BBNodes cut because their bound could not beat the incumbent.
+    pub cut_by_bound: u64,
+    /// BBNodes cut by the kinematics check.
+    pub cut_by_kinematics: u64,
+    /// MICP solves.
+    pub micp_solves: u64,
+    /// Kinematics checks settled by the local solve.
+    pub local_hits: u64,
+    /// Seconds per phase.
+    pub seconds: PhaseSeconds,
+    /// Incumbent and bound over nodes and time.
+    pub history: Vec<Progress>,
+    /// The samples the search ran over.
+    pub samples: SurfaceSamples,
+}
+
+struct BbNode {
+    nodes: Vec<usize>,
+    parent: Option<usize>,
+    /// Memoised kinematic feasibility (None: unknown).
+    feasible: Option<bool>,
+    /// The answer that proved it feasible, for warm starts.
+    answer: Option<IkAnswer>,
+}
+
+#[derive(PartialEq)]
+struct Open(f64, usize);
+
+impl Eq for Open {}
+
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Open {
+    /// Larger bound first; among equal bounds the older BBNode.
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.0.total_cmp(&other.0).then(other.1.cmp(&self.1))
+    }
+}
+
+/// Progress reports while planning (for a progress bar).
+pub trait PlanObserver {
+    /// Called after every BBNode with the counts so far.
+    fn update(&mut self, _nodes: u64, _incumbent: f64, _bound: f64, _micp_solves: u64) {}
+}
+
+impl PlanObserver for () {}
+
+struct Search<'a> {
+    gripper: &'a Gripper,
+    object: &'a Object,
+    tree: KdTree,
+    bounds: Vec<NodeBounds>,
+    samples: SurfaceSamples,
+    space: WrenchSpace,
+    dirs: Vec<crate::directions::Wrench>,
+    request: IkRequest,
+    /// Per finger: how far its contact can be from the palm origin.
+    reach: Vec<f64>,
+    bb: Vec<BbNode>,
+    result_counts: Counts,
+    seconds: PhaseSeconds,
+}
+
+#[derive(Default)]
+struct Counts {
+    micp_solves: u64,
+    local_hits: u64,
+    cut_by_kinematics: u64,
+}
+
+impl Search<'_> {
+    fn contact(&self, i: usize) -> Contact {
+        Contact {
+            point: self.samples.points[i],
+            inward_normal: -self.samples.outward_normals[i],
+        }
+    }
+
+    /// `Q(X^1 u ... u X^K)` over the fixed direction set.
+    fn bound(&self, nodes: &[usize]) -> f64 {
+        let mut members: Vec<usize> = nodes
+            .iter()
+            .flat_map(|&n| self.tree.nodes[n].members.iter().copied())
+            .collect();
+        members.sort_unstable();
+        members.dedup();
+        let contacts: Vec<Contact> = members.iter().map(|&i| self.contact(i)).collect();
+        self.space.q1_on(&contacts, &self.dirs)
+    }
+
+    /// The reach test: two fingers whose nodes' bounding spheres lie further
+    /// apart than the two fingertips can ever be (exact: [`Gripper::tip_reach`]).
+    fn out_of_reach(&self, nodes: &[usize]) -> bool {
+        let sphere = |n: usize| {
+            let s = &self.bounds[n].sphere;
+            (s.center, s.radius2.max(0.0).sqrt())
+        };
+        for i in 0..nodes.len() {
+            for j in i + 1..nodes.len() {
+                let ((ci, ri), (cj, rj)) = (sphere(nodes[i]), sphere(nodes[j]));
+                let gap = (ci - cj).norm() - ri - rj;
+                if gap > (self.reach[i] + self.reach[j]) * (1.0 + 1e-9) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    fn is_leaf(&self, b: usize) -> bool {
+        self.bb[b]
+            .nodes
+            .iter()
+            .all(|&n| self.tree.nodes[n].members.len() == 1)
+    }
+
+    /// The kinematics check of one BBNode (Algorithm 4 with the local solve first).
+    fn check(&mut self, b: usize, warm: Option<&IkAnswer>) -> Result<Option<IkAnswer>, GraspError> {
+        let targets: Vec<FingerTarget> = self.bb[b]
+            .nodes
+            .iter()
+            .map(|&n| FingerTarget::of_node(&self.tree, &self.bounds, &self.samples, n))
+            .collect();
+        let outcome = solve_node_ik(
+            self.gripper,
+            Some(self.object),
+            &targets,
+            &self.request,
+            warm,
+        )?;
+        self.result_counts.micp_solves += outcome.micp_solves as u64;
+        if outcome.local_hit {
+            self.result_counts.local_hits += 1;
+        }
+        self.seconds.micp += outcome.micp_seconds;
+        self.seconds.local += outcome.seconds - outcome.micp_seconds;
+        Ok(outcome.answer)
+    }
+
+    /// Algorithm 2 from leaf `b`: `Some(true)` feasible, `Some(false)`
+    /// infeasible (the leaf or an ancestor), `None` unproven.
+    fn bottom_up(&mut self, b: usize) -> Option<bool> {
+        // an ancestor already infeasible cuts the leaf
+        let mut at = Some(b);
+        while let Some(c) = at {
+            if self.bb[c].feasible == Some(false) {
+                self.bb[b].feasible = Some(false);
+                return Some(false);
+            }
+            at = self.bb[c].parent;
+        }
+        let mut at = Some(b);
+        let mut child_answer: Option<IkAnswer> = None;
+        let mut child_feasible = false;
+        while let Some(c) = at {
+            if self.bb[c].feasible.is_some() {
+                break;
+            }
+            if child_feasible {
+                self.bb[c].feasible = Some(true);
+                self.bb[c].answer = child_answer.clone();
+            } else {
+                match self.check(c, child_answer.as_ref()) {
+                    Ok(Some(a)) => {
+                        self.bb[c].feasible = Some(true);
+                        self.bb[c].answer = Some(a.clone());
+                        child_answer = Some(a);
+                        child_feasible = true;
+                    }
+                    Ok(None) => {
+                        self.bb[c].feasible = Some(false);
+                    }
+                    Err(_) => {
+                        // no proof: stop here, the leaf stays unknown
+                        return if c == b { None } else { self.bb[b].feasible };
+                    }
+                }
+            }
+            at = self.bb[c].parent;
+        }
+        self.bb[b].feasible
+    }
+}
+
+/// Plans the best grasp of `object` with `gripper`.
+///
+/// ```no_run
+/// use mixcone_grasp::{plan, Gripper, Object, PlanOptions};
+/// let object = Object::load(mixcone_grasp::objects::path("cylinder.obj"), 0.05).unwrap();
+/// let hand = Gripper::builtin("three-finger").unwrap();
+/// let options = PlanOptions { points: 12, cells: 2, ..Default::default() };
+/// let result = plan(&object, &hand, &options, &mut ()).unwrap();
+/// println!("{} with {} grasps", result.status.as_str(), result.grasps.len());
+/// ```
+pub fn plan(
+    object: &Object,
+    gripper: &Gripper,
+    options: &PlanOptions,
+    observer: &mut dyn PlanObserver,
+) -> Result<PlanResult, GraspError> {
+    let clock = Instant::now();
+    if options.points < gripper.fingertips.len() {
+        return Err(GraspError::input(
+            "points",
+            format!(
+                "need at least one sample per finger ({}), got {}",
+                gripper.fingertips.len(),
+                options.points
+            ),
+        ));
+    }
+    if options.metric_directions == 0 {
+        return Err(GraspError::input(
+            "metric_directions",
+            "needs at least one direction",
+        ));
+    }
+    let samples = sample_surface(
+        object,
+        &SampleOptions {
+            points: options.points,
+            seed: options.seed,
+            ..Default::default()
+        },
+    )?;
+    let tree = KdTree::build(&samples.points);
+    let bounds = NodeBounds::compute(&tree, &samples, options.eps)?;
+    let space = WrenchSpace::new(object.centroid, object.r_max, options.mu)?;
+    let k = gripper.fingertips.len();
+    let mut s = Search {
+        gripper,
+        object,
+        tree,
+        bounds,
+        samples,
+        space,
+        dirs: search_directions(options.metric_directions),
+        request: IkRequest {
+            ik: IkOptions {
+                cells: options.cells,
+                eps: options.eps,
+                algorithm: options.algorithm,
+                time_limit: options.micp_time_limit,
+            },
+            local: options.local.then(LocalOptions::default),
+            directions: options.directions,
+            ..Default::default()
+        },
+        reach: (0..k).map(|f| gripper.tip_reach(f)).collect(),
+        bb: Vec::new(),
+        result_counts: Counts::default(),
+        seconds: PhaseSeconds::default(),
+    };
+    s.seconds.precompute = clock.elapsed().as_secs_f64();
+    let search_clock = Instant::now();
+    let root = 0; // the KD-tree's root is node 0
+    let root_nodes = vec![root; k];
+    let root_bound = s.bound(&root_nodes);
+    s.bb.push(BbNode {
+        nodes: root_nodes,
+        parent: None,
+        feasible: None,
+        answer: None,
+    });
+    let mut queue = BinaryHeap::new();
+    queue.push(Open(root_bound, 0));
+    let mut grasps: Vec<Grasp> = Vec::new();
+    let best = options.best.max(1);
+    let threshold = |g: &[Grasp]| g.len() >= best;
+    let incumbent = |g: &[Grasp]| {
+        if threshold(g) {
+            g[best - 1].q1_search
+        } else {
+            0.0
+        }
+    };
+    let mut nodes = 0u64;
+    let mut cut_by_bound = 0u64;
+    let mut unproven: f64 = 0.0;
+    let mut history = Vec::new();
+    let mut stopped = false;
+    while let Some(Open(bound, b)) = queue.pop() {
+        let inc = incumbent(&grasps);
+        if threshold(&grasps) && bound <= inc {
+            cut_by_bound += 1 + queue.len() as u64;
+            queue.clear();
+            break;
+        }
+        let over_time = options
+            .time_limit
+            .is_some_and(|t| clock.elapsed().as_secs_f64() >= t);
+        let over_nodes = options.node_limit.is_some_and(|n| nodes >= n);
+        let reached = options
+            .q_threshold
+            .is_some_and(|q| grasps.first().is_some_and(|g| g.q1_search >= q));
+        if over_time || over_nodes || reached {
+            queue.push(Open(bound, b));
+            stopped = true;
+            break;
+        }
+        nodes += 1;
+        if s.is_leaf(b) {
+            let members: Vec<usize> = s.bb[b]
+                .nodes
+                .iter()
+                .map(|&n| s.tree.nodes[n].members[0])
+                .collect();
+            let mut distinct = members.clone();
+            distinct.sort_unstable();
+            distinct.dedup();
+            if distinct.len() < members.len() {
+                // two fingertips on one sample: their links would overlap
+                s.bb[b].feasible = Some(false);
+                s.result_counts.cut_by_kinematics += 1;
+            } else {
+                match s.bottom_up(b) {
+                    Some(true) => {
+                        let contacts: Vec<Contact> =
+                            members.iter().map(|&i| s.contact(i)).collect();
+                        let g = Grasp {
+                            q1: s.space.q1_refined(&contacts),
+                            q1_search: bound,
+                            samples: members,
+                            contacts,
+                            ik: s.bb[b]
+                                .answer
+                                .clone()
+                                .expect("a feasible leaf has its answer"),
+                        };
+                        grasps.push(g);
+                        grasps.sort_by(|a, b| b.q1_search.total_cmp(&a.q1_search));
+                        grasps.truncate(best);
+                    }
+                    Some(false) => s.result_counts.cut_by_kinematics += 1,
+                    None => unproven = unproven.max(bound),
+                }
+            }
+        } else if s.bb[b].feasible != Some(false) {
+            // branch on the largest X^i
+            let (i, &n) = s.bb[b]
+                .nodes
+                .iter()
+                .enumerate()
+                .max_by_key(|(i, &n)| (s.tree.nodes[n].members.len(), std::cmp::Reverse(*i)))
+                .expect("a finger");
+            let (l, r) = s.tree.nodes[n]
+                .children
+                .expect("a non-leaf node has children");
+            for child in [l, r] {
+                let mut nodes_i = s.bb[b].nodes.clone();
+                nodes_i[i] = child;
+                let child_bound = s.bound(&nodes_i).min(bound);
+                let id = s.bb.len();
+                s.bb.push(BbNode {
+                    nodes: nodes_i,
+                    parent: Some(b),
+                    feasible: None,
+                    answer: None,
+                });
+                if threshold(&grasps) && child_bound <= incumbent(&grasps) {
+                    cut_by_bound += 1;
+                } else if s.out_of_reach(&s.bb[id].nodes) {
+                    s.bb[id].feasible = Some(false);
+                    s.result_counts.cut_by_kinematics += 1;
+                } else {
+                    queue.push(Open(child_bound, id));
+                }
+            }
+        } else {
+            s.result_counts.cut_by_kinematics += 1;
+        }
+        let open_bound = queue.peek().map_or(0.0, |o| o.0);
+        let inc = grasps.first().map_or(0.0, |g| g.q1_search);
+        if history.last().is_none_or(|h: &Progress| h.incumbent != inc) || nodes % 64 == 0 {
+            history.push(Progress {
+                nodes,
+                seconds: search_clock.elapsed().as_secs_f64(),
+                incumbent: inc,
+                bound: open_bound.max(inc),
+            });
+        }
+        observer.update(nodes, inc, open_bound.max(inc), s.result_counts.micp_solves);
+    }
+    let open_bound = queue.peek().map_or(0.0, |o| o.0).max(unproven);
+    let inc = grasps.first().map_or(0.0, |g| g.q1_search);
+    let status = if stopped || (unproven > 0.0 && unproven > incumbent(&grasps)) {
+        PlanStatus::Limit
+    } else if grasps.is_empty() {
+        PlanStatus::Infeasible
+    } else {
+        PlanStatus::Optimal
+    };
+    let bound = if status == PlanStatus::Limit {
+        open_bound.max(inc)
+    } else {
+        inc
+    };
+    history.push(Progress {
+        nodes,
+        seconds: search_clock.elapsed().as_secs_f64(),
+        incumbent: inc,
+        bound,
+    });
+    let total = clock.elapsed().as_secs_f64();
+    s.seconds.total = total;
+    s.seconds.search = (total - s.seconds.precompute - s.seconds.micp - s.seconds.local).max(0.0);
+    Ok(PlanResult {
+        status,
+        grasps,
+        bound,
+        nodes,
+        cut_by_bound,
+        cut_by_kinematics: s.result_counts.cut_by_kinematics,
+        micp_solves: s.result_counts.micp_solves,
+        local_hits: s.result_counts.local_hits,
+        seconds: s.seconds,
+        history,
+        samples: s.samples,
+    })
+}

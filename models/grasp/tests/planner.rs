@@ -1,0 +1,111 @@
+//! The two-level branch-and-bound: on a small case its optimum equals brute
+//! force over every tuple of distinct samples with the same exact kinematics
+//! check; an object far larger than the gripper is proven infeasible.
+
+use mixcone_grasp::metric::search_directions;
+use mixcone_grasp::{
+    plan, sample_surface, solve_grasp_ik, Contact, Gripper, IkOptions, IkRequest, Object,
+    PlanOptions, PlanStatus, SampleOptions, WrenchSpace,
+};
+
+fn small_case() -> (Object, Gripper, PlanOptions) {
+    let object = Object::load(mixcone_grasp::objects::path("prism.obj"), 1.0).unwrap();
+    let gripper = Gripper::builtin("three-finger").unwrap();
+    let options = PlanOptions {
+        points: 12,
+        cells: 2,
+        ..Default::default()
+    };
+    (object, gripper, options)
+}
+
+#[test]
+fn the_optimum_equals_brute_force_over_all_tuples() {
+    let (object, gripper, options) = small_case();
+    let result = plan(&object, &gripper, &options, &mut ()).unwrap();
+    assert_eq!(result.status, PlanStatus::Optimal);
+    let best = &result.grasps[0];
+    // brute force: every tuple of distinct samples by the same monotone
+    // metric, best first; the first that passes the kinematics check is the optimum
+    let samples = sample_surface(
+        &object,
+        &SampleOptions {
+            points: options.points,
+            seed: options.seed,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let space = WrenchSpace::new(object.centroid, object.r_max, options.mu).unwrap();
+    let dirs = search_directions(options.metric_directions);
+    let contact = |i: usize| Contact {
+        point: samples.points[i],
+        inward_normal: -samples.outward_normals[i],
+    };
+    let p = options.points;
+    let mut tuples = Vec::new();
+    for a in 0..p {
+        for b in 0..p {
+            for c in 0..p {
+                if a != b && b != c && a != c {
+                    let q = space.q1_on(&[contact(a), contact(b), contact(c)], &dirs);
+                    tuples.push((q, [a, b, c]));
+                }
+            }
+        }
+    }
+    tuples.sort_by(|x, y| y.0.total_cmp(&x.0));
+    let request = IkRequest {
+        ik: IkOptions {
+            cells: options.cells,
+            eps: options.eps,
+            ..Default::default()
+        },
+        directions: options.directions,
+        ..Default::default()
+    };
+    let mut brute = None;
+    for (q, t) in &tuples {
+        if q + 1e-12 < best.q1_search {
+            break; // below the planner's optimum: it would have to be found above
+        }
+        let contacts: Vec<Contact> = t.iter().map(|&i| contact(i)).collect();
+        let o = solve_grasp_ik(&gripper, Some(&object), &contacts, &request).unwrap();
+        if o.answer.is_some() {
+            brute = Some((*q, *t));
+            break;
+        }
+    }
+    let (q, t) = brute.expect("brute force finds a grasp at least as good");
+    assert!(
+        (q - best.q1_search).abs() < 1e-12,
+        "planner {} at {:?}, brute force {q} at {t:?}",
+        best.q1_search,
+        best.samples
+    );
+    // the answer reaches its contacts and the accounting adds up
+    assert_eq!(best.contacts.len(), 3);
+    assert!(best.q1 <= best.q1_search + 1e-12 && best.q1 > 0.0);
+    assert!(result.nodes > 0 && result.cut_by_bound > 0);
+    assert!(result.bound >= best.q1_search - 1e-12);
+}
+
+#[test]
+fn an_object_far_larger_than_the_gripper_is_infeasible() {
+    let object = Object::load(mixcone_grasp::objects::path("prism.obj"), 20.0).unwrap();
+    let gripper = Gripper::builtin("three-finger").unwrap();
+    let options = PlanOptions {
+        points: 12,
+        cells: 2,
+        ..Default::default()
+    };
+    let result = plan(&object, &gripper, &options, &mut ()).unwrap();
+    assert_eq!(
+        result.status,
+        PlanStatus::Infeasible,
+        "{:?}",
+        result.grasps.first().map(|g| &g.samples)
+    );
+    assert!(result.grasps.is_empty());
+    assert!(result.cut_by_kinematics > 0);
+}
