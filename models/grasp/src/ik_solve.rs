@@ -57,10 +57,28 @@ pub struct IkOutcome {
     pub seconds: f64,
     /// Of which in MICP solves.
     pub micp_seconds: f64,
+    /// Why the MICP ended without a proof either way (a solve stopped by a
+    /// limit or numerical trouble, or the collision loop at its cap); `answer`
+    /// is then `None` and proves nothing.
+    pub unresolved: Option<String>,
+}
+
+impl IkOutcome {
+    /// Feasibility as far as it is proven: `Some(true)` with an answer,
+    /// `Some(false)` proven infeasible, `None` unresolved.
+    pub fn feasible(&self) -> Option<bool> {
+        match (&self.answer, &self.unresolved) {
+            (Some(_), _) => Some(true),
+            (None, None) => Some(false),
+            (None, Some(_)) => None,
+        }
+    }
 }
 
 /// Solves the IK of `gripper` reaching `targets` (object coordinates), free
-/// of collisions with `object` (when given) and between fingers.
+/// of collisions with `object` (when given) and between fingers. A solve
+/// that proves nothing either way is an outcome with `unresolved` set (see
+/// [`IkOutcome::feasible`]), never an infeasible one.
 ///
 /// ```no_run
 /// use mixcone_grasp::{solve_grasp_ik, Contact, Gripper, IkRequest};
@@ -106,6 +124,7 @@ pub fn solve_node_ik(
         binaries: 0,
         seconds: 0.0,
         micp_seconds: 0.0,
+        unresolved: None,
     };
     let local = request.local.clone().map(|l| LocalOptions {
         eps: request.ik.eps,
@@ -140,7 +159,13 @@ pub fn solve_node_ik(
         let micp_clock = Instant::now();
         let solved = ik.solve_from(&request.ik, last.as_deref());
         outcome.micp_seconds += micp_clock.elapsed().as_secs_f64();
-        let solved = solved?;
+        let solved = match solved {
+            Ok(s) => s,
+            Err(e) => {
+                outcome.unresolved = Some(e.to_string());
+                break;
+            }
+        };
         outcome.binaries = ik.binaries()?;
         let Some((values, _)) = solved else {
             outcome.seconds = clock.elapsed().as_secs_f64();
@@ -171,11 +196,11 @@ pub fn solve_node_ik(
         last = Some(rows.extend_start(values, ik.model.num_vars()));
     }
     outcome.seconds = clock.elapsed().as_secs_f64();
-    if outcome.answer.is_none() {
-        return Err(GraspError::Solve {
-            what: "IK".into(),
-            message: format!("still colliding after {} MICP solves", request.max_solves),
-        });
+    if outcome.answer.is_none() && outcome.unresolved.is_none() {
+        outcome.unresolved = Some(format!(
+            "still colliding after {} MICP solves",
+            request.max_solves
+        ));
     }
     Ok(outcome)
 }

@@ -3,6 +3,8 @@
 
 use std::path::PathBuf;
 
+use nalgebra::Point3;
+
 /// The shipped objects' file names.
 pub const NAMES: &[&str] = &[
     "bunny.obj",
@@ -19,4 +21,21 @@ pub fn path(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("objects")
         .join(name)
+}
+
+/// The object built into the binary (`prism.obj`, zlib licence), so that the
+/// planner runs with no files: the mesh scaled by `scale`.
+pub fn embedded(scale: f64) -> Result<crate::Object, crate::GraspError> {
+    if !(scale.is_finite() && scale > 0.0) {
+        return Err(crate::GraspError::input(
+            "scale",
+            format!("must be a positive number, got {scale}"),
+        ));
+    }
+    let mut mesh = crate::Mesh::from_obj(include_str!("../objects/prism.obj"), "prism.obj")?;
+    for v in &mut mesh.vertices {
+        *v = Point3::from(v.coords * scale);
+    }
+    mesh.orient_outward();
+    crate::Object::from_mesh(mesh, "prism.obj (embedded)")
 }

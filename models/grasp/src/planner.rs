@@ -183,6 +183,8 @@ pub struct PlanResult {
     pub micp_solves: u64,
     /// Kinematics checks settled by the local solve.
     pub local_hits: u64,
+    /// Kinematics checks that ended without proof (never taken for infeasible).
+    pub unresolved_checks: u64,
     /// Seconds per phase.
     pub seconds: PhaseSeconds,
     /// Incumbent and bound over nodes and time.
@@ -238,6 +240,8 @@ struct Search<'a> {
     /// Per finger: how far its contact can be from the palm origin.
     reach: Vec<f64>,
     bb: Vec<BbNode>,
+    /// Kinematics checks that ended without proof.
+    unresolved: u64,
     result_counts: Counts,
     seconds: PhaseSeconds,
 }
@@ -296,7 +300,11 @@ impl Search<'_> {
     }
 
     /// The kinematics check of one BBNode (Algorithm 4 with the local solve first).
-    fn check(&mut self, b: usize, warm: Option<&IkAnswer>) -> Result<Option<IkAnswer>, GraspError> {
+    fn check(
+        &mut self,
+        b: usize,
+        warm: Option<&IkAnswer>,
+    ) -> Result<Result<Option<IkAnswer>, String>, GraspError> {
         let targets: Vec<FingerTarget> = self.bb[b]
             .nodes
             .iter()
@@ -315,7 +323,10 @@ impl Search<'_> {
         }
         self.seconds.micp += outcome.micp_seconds;
         self.seconds.local += outcome.seconds - outcome.micp_seconds;
-        Ok(outcome.answer)
+        Ok(match outcome.unresolved {
+            Some(why) if outcome.answer.is_none() => Err(why),
+            _ => Ok(outcome.answer),
+        })
     }
 
     /// Algorithm 2 from leaf `b`: `Some(true)` feasible, `Some(false)`
@@ -341,7 +352,10 @@ impl Search<'_> {
                 self.bb[c].feasible = Some(true);
                 self.bb[c].answer = child_answer.clone();
             } else {
-                match self.check(c, child_answer.as_ref()) {
+                match self
+                    .check(c, child_answer.as_ref())
+                    .unwrap_or_else(|e| Err(e.to_string()))
+                {
                     Ok(Some(a)) => {
                         self.bb[c].feasible = Some(true);
                         self.bb[c].answer = Some(a.clone());
@@ -353,6 +367,7 @@ impl Search<'_> {
                     }
                     Err(_) => {
                         // no proof: stop here, the leaf stays unknown
+                        self.unresolved += 1;
                         return if c == b { None } else { self.bb[b].feasible };
                     }
                 }
@@ -429,6 +444,7 @@ pub fn plan(
         },
         reach: (0..k).map(|f| gripper.tip_reach(f)).collect(),
         bb: Vec::new(),
+        unresolved: 0,
         result_counts: Counts::default(),
         seconds: PhaseSeconds::default(),
     };
@@ -594,6 +610,7 @@ pub fn plan(
         cut_by_kinematics: s.result_counts.cut_by_kinematics,
         micp_solves: s.result_counts.micp_solves,
         local_hits: s.result_counts.local_hits,
+        unresolved_checks: s.unresolved,
         seconds: s.seconds,
         history,
         samples: s.samples,

@@ -347,3 +347,46 @@ fn ik_proves_targets_beyond_reach_infeasible_with_both_formulations() {
     assert_eq!(code, 2);
     assert!(err.contains("own degree of freedom"), "{err}");
 }
+
+#[test]
+fn plan_prints_the_contract_keys_and_writes_its_files() {
+    // the embedded object scaled far beyond the hand: proven infeasible at once
+    let out = temp("plan-out");
+    let out = out.to_str().unwrap();
+    let v = json(&[
+        "plan", "--points", "12", "--cells", "2", "--scale", "20", "--quiet", "--json", "--out",
+        out,
+    ]);
+    for key in [
+        "status",
+        "q1",
+        "q1_search",
+        "joints",
+        "gripper_pose",
+        "contacts",
+        "nodes",
+        "cut_by_bound",
+        "cut_by_kinematics",
+        "micp_solves",
+        "local_hits",
+        "seconds",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    assert_eq!(v["status"], "infeasible");
+    assert!(v["q1"].is_null() && v["joints"].is_null());
+    assert!(v["cut_by_kinematics"].as_u64().unwrap() > 0);
+    for phase in ["precompute", "search", "micp", "local", "total"] {
+        assert!(v["seconds"][phase].as_f64().unwrap() >= 0.0, "{phase}");
+    }
+    let written: Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{out}/result.json")).unwrap())
+            .unwrap();
+    assert_eq!(written["status"], "infeasible");
+    let svg = std::fs::read_to_string(format!("{out}/convergence.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("polyline"));
+    // bad options are one-line errors
+    let (code, _, err) = run(&["plan", "--points", "2"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("one sample per finger"), "{err}");
+}

@@ -71,9 +71,18 @@ fn the_optimum_equals_brute_force_over_all_tuples() {
         }
         let contacts: Vec<Contact> = t.iter().map(|&i| contact(i)).collect();
         let o = solve_grasp_ik(&gripper, Some(&object), &contacts, &request).unwrap();
-        if o.answer.is_some() {
-            brute = Some((*q, *t));
-            break;
+        match o.feasible() {
+            Some(true) => {
+                brute = Some((*q, *t));
+                break;
+            }
+            Some(false) => {}
+            // an unresolved check above the optimum would make the planner's proof void
+            None => assert!(
+                *q <= best.q1_search + 1e-12 || result.unresolved_checks > 0,
+                "unresolved {t:?} at {q}: {:?}",
+                o.unresolved
+            ),
         }
     }
     let (q, t) = brute.expect("brute force finds a grasp at least as good");

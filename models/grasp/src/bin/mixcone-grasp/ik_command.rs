@@ -74,6 +74,12 @@ pub fn ik(args: &IkArgs) -> Result<String, GraspError> {
             ..Default::default()
         };
         let o = solve_grasp_ik(&g, object.as_ref(), &targets, &request)?;
+        if let (None, Some(why)) = (&o.answer, &o.unresolved) {
+            return Err(GraspError::Solve {
+                what: "IK".into(),
+                message: format!("no proof either way: {why}"),
+            });
+        }
         let binaries = if o.micp_solves > 0 {
             o.binaries
         } else {

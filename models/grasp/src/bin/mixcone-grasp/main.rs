@@ -7,12 +7,17 @@
 //! mixcone-grasp fk     --gripper NAME|PATH --joints a,b,c,...|mid|random:SEED [--json]
 //! mixcone-grasp ik     --gripper NAME|PATH --targets FILE [--cells N] [--formulation ours|dai]
 //!                      [--backend bnb|oa] [--json] [--export FILE.cbf] [--object PATH [--scale S]]
+//! mixcone-grasp plan   [--object PATH] [--scale S] [--gripper NAME|PATH] [--points P] [--cells N]
+//!                      [--directions S] [--eps E] [--time-limit T] [--node-limit K] [--q-threshold Q]
+//!                      [--best K] [--seed K] [--out DIR] [--json]
 //! ```
 //! Bad files or arguments: a one-line error and exit code 2.
 
 mod commands;
 mod ik_command;
 mod output;
+mod plan_command;
+mod render;
 
 use std::process::ExitCode;
 
@@ -104,6 +109,64 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The globally optimal grasp (two-level branch-and-bound); with no
+    /// arguments it plans the embedded prism with the 3-finger gripper.
+    Plan {
+        /// OBJ or STL mesh file (default: the embedded prism).
+        #[arg(long)]
+        object: Option<String>,
+        /// Multiplies the object's coordinates.
+        #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+        scale: f64,
+        /// A built-in gripper (three-finger, three-finger-small, barrett) or a gripper file.
+        #[arg(long, default_value = "three-finger")]
+        gripper: String,
+        /// Surface samples, P.
+        #[arg(long, default_value_t = 100)]
+        points: usize,
+        /// Grid cells per axis of the IK MICP, N.
+        #[arg(long, default_value_t = 8)]
+        cells: usize,
+        /// Separating directions per colliding pair, S.
+        #[arg(long, default_value_t = 8)]
+        directions: usize,
+        /// Normal threshold eps (squared chord).
+        #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
+        eps: f64,
+        /// Friction coefficient.
+        #[arg(long, default_value_t = mixcone_grasp::DEFAULT_MU, allow_hyphen_values = true)]
+        mu: f64,
+        /// Wall-clock limit in seconds.
+        #[arg(long)]
+        time_limit: Option<f64>,
+        /// Most BBNodes.
+        #[arg(long)]
+        node_limit: Option<u64>,
+        /// Stop at the first grasp whose Q1 (search) reaches this.
+        #[arg(long)]
+        q_threshold: Option<f64>,
+        /// How many best distinct grasps to keep.
+        #[arg(long, default_value_t = 1)]
+        best: usize,
+        /// Seed of the sampling.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// The mixed-integer conic algorithm of the IK.
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: MicpBackend,
+        /// Skips the local exact solve before each MICP.
+        #[arg(long)]
+        no_local: bool,
+        /// Writes result.json, grasp.svg, convergence.svg and scene.obj here.
+        #[arg(long)]
+        out: Option<String>,
+        /// No progress line.
+        #[arg(long)]
+        quiet: bool,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Inverse kinematics: the gripper's fingertips on given object points
     /// (a local exact solve first, then the MICP with lazy collision rows).
     Ik {
@@ -169,6 +232,14 @@ enum MicpBackend {
     Oa,
 }
 
+fn algorithm(b: MicpBackend) -> mixcone_grasp::MicpAlgorithm {
+    match b {
+        MicpBackend::Auto => mixcone_grasp::MicpAlgorithm::Auto,
+        MicpBackend::Bnb => mixcone_grasp::MicpAlgorithm::Bnb,
+        MicpBackend::Oa => mixcone_grasp::MicpAlgorithm::Oa,
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -195,6 +266,48 @@ fn main() -> ExitCode {
             joints,
             json,
         } => commands::fk(&gripper, &joints, json),
+        Command::Plan {
+            object,
+            scale,
+            gripper,
+            points,
+            cells,
+            directions,
+            eps,
+            mu,
+            time_limit,
+            node_limit,
+            q_threshold,
+            best,
+            seed,
+            backend,
+            no_local,
+            out,
+            quiet,
+            json,
+        } => plan_command::plan_command(&plan_command::PlanArgs {
+            object,
+            scale,
+            gripper,
+            options: mixcone_grasp::PlanOptions {
+                points,
+                seed,
+                cells,
+                directions,
+                eps,
+                mu,
+                time_limit,
+                node_limit,
+                q_threshold,
+                best,
+                local: !no_local,
+                algorithm: algorithm(backend),
+                ..Default::default()
+            },
+            out,
+            json,
+            quiet,
+        }),
         Command::Ik {
             gripper,
             targets,
@@ -216,11 +329,7 @@ fn main() -> ExitCode {
             cells,
             eps,
             dai: matches!(formulation, Formulation::Dai),
-            algorithm: match backend {
-                MicpBackend::Auto => mixcone_grasp::MicpAlgorithm::Auto,
-                MicpBackend::Bnb => mixcone_grasp::MicpAlgorithm::Bnb,
-                MicpBackend::Oa => mixcone_grasp::MicpAlgorithm::Oa,
-            },
+            algorithm: algorithm(backend),
             export,
             local: !no_local,
             directions,

@@ -1,0 +1,180 @@
+//! `mixcone-grasp plan`: the planner with a progress line, a result JSON,
+//! pictures and the scene.
+
+use std::io::{IsTerminal, Write as _};
+use std::path::PathBuf;
+use std::time::Instant;
+
+use mixcone_grasp::{plan, GraspError, Gripper, Object, PlanObserver, PlanOptions, PlanResult};
+use serde_json::{json, Value};
+
+use crate::commands::pretty;
+use crate::output::{point, vector};
+use crate::render;
+
+/// The `plan` command's settings.
+pub struct PlanArgs {
+    pub object: Option<String>,
+    pub scale: f64,
+    pub gripper: String,
+    pub options: PlanOptions,
+    pub out: Option<String>,
+    pub json: bool,
+    pub quiet: bool,
+}
+
+/// The progress line on stderr: redrawn in place on a terminal, one line a second otherwise.
+struct ProgressLine {
+    clock: Instant,
+    last: f64,
+    terminal: bool,
+    quiet: bool,
+}
+
+impl PlanObserver for ProgressLine {
+    fn update(&mut self, nodes: u64, incumbent: f64, bound: f64, micp_solves: u64) {
+        let now = self.clock.elapsed().as_secs_f64();
+        let every = if self.terminal { 0.2 } else { 1.0 };
+        if self.quiet || now - self.last < every {
+            return;
+        }
+        self.last = now;
+        let gap = if incumbent > 0.0 {
+            format!("{:.2}%", 100.0 * (bound - incumbent) / incumbent)
+        } else {
+            "inf".to_string()
+        };
+        let line = format!(
+            "nodes {nodes} | incumbent Q1 {incumbent:.5} | bound {bound:.5} | gap {gap} | MICP solves {micp_solves} | {now:.1} s"
+        );
+        let mut err = std::io::stderr();
+        if self.terminal {
+            let _ = write!(err, "\r\x1b[2K{line}");
+        } else {
+            let _ = writeln!(err, "{line}");
+        }
+        let _ = err.flush();
+    }
+}
+
+fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
+    let best = r.grasps.first();
+    let pose = best.map(|g| {
+        let (rot, t) = g.gripper_pose();
+        let m = rot.matrix();
+        json!({
+            "rotation": (0..3).map(|i| json!([m[(i, 0)], m[(i, 1)], m[(i, 2)]])).collect::<Vec<_>>(),
+            "translation": vector(&t),
+        })
+    });
+    let grasps: Vec<Value> = r
+        .grasps
+        .iter()
+        .map(|g| {
+            json!({
+                "q1": g.q1, "q1_search": g.q1_search, "joints": g.ik.joints, "samples": g.samples,
+                "contacts": {
+                    "points": g.contacts.iter().map(|c| point(&c.point)).collect::<Vec<_>>(),
+                    "inward_normals": g.contacts.iter().map(|c| vector(&c.inward_normal)).collect::<Vec<_>>(),
+                },
+            })
+        })
+        .collect();
+    json!({
+        "status": r.status.as_str(),
+        "q1": best.map(|g| g.q1),
+        "q1_search": best.map(|g| g.q1_search),
+        "bound": r.bound,
+        "joints": best.map(|g| g.ik.joints.clone()),
+        "gripper_pose": pose,
+        "contacts": best.map(|g| json!({
+            "points": g.contacts.iter().map(|c| point(&c.point)).collect::<Vec<_>>(),
+            "inward_normals": g.contacts.iter().map(|c| vector(&c.inward_normal)).collect::<Vec<_>>(),
+        })),
+        "nodes": r.nodes,
+        "cut_by_bound": r.cut_by_bound,
+        "cut_by_kinematics": r.cut_by_kinematics,
+        "micp_solves": r.micp_solves,
+        "local_hits": r.local_hits,
+        "unresolved_checks": r.unresolved_checks,
+        "seconds": {
+            "precompute": r.seconds.precompute,
+            "search": r.seconds.search,
+            "micp": r.seconds.micp,
+            "local": r.seconds.local,
+            "total": r.seconds.total,
+        },
+        "grasps": grasps,
+        "object": object,
+        "gripper": gripper,
+    })
+}
+
+pub fn plan_command(args: &PlanArgs) -> Result<String, GraspError> {
+    let (object, object_name) = match &args.object {
+        Some(path) => (Object::load(path, args.scale)?, path.clone()),
+        None => (
+            mixcone_grasp::objects::embedded(args.scale)?,
+            "prism.obj (embedded)".to_string(),
+        ),
+    };
+    let gripper = Gripper::named_or_file(&args.gripper)?;
+    let mut progress = ProgressLine {
+        clock: Instant::now(),
+        last: 0.0,
+        terminal: std::io::stderr().is_terminal(),
+        quiet: args.quiet,
+    };
+    let result = plan(&object, &gripper, &args.options, &mut progress)?;
+    if progress.terminal && !args.quiet {
+        eprintln!();
+    }
+    let v = result_json(&result, &object_name, &gripper.name);
+    if let Some(dir) = &args.out {
+        write_outputs(dir, &v, &result, &object, &gripper)?;
+    }
+    Ok(if args.json {
+        pretty(&v)
+    } else {
+        let best = result.grasps.first();
+        format!(
+            "{}: Q1 {} (search {}), {} nodes ({} cut by bound, {} by kinematics), {} MICP solves, {} local hits, {:.2} s{}",
+            result.status.as_str(),
+            best.map_or("-".into(), |g| format!("{:.5}", g.q1)),
+            best.map_or("-".into(), |g| format!("{:.5}", g.q1_search)),
+            result.nodes,
+            result.cut_by_bound,
+            result.cut_by_kinematics,
+            result.micp_solves,
+            result.local_hits,
+            result.seconds.total,
+            args.out.as_ref().map_or(String::new(), |d| format!("; wrote {d}/result.json and pictures")),
+        )
+    })
+}
+
+fn write_outputs(
+    dir: &str,
+    v: &Value,
+    result: &PlanResult,
+    object: &Object,
+    gripper: &Gripper,
+) -> Result<(), GraspError> {
+    let dir = PathBuf::from(dir);
+    let io = |path: &PathBuf, e: std::io::Error| GraspError::Io {
+        path: path.display().to_string(),
+        source: e,
+    };
+    std::fs::create_dir_all(&dir).map_err(|e| io(&dir, e))?;
+    let write = |name: &str, text: &str| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(|e| io(&path, e))
+    };
+    write("result.json", &pretty(v))?;
+    write("convergence.svg", &render::convergence_svg(&result.history))?;
+    if let Some(best) = result.grasps.first() {
+        write("grasp.svg", &render::grasp_svg(object, gripper, best))?;
+        write("scene.obj", &render::scene_obj(object, gripper, best))?;
+    }
+    Ok(())
+}
