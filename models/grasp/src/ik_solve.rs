@@ -21,7 +21,7 @@ pub struct IkRequest {
     pub local: Option<LocalOptions>,
     /// Separating directions per colliding pair, S (default 8).
     pub directions: usize,
-    /// Most MICP solves of the collision loop (default 30); more is an error.
+    /// Most MICP solves of the collision loop (default 10); beyond it the check is unresolved.
     pub max_solves: usize,
 }
 
@@ -31,7 +31,7 @@ impl Default for IkRequest {
             ik: IkOptions::default(),
             local: Some(LocalOptions::default()),
             directions: 8,
-            max_solves: 30,
+            max_solves: 10,
         }
     }
 }

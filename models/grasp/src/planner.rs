@@ -37,7 +37,7 @@ use crate::{
 
 /// The planner's options; the defaults are the paper's (P = 100, N = 8, S = 8, eps = 0.05, Q1).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct PlanOptions {
     /// Surface samples, P.
     pub points: usize,

@@ -390,3 +390,62 @@ fn plan_prints_the_contract_keys_and_writes_its_files() {
     assert_eq!(code, 2);
     assert!(err.contains("one sample per finger"), "{err}");
 }
+
+#[test]
+fn batch_shards_cover_every_job_once_and_resume() {
+    let dir = temp("batch");
+    std::fs::create_dir_all(&dir).unwrap();
+    let manifest = dir.join("manifest.json");
+    // oversized objects: each job is proven infeasible in milliseconds
+    let jobs: Vec<Value> = (0..5)
+        .map(|k| {
+            serde_json::json!({
+                "id": format!("job{k}"),
+                "scale": 20.0 + k as f64,
+                "options": {"points": 12, "cells": 2, "seed": k},
+            })
+        })
+        .collect();
+    std::fs::write(&manifest, serde_json::json!({ "jobs": jobs }).to_string()).unwrap();
+    let m = manifest.to_str().unwrap();
+    let mut seen = Vec::new();
+    for shard in ["0/2", "1/2"] {
+        let out = dir.join(format!("out-{}.jsonl", &shard[..1]));
+        let o = out.to_str().unwrap();
+        let (code, text, err) = run(&["batch", m, "--shard", shard, "--out", o, "--threads", "2"]);
+        assert_eq!(code, 0, "{err}");
+        assert!(text.contains("run"), "{text}");
+        let lines: Vec<Value> = std::fs::read_to_string(&out)
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        for l in &lines {
+            assert_eq!(l["status"], "infeasible", "{l}");
+            seen.push(l["id"].as_str().unwrap().to_string());
+        }
+        // a second run finds every job done and appends nothing
+        let (code, text, _) = run(&["batch", m, "--shard", shard, "--out", o]);
+        assert_eq!(code, 0);
+        assert!(
+            text.contains(&format!("{} already done, 0 run", lines.len())),
+            "{text}"
+        );
+        assert_eq!(
+            std::fs::read_to_string(&out).unwrap().lines().count(),
+            lines.len()
+        );
+    }
+    seen.sort();
+    assert_eq!(seen, ["job0", "job1", "job2", "job3", "job4"]);
+    // bad shard specs and manifests are one-line errors
+    for shard in ["2/2", "x", "1/0"] {
+        let (code, _, err) = run(&["batch", m, "--shard", shard]);
+        assert_eq!(code, 2, "{shard}");
+        assert!(err.contains("--shard"), "{err}");
+    }
+    std::fs::write(&manifest, r#"{"jobs": [{"options": {"pointz": 3}}]}"#).unwrap();
+    let (code, _, err) = run(&["batch", m]);
+    assert_eq!(code, 2);
+    assert!(err.contains("pointz"), "{err}");
+}

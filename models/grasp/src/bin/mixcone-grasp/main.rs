@@ -10,9 +10,11 @@
 //! mixcone-grasp plan   [--object PATH] [--scale S] [--gripper NAME|PATH] [--points P] [--cells N]
 //!                      [--directions S] [--eps E] [--time-limit T] [--node-limit K] [--q-threshold Q]
 //!                      [--best K] [--seed K] [--out DIR] [--json]
+//! mixcone-grasp batch  MANIFEST --shard i/n [--out FILE.jsonl] [--threads T]
 //! ```
 //! Bad files or arguments: a one-line error and exit code 2.
 
+mod batch_command;
 mod commands;
 mod ik_command;
 mod output;
@@ -167,6 +169,21 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Plans every job of a manifest in shard i of n (job k when k mod n = i),
+    /// one JSON line per job, skipping jobs already in the output.
+    Batch {
+        /// JSON file with "jobs": [{"id", "object", "scale", "gripper", "options"}, ...].
+        manifest: String,
+        /// This process's shard, i/n with 0 <= i < n.
+        #[arg(long, default_value = "0/1")]
+        shard: String,
+        /// JSON-lines output (default batch-i-of-n.jsonl), appended to.
+        #[arg(long)]
+        out: Option<String>,
+        /// Jobs run in parallel (default: one per core).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// Inverse kinematics: the gripper's fingertips on given object points
     /// (a local exact solve first, then the MICP with lazy collision rows).
     Ik {
@@ -308,6 +325,12 @@ fn main() -> ExitCode {
             json,
             quiet,
         }),
+        Command::Batch {
+            manifest,
+            shard,
+            out,
+            threads,
+        } => batch_command::batch(&manifest, &shard, out.as_deref(), threads),
         Command::Ik {
             gripper,
             targets,

@@ -57,7 +57,7 @@ impl PlanObserver for ProgressLine {
     }
 }
 
-fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
+pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
     let best = r.grasps.first();
     let pose = best.map(|g| {
         let (rot, t) = g.gripper_pose();

@@ -180,6 +180,9 @@ pub fn grasp_svg(object: &Object, g: &Gripper, grasp: &Grasp) -> String {
     out
 }
 
+/// What a convergence panel puts on its x axis.
+type XAxis = fn(&Progress) -> f64;
+
 /// Incumbent and bound over BBNodes (left) and seconds (right), as in the paper's Fig. 5.
 pub fn convergence_svg(history: &[Progress]) -> String {
     let (w, h, pad) = (360.0, 240.0, 40.0);
@@ -192,8 +195,7 @@ pub fn convergence_svg(history: &[Progress]) -> String {
         2.0 * w,
         h
     );
-    let panels: [(&str, fn(&Progress) -> f64); 2] =
-        [("BBNodes", |p| p.nodes as f64), ("seconds", |p| p.seconds)];
+    let panels: [(&str, XAxis); 2] = [("BBNodes", |p| p.nodes as f64), ("seconds", |p| p.seconds)];
     for (k, (label, x_of)) in panels.iter().enumerate() {
         let ox = k as f64 * w;
         let xmax = history.iter().map(x_of).fold(1e-12, f64::max);
