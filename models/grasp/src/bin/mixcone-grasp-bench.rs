@@ -3,6 +3,8 @@
 //!
 //! ```text
 //! mixcone-grasp-bench ik-table2 [--trials 30] [--cells 2,4,8] [--time-limit 60] [--out docs/results/ik-table2.md]
+//! mixcone-grasp-bench table3 [--points 100 --cells 8 --time-limit 600] [--objects a.obj,...] [--grippers three-finger,barrett] [--size 0.06]
+//! mixcone-grasp-bench scale  [--points 100 --cells 8 --time-limit 600] [--object duck_vhacd.obj] [--factors 1,2,4,8]
 //! ```
 //! `ik-table2` is the seed paper's Table II: random IK trials with the
 //! 3-finger gripper (targets by forward kinematics of a random collision-free
@@ -17,7 +19,10 @@ use std::time::Instant;
 use clap::{Parser, Subcommand};
 use mixcone_grasp::collision::random_free_configuration;
 use mixcone_grasp::rng::SplitMix64;
-use mixcone_grasp::{rotation, Contact, DaiModel, Gripper, IkModel, IkOptions, MicpAlgorithm};
+use mixcone_grasp::{
+    plan, rotation, Contact, DaiModel, Gripper, IkModel, IkOptions, MicpAlgorithm, Object,
+    PlanOptions,
+};
 use nalgebra::Vector3;
 
 #[derive(Parser)]
@@ -50,6 +55,167 @@ enum Command {
         #[arg(long, default_value = "docs/results/ik-table2.md")]
         out: String,
     },
+    /// Table III: the planner on every object (scaled to the gripper) with each gripper.
+    Table3 {
+        #[command(flatten)]
+        plan: PlanArgs,
+        /// Objects (file names in models/grasp/objects or paths).
+        #[arg(
+            long,
+            value_delimiter = ',',
+            default_value = "bunny.obj,cylinder.obj,duck_vhacd.obj,mug.obj,prism.obj,teddy2_VHACD_CHs.obj,torus.obj"
+        )]
+        objects: Vec<String>,
+        /// Grippers.
+        #[arg(long, value_delimiter = ',', default_value = "three-finger,barrett")]
+        grippers: Vec<String>,
+        /// Each object is scaled so that its r_max is this (metres).
+        #[arg(long, default_value_t = 0.06)]
+        size: f64,
+        /// Where the table goes.
+        #[arg(long, default_value = "docs/results/planner-table3.md")]
+        out: String,
+    },
+    /// Fig. 6: one object scaled by each factor (Q1 falls; infeasible once too large).
+    Scale {
+        #[command(flatten)]
+        plan: PlanArgs,
+        /// The object.
+        #[arg(long, default_value = "duck_vhacd.obj")]
+        object: String,
+        /// The gripper.
+        #[arg(long, default_value = "three-finger")]
+        gripper: String,
+        /// r_max of the object at factor 1 (metres).
+        #[arg(long, default_value_t = 0.04)]
+        size: f64,
+        /// The factors.
+        #[arg(long, value_delimiter = ',', default_value = "1,2,4,8")]
+        factors: Vec<f64>,
+        /// Where the table goes.
+        #[arg(long, default_value = "docs/results/planner-scale.md")]
+        out: String,
+    },
+}
+
+/// The planner's settings shared by the planner benches.
+#[derive(clap::Args, Clone)]
+struct PlanArgs {
+    /// Surface samples, P.
+    #[arg(long, default_value_t = 100)]
+    points: usize,
+    /// Grid cells, N.
+    #[arg(long, default_value_t = 8)]
+    cells: usize,
+    /// Separating directions, S.
+    #[arg(long, default_value_t = 8)]
+    directions: usize,
+    /// Seconds per plan.
+    #[arg(long, default_value_t = 600.0)]
+    time_limit: f64,
+}
+
+impl PlanArgs {
+    fn options(&self) -> PlanOptions {
+        PlanOptions {
+            points: self.points,
+            cells: self.cells,
+            directions: self.directions,
+            time_limit: Some(self.time_limit),
+            ..Default::default()
+        }
+    }
+
+    fn describe(&self) -> String {
+        format!(
+            "--points {} --cells {} --directions {} --time-limit {}",
+            self.points, self.cells, self.directions, self.time_limit
+        )
+    }
+}
+
+/// An object file by shipped name or path, scaled so that its r_max is `size`.
+fn object_at(name: &str, size: f64) -> Result<Object, String> {
+    let path = if std::path::Path::new(name).exists() {
+        std::path::PathBuf::from(name)
+    } else {
+        mixcone_grasp::objects::path(name)
+    };
+    let unit = Object::load(&path, 1.0).map_err(|e| e.to_string())?;
+    Object::load(&path, size / unit.r_max).map_err(|e| e.to_string())
+}
+
+fn plan_row(object: &Object, gripper: &Gripper, options: &PlanOptions) -> Result<String, String> {
+    let r = plan(object, gripper, options, &mut ()).map_err(|e| e.to_string())?;
+    let best = r.grasps.first();
+    Ok(format!(
+        "{} | {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.0}% |",
+        r.status.as_str(),
+        best.map_or("-".into(), |g| format!("{:.4}", g.q1)),
+        best.map_or("-".into(), |g| format!("{:.4}", g.q1_search)),
+        r.nodes,
+        r.micp_solves,
+        r.unresolved_checks,
+        r.seconds.micp,
+        r.seconds.total,
+        100.0 * r.seconds.micp / r.seconds.total.max(1e-9),
+    ))
+}
+
+const PLAN_HEADER: &str = "status | Q1 | Q1 (search) | nodes | MICP solves | unresolved | MICP s | total s | share in MICP |";
+
+fn write_table(out: &str, table: &str) -> Result<(), String> {
+    if let Some(dir) = std::path::Path::new(out).parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    std::fs::write(out, table).map_err(|e| format!("{out}: {e}"))?;
+    print!("{table}");
+    Ok(())
+}
+
+fn table3(
+    plan_args: &PlanArgs,
+    objects: &[String],
+    grippers: &[String],
+    size: f64,
+    out: &str,
+) -> Result<(), String> {
+    let mut t = format!(
+        "# The planner per object (the seed paper's Table III)\n\nWritten by `mixcone-grasp-bench table3 {} --size {size}` (release build). Each object scaled to r_max = {size} m. Status `limit`: stopped by the time limit (Q1 is then the best found, not proven).\n\n| object | gripper | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+        plan_args.describe()
+    );
+    for o in objects {
+        let object = object_at(o, size)?;
+        for g in grippers {
+            let gripper = Gripper::named_or_file(g).map_err(|e| e.to_string())?;
+            let row = plan_row(&object, &gripper, &plan_args.options())?;
+            eprintln!("{o} {g}: {row}");
+            writeln!(t, "| {o} | {g} | {row}").unwrap();
+        }
+    }
+    write_table(out, &t)
+}
+
+fn scale_table(
+    plan_args: &PlanArgs,
+    object: &str,
+    gripper: &str,
+    size: f64,
+    factors: &[f64],
+    out: &str,
+) -> Result<(), String> {
+    let g = Gripper::named_or_file(gripper).map_err(|e| e.to_string())?;
+    let mut t = format!(
+        "# One object scaled (the seed paper's Fig. 6)\n\nWritten by `mixcone-grasp-bench scale {} --object {object} --gripper {gripper} --size {size}` (release build). r_max at factor 1: {size} m.\n\n| factor | r_max m | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+        plan_args.describe()
+    );
+    for &f in factors {
+        let o = object_at(object, size * f)?;
+        let row = plan_row(&o, &g, &plan_args.options())?;
+        eprintln!("x{f}: {row}");
+        writeln!(t, "| {f} | {:.3} | {row}", o.r_max).unwrap();
+    }
+    write_table(out, &t)
 }
 
 /// One column of the table: a formulation with an algorithm.
@@ -230,6 +396,21 @@ fn main() -> ExitCode {
             gripper,
             out,
         } => ik_table2(trials, &cells, time_limit, &gripper, &out),
+        Command::Table3 {
+            plan,
+            objects,
+            grippers,
+            size,
+            out,
+        } => table3(&plan, &objects, &grippers, size, &out),
+        Command::Scale {
+            plan,
+            object,
+            gripper,
+            size,
+            factors,
+            out,
+        } => scale_table(&plan, &object, &gripper, size, &factors, &out),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
