@@ -249,9 +249,26 @@ impl IkModel {
         let r_entry = |i: usize, j: usize| {
             rotation_grid.interpolate(|w| rotation::exp(&Vector3::new(w[0], w[1], w[2]))[(i, j)])
         };
-        let r: Vec<Vec<LinExpr>> = (0..3)
-            .map(|i| (0..3).map(|j| r_entry(i, j)).collect())
-            .collect();
+        // Every interpolated quantity gets a variable of its own, defined by
+        // one row: the cones and the outer approximation's cuts then touch a
+        // few variables instead of every grid weight (dense cuts made the
+        // masters slow).
+        let named =
+            |m: &mut Model, name: String, e: LinExpr, bound: f64| -> Result<LinExpr, GraspError> {
+                let v = m
+                    .add_var(VarDef::continuous().bounds(-bound, bound).named(name))
+                    .map_err(err)?;
+                m.add((LinExpr::from(v) - e).equals(0.0)).map_err(err)?;
+                Ok(LinExpr::from(v))
+            };
+        let mut r: Vec<Vec<LinExpr>> = Vec::with_capacity(3);
+        for i in 0..3 {
+            let mut row = Vec::with_capacity(3);
+            for j in 0..3 {
+                row.push(named(&mut m, format!("R{i}{j}"), r_entry(i, j), 1.0)?);
+            }
+            r.push(row);
+        }
         // Eqs. 1-2: each finger's tip over the grid of its joint ranges
         let mid = gripper.mid();
         let mut finger_grids = Vec::with_capacity(k);
@@ -306,6 +323,20 @@ impl IkModel {
                         (0..3).map(|c| LinExpr::from(nv[c])).collect(),
                     )
                 }
+            };
+            let (tip, normal) = match &grid {
+                Some(_) => {
+                    let mut tip_vars = Vec::with_capacity(3);
+                    let mut normal_vars = Vec::with_capacity(3);
+                    for (c, e) in tip.into_iter().enumerate() {
+                        tip_vars.push(named(&mut m, format!("tip{f}_{c}"), e, f64::INFINITY)?);
+                    }
+                    for (c, e) in normal.into_iter().enumerate() {
+                        normal_vars.push(named(&mut m, format!("normal{f}_{c}"), e, 1.0)?);
+                    }
+                    (tip_vars, normal_vars)
+                }
+                None => (tip, normal),
             };
             finger_grids.push((dofs, grid, tip, normal));
         }

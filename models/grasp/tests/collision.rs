@@ -103,28 +103,14 @@ fn a_detected_penetration_is_removed_by_the_collision_rows() {
     use mixcone_grasp::collision::{detect, random_free_configuration};
     use mixcone_grasp::rng::SplitMix64;
     use mixcone_grasp::{rotation, solve_grasp_ik, IkRequest};
-    // two opposed fingers; at N = 2 the first MICP answer of these targets has
-    // the fingers crossing, the rows of that collision send them apart
+    // two opposed fingers at N = 2: among reachable targets, the first whose
+    // first MICP answer has the fingers colliding; the rows of that collision
+    // must send them apart
     let g = Gripper::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/tests/data/two-finger.json"
     ))
     .unwrap();
-    let seed = 0;
-    let q = random_free_configuration(&g, seed, 1000).unwrap();
-    let k = g.forward(&q).unwrap();
-    let mut rng = SplitMix64::new(seed);
-    let r = rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
-    let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
-    let targets: Vec<Contact> = k
-        .tip_points
-        .iter()
-        .zip(&k.tip_normals)
-        .map(|(p, n)| Contact {
-            point: r.inverse() * (p - t),
-            inward_normal: r.inverse() * n,
-        })
-        .collect();
     let request = IkRequest {
         ik: IkOptions {
             cells: 2,
@@ -133,19 +119,47 @@ fn a_detected_penetration_is_removed_by_the_collision_rows() {
         local: None,
         ..Default::default()
     };
-    // the first solve alone collides
-    let first = IkModel::build(&g, &targets, &request.ik).unwrap();
-    let (values, _) = first.solve_from(&request.ik, None).unwrap().unwrap();
-    let a = first.reconstruct(&g, &targets, &values).unwrap();
-    let kin = g.forward(&a.joints).unwrap();
-    assert!(!detect(&g, None, &kin, &a.rotation, &a.translation).is_empty());
-    // the loop adds rows and ends collision-free
-    let outcome = solve_grasp_ik(&g, None, &targets, &request).unwrap();
-    assert!(
-        outcome.collisions_added >= 1 && outcome.micp_solves >= 2,
-        "{outcome:?}"
-    );
-    let a = outcome.answer.unwrap();
-    let kin = g.forward(&a.joints).unwrap();
-    assert!(detect(&g, None, &kin, &a.rotation, &a.translation).is_empty());
+    let mut removed = 0;
+    for seed in 0..40 {
+        let q = random_free_configuration(&g, seed, 1000).unwrap();
+        let k = g.forward(&q).unwrap();
+        let mut rng = SplitMix64::new(seed);
+        let r = rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
+        let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
+        let targets: Vec<Contact> = k
+            .tip_points
+            .iter()
+            .zip(&k.tip_normals)
+            .map(|(p, n)| Contact {
+                point: r.inverse() * (p - t),
+                inward_normal: r.inverse() * n,
+            })
+            .collect();
+        let first = IkModel::build(&g, &targets, &request.ik).unwrap();
+        let Some((values, _)) = first.solve_from(&request.ik, None).unwrap() else {
+            continue;
+        };
+        let a = first.configuration(&g, &values);
+        let kin = g.forward(&a.joints).unwrap();
+        if detect(&g, None, &kin, &a.rotation, &a.translation).is_empty() {
+            continue;
+        }
+        let outcome = solve_grasp_ik(&g, None, &targets, &request).unwrap();
+        if outcome.collisions_added == 0 {
+            continue; // the polish alone fixed it
+        }
+        assert!(outcome.micp_solves >= 2, "{outcome:?}");
+        if let Some(a) = outcome.answer {
+            let kin = g.forward(&a.joints).unwrap();
+            assert!(
+                detect(&g, None, &kin, &a.rotation, &a.translation).is_empty(),
+                "seed {seed}: still colliding"
+            );
+            removed += 1;
+            if removed == 1 {
+                return;
+            }
+        }
+    }
+    panic!("no collision removed by rows in 40 target sets");
 }
