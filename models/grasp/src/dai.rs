@@ -195,23 +195,7 @@ impl DaiModel {
         targets: &[Contact],
         options: &IkOptions,
     ) -> Result<DaiModel, GraspError> {
-        let k = gripper.fingertips.len();
-        if targets.len() != k {
-            return Err(GraspError::input(
-                "targets",
-                format!(
-                    "gripper {} has {k} fingers, got {} targets",
-                    gripper.name,
-                    targets.len()
-                ),
-            ));
-        }
-        if options.cells < 1 {
-            return Err(GraspError::input(
-                "cells",
-                "need at least one cell per axis",
-            ));
-        }
+        options.check(gripper, targets.len())?;
         let dofs = gripper.link_dofs();
         for (d, _) in gripper.dofs.iter().enumerate() {
             let driven: Vec<usize> = (0..gripper.links.len())

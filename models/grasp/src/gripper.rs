@@ -216,6 +216,26 @@ pub struct Kinematics {
     pub tip_normals: Vec<Vector3<f64>>,
 }
 
+impl Kinematics {
+    /// The fingertips as contacts in the coordinates of an object placed by
+    /// `(rotation, translation)` in the palm frame (`x_palm = R x_object + t`):
+    /// targets that this configuration reaches exactly.
+    pub fn contacts_on_object(
+        &self,
+        rotation: &nalgebra::Rotation3<f64>,
+        translation: &Vector3<f64>,
+    ) -> Vec<crate::Contact> {
+        self.tip_points
+            .iter()
+            .zip(&self.tip_normals)
+            .map(|(p, n)| crate::Contact {
+                point: rotation.inverse() * (p - translation),
+                inward_normal: rotation.inverse() * n,
+            })
+            .collect()
+    }
+}
+
 const BUILTIN: &[(&str, &str)] = &[
     (
         "three-finger",

@@ -130,6 +130,29 @@ impl Default for IkOptions {
     }
 }
 
+impl IkOptions {
+    /// One target per finger and at least one cell per axis.
+    pub(crate) fn check(&self, gripper: &Gripper, targets: usize) -> Result<(), GraspError> {
+        let k = gripper.fingertips.len();
+        if targets != k {
+            return Err(GraspError::input(
+                "targets",
+                format!(
+                    "gripper {} has {k} fingers, got {targets} targets",
+                    gripper.name
+                ),
+            ));
+        }
+        if self.cells < 1 {
+            return Err(GraspError::input(
+                "cells",
+                "need at least one cell per axis",
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// Which of mixcone's mixed-integer conic algorithms solves the IK models.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -212,22 +235,7 @@ impl IkModel {
         options: &IkOptions,
     ) -> Result<IkModel, GraspError> {
         let k = gripper.fingertips.len();
-        if targets.len() != k {
-            return Err(GraspError::input(
-                "targets",
-                format!(
-                    "gripper {} has {k} fingers, got {} targets",
-                    gripper.name,
-                    targets.len()
-                ),
-            ));
-        }
-        if options.cells < 1 {
-            return Err(GraspError::input(
-                "cells",
-                "need at least one cell per axis",
-            ));
-        }
+        options.check(gripper, targets.len())?;
         if !(options.eps.is_finite() && options.eps >= 0.0) {
             return Err(GraspError::input(
                 "eps",

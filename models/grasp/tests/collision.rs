@@ -126,15 +126,7 @@ fn a_detected_penetration_is_removed_by_the_collision_rows() {
         let mut rng = SplitMix64::new(seed);
         let r = rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
         let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
-        let targets: Vec<Contact> = k
-            .tip_points
-            .iter()
-            .zip(&k.tip_normals)
-            .map(|(p, n)| Contact {
-                point: r.inverse() * (p - t),
-                inward_normal: r.inverse() * n,
-            })
-            .collect();
+        let targets: Vec<Contact> = k.contacts_on_object(&r, &t);
         let first = IkModel::build(&g, &targets, &request.ik).unwrap();
         let Some((values, _)) = first.solve_from(&request.ik, None).unwrap() else {
             continue;

@@ -21,14 +21,7 @@ fn reachable(g: &Gripper, seed: u64) -> Vec<Contact> {
     let mut rng = SplitMix64::new(seed);
     let r = rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
     let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
-    k.tip_points
-        .iter()
-        .zip(&k.tip_normals)
-        .map(|(p, n)| Contact {
-            point: r.inverse() * (p - t),
-            inward_normal: r.inverse() * n,
-        })
-        .collect()
+    k.contacts_on_object(&r, &t)
 }
 
 #[test]

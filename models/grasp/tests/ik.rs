@@ -15,15 +15,7 @@ fn targets(g: &Gripper, seed: u64) -> (Vec<f64>, Vec<Contact>) {
     let r = rotation::exp(&w);
     let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
     // palm frame = R * object frame + t, so object point p = R' (tip - t)
-    let contacts = k
-        .tip_points
-        .iter()
-        .zip(&k.tip_normals)
-        .map(|(p, n)| Contact {
-            point: r.inverse() * (p - t),
-            inward_normal: r.inverse() * n,
-        })
-        .collect();
+    let contacts = k.contacts_on_object(&r, &t);
     (q, contacts)
 }
 

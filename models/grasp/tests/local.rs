@@ -15,15 +15,9 @@ fn targets(g: &Gripper, seed: u64) -> Vec<FingerTarget> {
     let mut rng = SplitMix64::new(seed ^ 0x5EED);
     let r = rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
     let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
-    k.tip_points
-        .iter()
-        .zip(&k.tip_normals)
-        .map(|(p, n)| {
-            FingerTarget::Point(Contact {
-                point: r.inverse() * (p - t),
-                inward_normal: r.inverse() * n,
-            })
-        })
+    k.contacts_on_object(&r, &t)
+        .into_iter()
+        .map(FingerTarget::Point)
         .collect()
 }
 

@@ -261,16 +261,7 @@ fn targets(g: &Gripper, seed: u64) -> Option<Vec<Contact>> {
         (rng.uniform() - 0.5) * 2.0 * std::f64::consts::PI
     }));
     let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
-    Some(
-        k.tip_points
-            .iter()
-            .zip(&k.tip_normals)
-            .map(|(p, n)| Contact {
-                point: r.inverse() * (p - t),
-                inward_normal: r.inverse() * n,
-            })
-            .collect(),
-    )
+    Some(k.contacts_on_object(&r, &t))
 }
 
 fn median(v: &[f64]) -> f64 {
