@@ -239,6 +239,8 @@ struct Search<'a> {
     request: IkRequest,
     /// Per finger: how far its contact can be from the palm origin.
     reach: Vec<f64>,
+    /// When the plan's time limit runs out.
+    deadline: Option<Instant>,
     bb: Vec<BbNode>,
     /// Kinematics checks that ended without proof.
     unresolved: u64,
@@ -310,13 +312,18 @@ impl Search<'_> {
             .iter()
             .map(|&n| FingerTarget::of_node(&self.tree, &self.bounds, &self.samples, n))
             .collect();
-        let outcome = solve_node_ik(
-            self.gripper,
-            Some(self.object),
-            &targets,
-            &self.request,
-            warm,
-        )?;
+        // the plan's time limit bounds every MICP solve too
+        let mut request = self.request.clone();
+        if let Some(deadline) = self.deadline {
+            let left = deadline
+                .saturating_duration_since(Instant::now())
+                .as_secs_f64();
+            if left <= 0.0 {
+                return Ok(Err("the plan's time limit".into()));
+            }
+            request.ik.time_limit = Some(request.ik.time_limit.map_or(left, |t| t.min(left)));
+        }
+        let outcome = solve_node_ik(self.gripper, Some(self.object), &targets, &request, warm)?;
         self.result_counts.micp_solves += outcome.micp_solves as u64;
         if outcome.local_hit {
             self.result_counts.local_hits += 1;
@@ -443,6 +450,10 @@ pub fn plan(
             ..Default::default()
         },
         reach: (0..k).map(|f| gripper.tip_reach(f)).collect(),
+        deadline: options
+            .time_limit
+            .and_then(|t| std::time::Duration::try_from_secs_f64(t.max(0.0)).ok())
+            .and_then(|d| clock.checked_add(d)),
         bb: Vec::new(),
         unresolved: 0,
         result_counts: Counts::default(),
