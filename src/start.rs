@@ -67,6 +67,15 @@ impl Model {
         lowered: &crate::Lowered,
         values: &[f64],
     ) -> Option<Vec<f64>> {
+        // a point that violates the model has no completion: say so cheaply
+        let scale = values.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        if !self
+            .check(values, crate::CHECK_TOLERANCE * scale)
+            .ok()?
+            .is_feasible()
+        {
+            return None;
+        }
         let full = match encoded {
             Some(e) => e.complete(values)?,
             None if values.len() == self.num_vars() => values.to_vec(),
