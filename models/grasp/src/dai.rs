@@ -381,16 +381,7 @@ impl DaiModel {
 
     /// Binaries of the model once encoded.
     pub fn binaries(&self) -> Result<usize, GraspError> {
-        Ok(self
-            .model
-            .encode(&mixcone::EncodingOptions::default())
-            .map_err(|e| GraspError::Solve {
-                what: "Dai et al. IK model".into(),
-                message: e.to_string(),
-            })?
-            .model
-            .stats()
-            .binaries)
+        crate::ik::encoded_binaries(&self.model, "Dai et al. IK model")
     }
 
     /// Solves with `options`' algorithm: `Some` when feasible, `None` when

@@ -449,8 +449,8 @@ impl Gripper {
             .collect()
     }
 
-    /// The angle of every link's joint for the given dof values.
-    pub fn joint_angles(&self, dofs: &[f64]) -> Result<Vec<f64>, GraspError> {
+    /// One value per degree of freedom.
+    fn check_count(&self, dofs: &[f64]) -> Result<(), GraspError> {
         if dofs.len() != self.dofs.len() {
             return Err(GraspError::input(
                 "joints",
@@ -462,6 +462,12 @@ impl Gripper {
                 ),
             ));
         }
+        Ok(())
+    }
+
+    /// The angle of every link's joint for the given dof values.
+    pub fn joint_angles(&self, dofs: &[f64]) -> Result<Vec<f64>, GraspError> {
+        self.check_count(dofs)?;
         Ok(self
             .links
             .iter()
@@ -472,17 +478,7 @@ impl Gripper {
 
     /// Checks a configuration: one finite value per dof, within its limits.
     pub fn check_configuration(&self, dofs: &[f64]) -> Result<(), GraspError> {
-        if dofs.len() != self.dofs.len() {
-            return Err(GraspError::input(
-                "joints",
-                format!(
-                    "gripper {} has {} degrees of freedom, got {} values",
-                    self.name,
-                    self.dofs.len(),
-                    dofs.len()
-                ),
-            ));
-        }
+        self.check_count(dofs)?;
         for (d, &v) in self.dofs.iter().zip(dofs) {
             let tol = 1e-9 * (1.0 + d.upper.abs().max(d.lower.abs()));
             if !v.is_finite() || v < d.lower - tol || v > d.upper + tol {

@@ -183,7 +183,6 @@ pub struct IkModel {
     rotation_grid: Grid,
     /// Per finger: the dofs on its chain and their grid (none without dofs).
     pub(crate) finger_grids: Vec<(Vec<usize>, Option<Grid>)>,
-    dofs: usize,
     /// The object's rotation as 3 x 3 expressions.
     pub(crate) r: Vec<Vec<LinExpr>>,
     /// The object's translation.
@@ -440,7 +439,6 @@ impl IkModel {
             model: m,
             rotation_grid,
             finger_grids: grids,
-            dofs: gripper.dofs.len(),
             r,
             t: [t[0], t[1], t[2]],
             span,
@@ -478,20 +476,8 @@ impl IkModel {
         targets: &[Contact],
         values: &[f64],
     ) -> Result<IkAnswer, GraspError> {
-        let value = |e: &LinExpr| e.value(values);
-        let mut joints = gripper.mid();
-        for (dofs, g) in &self.finger_grids {
-            let Some(g) = g else { continue };
-            for (a, &d) in dofs.iter().enumerate() {
-                joints[d] = value(&g.interpolate(|p| p[a]));
-            }
-        }
-        let (lo, hi): (Vec<f64>, Vec<f64>) = gripper.limits().into_iter().unzip();
-        for d in 0..self.dofs {
-            joints[d] = joints[d].clamp(lo[d], hi[d]);
-        }
-        let w = Vector3::from_fn(|c, _| value(&self.rotation_grid.interpolate(|p| p[c])));
-        answer_at(gripper, targets, joints, rotation::exp(&w))
+        let c = self.configuration(gripper, values);
+        answer_at(gripper, targets, c.joints, c.rotation)
     }
 }
 
@@ -527,6 +513,17 @@ pub(crate) fn answer_at(
         position_residual,
         normal_residual,
     })
+}
+
+/// Binaries of `model` once encoded (logarithmic SOS encodings).
+pub(crate) fn encoded_binaries(model: &Model, what: &str) -> Result<usize, GraspError> {
+    let encoded = model
+        .encode(&mixcone::EncodingOptions::default())
+        .map_err(|e| GraspError::Solve {
+            what: what.into(),
+            message: e.to_string(),
+        })?;
+    Ok(encoded.model.stats().binaries)
 }
 
 /// Solves a feasibility model with `options`' algorithm and time limit,
@@ -583,14 +580,7 @@ impl IkModel {
 
     /// Binaries of the model once encoded (logarithmic SOS encodings).
     pub fn binaries(&self) -> Result<usize, GraspError> {
-        let encoded = self
-            .model
-            .encode(&mixcone::EncodingOptions::default())
-            .map_err(|e| GraspError::Solve {
-                what: "IK model".into(),
-                message: e.to_string(),
-            })?;
-        Ok(encoded.model.stats().binaries)
+        encoded_binaries(&self.model, "IK model")
     }
 
     /// [`IkModel::solve_from`] with default options and no start.

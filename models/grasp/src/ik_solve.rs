@@ -154,6 +154,7 @@ pub fn solve_node_ik(
             ..Default::default()
         })
     };
+    let mut proven_infeasible = false;
     while outcome.micp_solves < request.max_solves {
         outcome.micp_solves += 1;
         let micp_clock = Instant::now();
@@ -166,10 +167,9 @@ pub fn solve_node_ik(
                 break;
             }
         };
-        outcome.binaries = ik.binaries()?;
         let Some((values, _)) = solved else {
-            outcome.seconds = clock.elapsed().as_secs_f64();
-            return Ok(outcome);
+            proven_infeasible = true;
+            break;
         };
         let config = ik.configuration(gripper, &values);
         if let Some(exact) = solve_local(gripper, targets, object, Some(&config), &polish)? {
@@ -195,8 +195,9 @@ pub fn solve_node_ik(
         }
         last = Some(rows.extend_start(values, ik.model.num_vars()));
     }
+    outcome.binaries = ik.binaries()?;
     outcome.seconds = clock.elapsed().as_secs_f64();
-    if outcome.answer.is_none() && outcome.unresolved.is_none() {
+    if outcome.answer.is_none() && outcome.unresolved.is_none() && !proven_infeasible {
         outcome.unresolved = Some(format!(
             "still colliding after {} MICP solves",
             request.max_solves
