@@ -134,3 +134,27 @@ proptest! {
         }
     }
 }
+
+/// The case proptest found in CI: branch-and-bound reported a numerical
+/// error on a ball whose relaxation touches the cut only at the boundary.
+#[test]
+fn misocp_regression_ball_and_cut() {
+    let centre = [-0.9726017438807204, 1.368151525525528, -1.1265228981662578];
+    let radius = 2.784900835944161;
+    let mut m = Model::new();
+    let x: Vec<Var> = (0..3).map(|_| m.integer(-3.0, 3.0).unwrap()).collect();
+    m.add(Constraint::soc(
+        radius,
+        x.iter().zip(&centre).map(|(&v, &c)| v - c),
+    ))
+    .unwrap();
+    let row: LinExpr = x
+        .iter()
+        .zip(&[-2.0, 0.0, 1.0])
+        .map(|(&v, &a)| (v, a))
+        .collect();
+    m.add(row.leq(3.0)).unwrap();
+    m.minimize(LinExpr::from(x[0]) * 2.0).unwrap();
+    let s = m.solve_with(&bnb(), &SolveOptions::default()).unwrap();
+    assert_eq!(s.status, Status::Optimal, "{s:?}");
+}

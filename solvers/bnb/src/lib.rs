@@ -11,8 +11,11 @@
 //!   polished by a solve with the integers fixed.
 //! - A node is pruned only on a proof: an optimal relaxation whose bound cannot
 //!   beat the incumbent by the gap, or proven infeasibility. A relaxation that
-//!   ends on numerical trouble is branched on anyway; a leaf that stays
-//!   unresolved keeps its parent's bound, and the answer is then no proof.
+//!   ends on numerical trouble prunes only by the verified bound its backend
+//!   reports with it (Clarabel's safe dual bound); otherwise it is branched on
+//!   anyway, a node whose every column is fixed is decided by evaluating its
+//!   one point, and any other leaf that stays unresolved keeps its bound and
+//!   makes the answer no proof.
 //!
 //! ```
 //! use mixcone_api::{Backend, ConeBlock, ConeKind, ConeRows, CscMatrix, Sense, SolveOptions, StandardForm, Status};

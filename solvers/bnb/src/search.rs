@@ -190,6 +190,12 @@ impl<'a> Search<'a> {
         Ok(())
     }
 
+    /// Whether `x` satisfies the original form within the incumbent tolerance.
+    fn point_is_feasible(&self, x: &[f64]) -> bool {
+        let scale = x.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        self.form.max_violation(x) <= self.bnb.feasibility_tolerance * scale
+    }
+
     fn relaxation_solve(&mut self, form: &StandardForm) -> Result<Solution, BackendError> {
         let opts = self.options.for_inner_solve(self.elapsed());
         let s = self.bnb.relaxation.solve(form, &opts)?;
@@ -329,7 +335,22 @@ impl<'a> Search<'a> {
                     dive = Some(first);
                 }
                 _ => {
-                    // no proof: branch on an unfixed integer, keeping the parent's bound
+                    // No proof from the relaxation, but its dual point may still give a
+                    // verified bound (the backend reports one only when it holds).
+                    let verified = s.bound.map(|b| self.sign * b).filter(|b| !b.is_nan());
+                    let bound = verified.map_or(node.bound, |b| b.max(node.bound));
+                    if bound >= self.cutoff() {
+                        self.pruned = self.pruned.min(bound);
+                        continue;
+                    }
+                    if (0..f.num_cols()).all(|j| f.col_lower[j] == f.col_upper[j]) {
+                        // a single point: decide it by evaluation
+                        if self.point_is_feasible(&f.col_lower) {
+                            self.offer(&f.col_lower)?;
+                        }
+                        continue;
+                    }
+                    // branch on an unfixed integer
                     let open = (0..f.num_cols())
                         .filter(|&j| self.form.integer[j] && f.col_lower[j] < f.col_upper[j])
                         .max_by(|&a, &b| {
@@ -350,7 +371,7 @@ impl<'a> Search<'a> {
                             };
                             heap.push(Queued(self.child(
                                 &node,
-                                node.bound,
+                                bound,
                                 col,
                                 f64::NEG_INFINITY,
                                 mid,
@@ -358,14 +379,14 @@ impl<'a> Search<'a> {
                             )));
                             heap.push(Queued(self.child(
                                 &node,
-                                node.bound,
+                                bound,
                                 col,
                                 mid + 1.0,
                                 f64::INFINITY,
                                 None,
                             )));
                         }
-                        None => self.unresolved = self.unresolved.min(node.bound),
+                        None => self.unresolved = self.unresolved.min(bound),
                     }
                 }
             }

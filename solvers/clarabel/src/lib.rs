@@ -5,8 +5,12 @@
 //! second-order cones by `(u + v)/sqrt2 >= ||((u - v)/sqrt2, w)||`.
 //!
 //! Statuses are mapped conservatively: reduced-accuracy answers, stalls and
-//! numerical errors become [`Status::NumericalError`] (with whatever point and
-//! bound Clarabel had), never `Infeasible`. A dual-infeasibility certificate is
+//! numerical errors become [`Status::NumericalError`] with whatever point
+//! Clarabel had, never `Infeasible` on Clarabel's word. The dual point left by
+//! such a run is checked by weak duality over the column box (the safe bounds
+//! of Neumaier and Shcherbina): a dual that separates is reported as a proof
+//! of infeasibility, and otherwise it gives the reported `bound`, which holds
+//! for every feasible point. A dual-infeasibility certificate is
 //! reported as `Unbounded` only after a feasibility solve shows the problem has a
 //! feasible point; otherwise the problem is infeasible.
 //!
@@ -31,6 +35,7 @@
 #![warn(missing_docs)]
 
 mod conic_data;
+mod safe_bound;
 mod status_map;
 
 use std::time::Instant;
@@ -61,13 +66,23 @@ impl Default for ClarabelBackend {
     }
 }
 
+/// What one Clarabel run returned.
+struct Run {
+    outcome: Outcome,
+    x: Vec<f64>,
+    z: Vec<f64>,
+    primal: f64,
+    dual: f64,
+    iterations: u64,
+}
+
 impl ClarabelBackend {
     fn run(
         &self,
         data: &ConicData,
         q: &[f64],
         options: &SolveOptions,
-    ) -> Result<(Outcome, Vec<f64>, f64, f64, u64), BackendError> {
+    ) -> Result<Run, BackendError> {
         let settings = DefaultSettingsBuilder::default()
             .verbose(options.verbose)
             .max_iter(self.max_iter)
@@ -85,13 +100,14 @@ impl ClarabelBackend {
             .map_err(|e| self.error(e.to_string()))?;
         solver.solve();
         let s = &solver.solution;
-        Ok((
-            map_status(s.status),
-            s.x.clone(),
-            s.obj_val,
-            s.obj_val_dual,
-            u64::from(s.iterations),
-        ))
+        Ok(Run {
+            outcome: map_status(s.status),
+            x: s.x.clone(),
+            z: s.z.clone(),
+            primal: s.obj_val,
+            dual: s.obj_val_dual,
+            iterations: u64::from(s.iterations),
+        })
     }
 
     fn error(&self, message: String) -> BackendError {
@@ -122,7 +138,14 @@ impl Backend for ClarabelBackend {
         let data = ConicData::from_form(form);
         let sign = form.sense.sign();
         let q: Vec<f64> = form.objective.iter().map(|c| sign * c).collect();
-        let (outcome, x, primal, dual, iterations) = self.run(&data, &q, options)?;
+        let Run {
+            outcome,
+            x,
+            z,
+            primal,
+            dual,
+            iterations,
+        } = self.run(&data, &q, options)?;
         let to_user = |v: f64| sign * v + form.objective_constant;
         let mut solution = Solution::with_status(Status::NumericalError);
         solution.iterations = iterations;
@@ -133,22 +156,30 @@ impl Backend for ClarabelBackend {
                 solution.bound = Some(to_user(dual));
                 solution.x = Some(x);
             }
+            Outcome::Inaccurate(_)
+                if safe_bound::proves_infeasible(&data, &z, &form.col_lower, &form.col_upper) =>
+            {
+                solution.status = Status::Infeasible;
+            }
             Outcome::Inaccurate(status) => {
                 solution.status = status;
                 if x.iter().all(|v| v.is_finite()) && primal.is_finite() {
                     solution.objective = Some(to_user(primal));
                     solution.x = Some(x);
                 }
+                solution.bound =
+                    safe_bound::lower_bound(&data, &q, &z, &form.col_lower, &form.col_upper)
+                        .map(to_user);
             }
             Outcome::PrimalInfeasible => solution.status = Status::Infeasible,
             Outcome::DualInfeasible => {
                 // The certificate says: infeasible or unbounded. Decide with a feasibility solve.
                 let zero = vec![0.0; data.n];
-                let (feasibility, x0, _, _, more) = self.run(&data, &zero, options)?;
-                solution.iterations += more;
-                solution.status = match feasibility {
+                let feasibility = self.run(&data, &zero, options)?;
+                solution.iterations += feasibility.iterations;
+                solution.status = match feasibility.outcome {
                     Outcome::Solved => {
-                        solution.x = Some(x0);
+                        solution.x = Some(feasibility.x);
                         Status::Unbounded
                     }
                     Outcome::PrimalInfeasible => Status::Infeasible,
