@@ -90,6 +90,15 @@ pub struct SolveOptions {
     /// that take one check it and use it as a first incumbent when it is
     /// feasible; the others ignore it (default: none).
     pub start: Option<Vec<f64>>,
+    /// Only points whose objective beats this value (lower when minimising,
+    /// higher when maximising) are wanted. Mixed-integer backends that honour
+    /// it prune everything else and report [`Status::Cutoff`](crate::Status::Cutoff)
+    /// when nothing beats it; the others ignore it (default: none).
+    pub cutoff: Option<f64>,
+    /// Stop after this many improving solutions of a mixed-integer search,
+    /// with [`Status::SolutionLimit`](crate::Status::SolutionLimit); an
+    /// accepted start may count as the first (default: none).
+    pub solution_limit: Option<u64>,
 }
 
 impl SolveOptions {
@@ -114,6 +123,8 @@ impl Default for SolveOptions {
             verbose: false,
             progress: false,
             start: None,
+            cutoff: None,
+            solution_limit: None,
         }
     }
 }

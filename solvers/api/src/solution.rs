@@ -2,9 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
-/// How a solve ended. Only `Optimal`, `Infeasible` and `Unbounded` are proofs;
-/// the others say what stopped the solver, and the [`Solution`] carries
-/// whatever incumbent and bound were known at that point.
+/// How a solve ended. Only `Optimal`, `Infeasible`, `Unbounded` and
+/// `Cutoff` are proofs; the others say what stopped the solver, and the
+/// [`Solution`] carries whatever incumbent and bound were known at that point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
@@ -20,14 +20,20 @@ pub enum Status {
     NodeLimit,
     /// The solver stopped on numerical trouble or lack of progress: no proof of anything.
     NumericalError,
+    /// Proven: no feasible point beats [`SolveOptions::cutoff`](crate::SolveOptions::cutoff)
+    /// (the problem may be infeasible as well).
+    Cutoff,
+    /// [`SolveOptions::solution_limit`](crate::SolveOptions::solution_limit)
+    /// improving solutions were found; the best is returned.
+    SolutionLimit,
 }
 
 impl Status {
-    /// True for statuses that are proofs (optimal, infeasible, unbounded).
+    /// True for statuses that are proofs (optimal, infeasible, unbounded, cutoff).
     pub fn is_definitive(self) -> bool {
         matches!(
             self,
-            Status::Optimal | Status::Infeasible | Status::Unbounded
+            Status::Optimal | Status::Infeasible | Status::Unbounded | Status::Cutoff
         )
     }
 
@@ -44,6 +50,8 @@ impl Status {
             Status::TimeLimit => "time_limit",
             Status::NodeLimit => "node_limit",
             Status::NumericalError => "error",
+            Status::Cutoff => "cutoff",
+            Status::SolutionLimit => "solution_limit",
         }
     }
 }

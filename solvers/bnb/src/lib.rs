@@ -16,6 +16,9 @@
 //!   anyway, a node whose every column is fixed is decided by evaluating its
 //!   one point, and any other leaf that stays unresolved keeps its bound and
 //!   makes the answer no proof.
+//! - [`SolveOptions::cutoff`] prunes from the start: with nothing better found
+//!   the answer is [`mixcone_api::Status::Cutoff`].
+//!   [`SolveOptions::solution_limit`] stops after that many improving incumbents.
 //!
 //! ```
 //! use mixcone_api::{Backend, ConeBlock, ConeKind, ConeRows, CscMatrix, Sense, SolveOptions, StandardForm, Status};

@@ -78,12 +78,15 @@ pub(crate) struct Search<'a> {
     pseudo: PseudoCosts,
     /// When the last progress line was printed.
     last_report: f64,
+    /// Improving incumbents found by the search (starts not counted).
+    improvements: u64,
 }
 
 enum Stop {
     Done,
     Time,
     Nodes,
+    Solutions,
 }
 
 impl<'a> Search<'a> {
@@ -114,6 +117,7 @@ impl<'a> Search<'a> {
             iterations: 0,
             pseudo: PseudoCosts::new(form.num_cols()),
             last_report: 0.0,
+            improvements: 0,
         }
     }
 
@@ -141,10 +145,16 @@ impl<'a> Search<'a> {
 
     /// Nodes whose bound is at least this cannot improve the incumbent by the gap.
     fn cutoff(&self) -> f64 {
-        match &self.incumbent {
+        let by_incumbent = match &self.incumbent {
             Some((v, _)) => v - self.options.abs_gap.max(self.options.rel_gap * v.abs()),
             None => f64::INFINITY,
-        }
+        };
+        by_incumbent.min(self.user_cutoff())
+    }
+
+    /// The cutoff of the options in the internal, minimised sense.
+    fn user_cutoff(&self) -> f64 {
+        self.options.cutoff.map_or(f64::INFINITY, |c| self.sign * c)
     }
 
     fn elapsed(&self) -> f64 {
@@ -184,8 +194,9 @@ impl<'a> Search<'a> {
             }
         }
         let value = self.sign * self.form.objective_value(&point);
-        if self.incumbent.as_ref().is_none_or(|(v, _)| value < *v) {
+        if value < self.user_cutoff() && self.incumbent.as_ref().is_none_or(|(v, _)| value < *v) {
             self.incumbent = Some((value, point));
+            self.improvements += 1;
         }
         Ok(())
     }
@@ -247,6 +258,7 @@ impl<'a> Search<'a> {
                 self.offer(&x)?;
             }
         }
+        self.improvements = 0;
         let mut heap = BinaryHeap::new();
         let mut dive = Some(Node {
             bound: f64::NEG_INFINITY,
@@ -274,6 +286,15 @@ impl<'a> Search<'a> {
             if self.options.node_limit.is_some_and(|n| self.nodes >= n) {
                 heap.push(Queued(node));
                 stop = Stop::Nodes;
+                break;
+            }
+            if self
+                .options
+                .solution_limit
+                .is_some_and(|n| self.improvements >= n.max(1))
+            {
+                heap.push(Queued(node));
+                stop = Stop::Solutions;
                 break;
             }
             self.nodes += 1;
@@ -409,8 +430,13 @@ impl<'a> Search<'a> {
         let status = match stop {
             Stop::Time => Status::TimeLimit,
             Stop::Nodes => Status::NodeLimit,
+            Stop::Solutions => Status::SolutionLimit,
             Stop::Done if self.unresolved < self.cutoff() => Status::NumericalError,
             Stop::Done if best_value.is_some() => Status::Optimal,
+            Stop::Done if self.options.cutoff.is_some() => {
+                bound = bound.max(self.user_cutoff());
+                Status::Cutoff
+            }
             Stop::Done => Status::Infeasible,
         };
         let sign = self.sign;

@@ -3,7 +3,10 @@
 //! A form with cone blocks is refused ([`BackendError::Unsupported`] naming
 //! `soc` or `rsoc`). HiGHS's `UnboundedOrInfeasible` is resolved by a second
 //! solve with a zero objective, so `Unbounded` and `Infeasible` are always proofs;
-//! limits report the incumbent (when HiGHS has one) and the dual bound.
+//! limits report the incumbent (when HiGHS has one) and the dual bound. A MILP
+//! with [`SolveOptions::cutoff`] passes it as HiGHS's `objective_bound`, so an
+//! infeasible answer there is [`Status::Cutoff`]; [`SolveOptions::solution_limit`]
+//! is HiGHS's `mip_max_improving_sols`.
 //!
 //! ```
 //! use mixcone_api::{Backend, CscMatrix, Sense, SolveOptions, StandardForm, Status};
@@ -106,6 +109,21 @@ impl HighsBackend {
                 "mip_max_nodes",
                 i32::try_from(n).unwrap_or(i32::MAX),
             )?;
+        }
+        if form.has_integers() && !zero_objective {
+            if let Some(cutoff) = options.cutoff {
+                // HiGHS compares it with its internal, minimised objective, which has no constant
+                let inner = cutoff - form.objective_constant;
+                let inner = match form.sense {
+                    Sense::Minimize => inner,
+                    Sense::Maximize => -inner,
+                };
+                self.option(&mut model, "objective_bound", inner)?;
+            }
+            if let Some(n) = options.solution_limit {
+                let n = i32::try_from(n.max(1)).unwrap_or(i32::MAX);
+                self.option(&mut model, "mip_max_improving_sols", n)?;
+            }
         }
         if let Some(t) = self.threads {
             self.option(&mut model, "threads", i32::try_from(t.max(1)).unwrap_or(1))?;
@@ -210,6 +228,10 @@ impl Backend for HighsBackend {
                 solution.bound = bound.or(Some(objective));
                 solution.x = run.x;
             }
+            HighsModelStatus::Infeasible if options.cutoff.is_some() && form.has_integers() => {
+                solution.status = Status::Cutoff;
+                solution.bound = options.cutoff;
+            }
             HighsModelStatus::Infeasible => solution.status = Status::Infeasible,
             HighsModelStatus::Unbounded | HighsModelStatus::UnboundedOrInfeasible => {
                 // Decide between the two with a feasibility solve.
@@ -226,8 +248,8 @@ impl Backend for HighsBackend {
             other => {
                 solution.status = match other {
                     HighsModelStatus::ReachedTimeLimit => Status::TimeLimit,
-                    HighsModelStatus::ReachedIterationLimit
-                    | HighsModelStatus::ReachedSolutionLimit => Status::NodeLimit,
+                    HighsModelStatus::ReachedIterationLimit => Status::NodeLimit,
+                    HighsModelStatus::ReachedSolutionLimit => Status::SolutionLimit,
                     _ => Status::NumericalError,
                 };
                 if run.x.is_some() {

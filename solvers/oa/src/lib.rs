@@ -9,6 +9,15 @@
 //! A subproblem without proof adds only those cuts; the search stops with a
 //! proof only when the gap closes.
 //!
+//! Every master is asked only for points better than the incumbent (the
+//! incumbent less the gap is its cutoff), so a master with no such point
+//! proves the incumbent optimal. While the search improves the incumbent, a
+//! master stops at its first improving solution (early termination, as in
+//! Bonmin's OA); after an iteration that improved nothing the next master is
+//! solved to the gap, so the bound moves. A master stopped early still
+//! reports a valid dual bound. [`OuterApproximation::early_masters`] turns
+//! early termination off.
+//!
 //! ```
 //! use mixcone_api::{Backend, ConeBlock, ConeKind, ConeRows, CscMatrix, Sense, SolveOptions, StandardForm, Status};
 //! use mixcone_oa::OuterApproximation;
@@ -56,6 +65,9 @@ pub struct OuterApproximation {
     pub max_iterations: usize,
     /// Cone violation, relative to the size of the point, below which a point counts as feasible (default 1e-6).
     pub feasibility_tolerance: f64,
+    /// Stop each master at its first point better than the incumbent
+    /// (default true); when false every master is solved to the gap.
+    pub early_masters: bool,
 }
 
 impl OuterApproximation {
@@ -66,6 +78,7 @@ impl OuterApproximation {
             conic,
             max_iterations: 500,
             feasibility_tolerance: 1e-6,
+            early_masters: true,
         }
     }
 }
@@ -103,6 +116,8 @@ struct Run<'a> {
     iterations: u64,
     nodes: u64,
     last_report: f64,
+    /// Improving incumbents found (starts not counted).
+    improvements: u64,
 }
 
 impl<'a> Run<'a> {
@@ -124,6 +139,7 @@ impl<'a> Run<'a> {
             iterations: 0,
             nodes: 0,
             last_report: 0.0,
+            improvements: 0,
         }
     }
 
@@ -183,11 +199,32 @@ impl<'a> Run<'a> {
 
     fn gap_closed(&self) -> bool {
         match &self.incumbent {
+            // the first test is the second without the rounding of v - (v - tol)
             Some((v, _)) => {
-                v - self.bound <= self.options.abs_gap.max(self.options.rel_gap * v.abs())
+                self.bound >= self.master_cutoff() || v - self.bound <= self.tolerance(*v)
             }
             None => false,
         }
+    }
+
+    /// The gap allowed at an incumbent of value `v`.
+    fn tolerance(&self, v: f64) -> f64 {
+        self.options.abs_gap.max(self.options.rel_gap * v.abs())
+    }
+
+    /// The user's cutoff in the internal, minimised sense.
+    fn user_cutoff(&self) -> f64 {
+        self.options.cutoff.map_or(f64::INFINITY, |c| self.sign * c)
+    }
+
+    /// What a master point must beat (internal sense): the incumbent less
+    /// the gap, or the user's cutoff.
+    fn master_cutoff(&self) -> f64 {
+        let by_incumbent = self
+            .incumbent
+            .as_ref()
+            .map_or(f64::INFINITY, |(v, _)| v - self.tolerance(*v));
+        by_incumbent.min(self.user_cutoff())
     }
 
     fn feasible(&self, x: &[f64]) -> bool {
@@ -198,8 +235,9 @@ impl<'a> Run<'a> {
     fn offer(&mut self, x: Vec<f64>) {
         if self.feasible(&x) {
             let v = self.sign * self.form.objective_value(&x);
-            if self.incumbent.as_ref().is_none_or(|(w, _)| v < *w) {
+            if v < self.user_cutoff() && self.incumbent.as_ref().is_none_or(|(w, _)| v < *w) {
                 self.incumbent = Some((v, x));
+                self.improvements += 1;
             }
         }
     }
@@ -238,7 +276,10 @@ impl<'a> Run<'a> {
                 self.offer(x);
             }
         }
+        self.improvements = 0;
         let mut status = self.relaxation_cuts()?;
+        // whether the next master may stop at its first improving point
+        let mut early = true;
         for _ in 0..self.oa.max_iterations {
             if status.is_some() {
                 break;
@@ -252,18 +293,39 @@ impl<'a> Run<'a> {
                 status = Some(Status::TimeLimit);
                 break;
             }
+            if self
+                .options
+                .solution_limit
+                .is_some_and(|n| self.improvements >= n.max(1))
+            {
+                status = Some(Status::SolutionLimit);
+                break;
+            }
             let mut master_options = self.remaining();
+            master_options.solution_limit = None;
             // the incumbent lies on every cone, so on every tangent cut: a MIP start
             master_options.start = self.incumbent.as_ref().map(|(_, x)| self.master_point(x));
+            let cutoff = self.master_cutoff();
+            master_options.cutoff = cutoff.is_finite().then_some(self.sign * cutoff);
+            if self.oa.early_masters && early {
+                master_options.solution_limit = Some(1);
+            }
+            let improvements_before = self.improvements;
             let master = self.oa.master.solve(&self.master_form(), &master_options)?;
             self.iterations += 1;
             self.nodes += master.nodes;
-            match master.status {
-                Status::Optimal => {}
-                Status::Infeasible => {
-                    // the master relaxes the problem: nothing is feasible beyond the incumbent
+            let master_bound = match master.status {
+                Status::Optimal => master.bound.or(master.objective),
+                Status::SolutionLimit if master.x.is_some() => master.bound,
+                Status::Infeasible | Status::Cutoff => {
+                    // The master relaxes the problem: no point beats the cutoff.
+                    if cutoff.is_finite() {
+                        self.bound = self.bound.max(cutoff);
+                    }
                     status = Some(if self.incumbent.is_some() {
                         Status::Optimal
+                    } else if self.options.cutoff.is_some() {
+                        Status::Cutoff
                     } else {
                         Status::Infeasible
                     });
@@ -277,13 +339,15 @@ impl<'a> Run<'a> {
                     });
                     break;
                 }
-            }
-            let (Some(full), Some(b)) = (master.x, master.bound.or(master.objective)) else {
+            };
+            let Some(full) = master.x else {
                 status = Some(Status::NumericalError);
                 break;
             };
+            // a bound of the master holds for the points that beat its cutoff
+            let b = master_bound.map_or(f64::NEG_INFINITY, |b| (self.sign * b).min(cutoff));
             let x = &full[..self.form.num_cols()];
-            self.bound = self.bound.max(self.sign * b);
+            self.bound = self.bound.max(b);
             if self.gap_closed() {
                 status = Some(Status::Optimal);
                 break;
@@ -291,14 +355,8 @@ impl<'a> Run<'a> {
             let mut point = x.to_vec();
             self.form.round_integers(&mut point);
             if self.feasible(&point) {
-                // the master point satisfies the cones: it is optimal for the master, hence here
+                // the master point satisfies the cones: a feasible point of the problem
                 self.offer(point.clone());
-                self.bound = self.bound.max(
-                    self.incumbent
-                        .as_ref()
-                        .map_or(f64::NEG_INFINITY, |i| i.0)
-                        .min(self.sign * b),
-                );
                 if self.gap_closed() {
                     status = Some(Status::Optimal);
                     break;
@@ -336,6 +394,8 @@ impl<'a> Run<'a> {
                 .collect();
             let separated = !cuts.is_empty();
             self.cuts.extend(cuts);
+            // an early master pays only while its points improve the incumbent
+            early = self.improvements > improvements_before;
             if self.gap_closed() {
                 status = Some(Status::Optimal);
                 break;
