@@ -51,6 +51,10 @@ enum Command {
         /// The gripper.
         #[arg(long, default_value = "three-finger")]
         gripper: String,
+        /// Which formulation-and-algorithm pairs run, comma-separated:
+        /// ours-oa, ours-bnb, dai.
+        #[arg(long, default_value = "ours-oa,ours-bnb,dai", value_delimiter = ',')]
+        variants: Vec<String>,
         /// Where the table goes.
         #[arg(long, default_value = "docs/results/ik-table2.md")]
         out: String,
@@ -221,6 +225,7 @@ fn scale_table(
 /// One column of the table: a formulation with an algorithm.
 #[derive(Clone, Copy)]
 struct Variant {
+    key: &'static str,
     name: &'static str,
     dai: bool,
     algorithm: MicpAlgorithm,
@@ -228,16 +233,19 @@ struct Variant {
 
 const VARIANTS: [Variant; 3] = [
     Variant {
+        key: "ours-oa",
         name: "ours, outer approximation",
         dai: false,
         algorithm: MicpAlgorithm::Oa,
     },
     Variant {
+        key: "ours-bnb",
         name: "ours, branch-and-bound",
         dai: false,
         algorithm: MicpAlgorithm::Bnb,
     },
     Variant {
+        key: "dai",
         name: "Dai et al., outer approximation",
         dai: true,
         algorithm: MicpAlgorithm::Oa,
@@ -311,20 +319,35 @@ fn ik_table2(
     cells: &[usize],
     time_limit: f64,
     gripper: &str,
+    keys: &[String],
     out: &str,
 ) -> Result<(), String> {
     let g = Gripper::named_or_file(gripper).map_err(|e| e.to_string())?;
+    if let Some(k) = keys
+        .iter()
+        .find(|k| VARIANTS.iter().all(|v| v.key != k.as_str()))
+    {
+        return Err(format!(
+            "unknown variant {k} (known: ours-oa, ours-bnb, dai)"
+        ));
+    }
+    let variants: Vec<Variant> = VARIANTS
+        .iter()
+        .copied()
+        .filter(|v| keys.iter().any(|k| k == v.key))
+        .collect();
     let mut table = String::new();
     writeln!(table, "# IK solve times (the seed paper's Table II)\n").unwrap();
     writeln!(
         table,
-        "Written by `mixcone-grasp-bench ik-table2 --trials {trials} --cells {} --time-limit {time_limit} --gripper {gripper}` \
+        "Written by `mixcone-grasp-bench ik-table2 --trials {trials} --cells {} --time-limit {time_limit} --gripper {gripper} --variants {}` \
          (release build, {} cores). Each trial: the fingertips of a random collision-free configuration of the \
          {} gripper under a random object pose as targets, eps = 0.05, one MICP solve (no local solve, no \
          collision rows). A solve stopped by the time limit counts at the limit, so a median or mean with stopped \
          solves is a lower bound. The paper (Gurobi, 6 cores): 0.034 / 1.231 / 48.4 s with its formulation at \
          N = 2 / 4 / 8, 23 / 288 / 8632 s with Dai et al.'s.\n",
         cells.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(","),
+        keys.join(","),
         std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
         g.name,
     )
@@ -332,12 +355,12 @@ fn ik_table2(
     writeln!(table, "| N | formulation, algorithm | binaries | median s | mean s | feasible | infeasible | time limit |").unwrap();
     writeln!(table, "|---|---|---|---|---|---|---|---|").unwrap();
     for &n in cells {
-        let mut tallies: Vec<Tally> = VARIANTS.iter().map(|_| Tally::default()).collect();
+        let mut tallies: Vec<Tally> = variants.iter().map(|_| Tally::default()).collect();
         for trial in 0..trials {
             let Some(ts) = targets(&g, 1000 * n as u64 + trial as u64) else {
                 return Err("no collision-free configuration found".into());
             };
-            for (v, tally) in VARIANTS.iter().zip(&mut tallies) {
+            for (v, tally) in variants.iter().zip(&mut tallies) {
                 let options = IkOptions {
                     cells: n,
                     algorithm: v.algorithm,
@@ -352,7 +375,7 @@ fn ik_table2(
                 );
             }
         }
-        for (v, t) in VARIANTS.iter().zip(&tallies) {
+        for (v, t) in variants.iter().zip(&tallies) {
             let mean = t.seconds.iter().sum::<f64>() / t.seconds.len().max(1) as f64;
             let bound = if t.limit > 0 { ">= " } else { "" };
             writeln!(
@@ -385,8 +408,9 @@ fn main() -> ExitCode {
             cells,
             time_limit,
             gripper,
+            variants,
             out,
-        } => ik_table2(trials, &cells, time_limit, &gripper, &out),
+        } => ik_table2(trials, &cells, time_limit, &gripper, &variants, &out),
         Command::Table3 {
             plan,
             objects,
