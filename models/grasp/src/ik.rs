@@ -157,7 +157,9 @@ impl IkOptions {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MicpAlgorithm {
-    /// The default registry's choice (outer approximation).
+    /// Branch-and-bound up to [`AUTO_BNB_MAX_CELLS`] cells per axis, outer
+    /// approximation (the default registry's choice) beyond: the faster of
+    /// the two in `docs/results/ik-table2.md`.
     #[default]
     Auto,
     /// Branch-and-bound over Clarabel relaxations.
@@ -166,9 +168,17 @@ pub enum MicpAlgorithm {
     Oa,
 }
 
+/// The largest grid for which [`MicpAlgorithm::Auto`] picks branch-and-bound.
+pub const AUTO_BNB_MAX_CELLS: usize = 4;
+
 impl MicpAlgorithm {
-    fn backend(self) -> Option<Box<dyn mixcone::Backend>> {
+    /// The backend for models on a grid of `cells` cells per axis; `None`
+    /// for the default registry.
+    fn backend(self, cells: usize) -> Option<Box<dyn mixcone::Backend>> {
         match self {
+            MicpAlgorithm::Auto if cells <= AUTO_BNB_MAX_CELLS => {
+                Some(mixcone::backends::branch_and_bound())
+            }
             MicpAlgorithm::Auto => None,
             MicpAlgorithm::Bnb => Some(mixcone::backends::branch_and_bound()),
             MicpAlgorithm::Oa => Some(mixcone::backends::outer_approximation()),
@@ -542,7 +552,7 @@ pub(crate) fn solve_model(
         time_limit: options.time_limit,
         ..Default::default()
     };
-    let backend = options.algorithm.backend();
+    let backend = options.algorithm.backend(options.cells);
     let s = match start {
         Some(x) => model.solve_from(backend.as_deref(), &solve_options, x),
         None => match &backend {
