@@ -169,7 +169,7 @@ pub enum MicpAlgorithm {
 }
 
 /// The largest grid for which [`MicpAlgorithm::Auto`] picks branch-and-bound.
-pub const AUTO_BNB_MAX_CELLS: usize = 4;
+pub const AUTO_BNB_MAX_CELLS: usize = 2;
 
 impl MicpAlgorithm {
     /// The backend for models on a grid of `cells` cells per axis; `None`
