@@ -390,7 +390,7 @@ impl DaiModel {
         &self,
         options: &IkOptions,
     ) -> Result<Option<(Vec<f64>, ModelSolution)>, GraspError> {
-        crate::ik::solve_model(&self.model, options, None)
+        crate::ik::solve_model(&self.model, options, false, None)
     }
 }
 

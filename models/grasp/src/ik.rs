@@ -157,9 +157,10 @@ impl IkOptions {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MicpAlgorithm {
-    /// Branch-and-bound up to [`AUTO_BNB_MAX_CELLS`] cells per axis, outer
-    /// approximation (the default registry's choice) beyond: the faster of
-    /// the two in `docs/results/ik-table2.md`.
+    /// For our formulation, branch-and-bound up to [`AUTO_BNB_MAX_CELLS`]
+    /// cells per axis and outer approximation (the default registry's
+    /// choice) beyond: the faster of the two in `docs/results/ik-table2.md`.
+    /// For Dai et al.'s formulation, always outer approximation.
     #[default]
     Auto,
     /// Branch-and-bound over Clarabel relaxations.
@@ -172,13 +173,11 @@ pub enum MicpAlgorithm {
 pub const AUTO_BNB_MAX_CELLS: usize = 2;
 
 impl MicpAlgorithm {
-    /// The backend for models on a grid of `cells` cells per axis; `None`
-    /// for the default registry.
-    fn backend(self, cells: usize) -> Option<Box<dyn mixcone::Backend>> {
+    /// The backend; `None` for the default registry. `small` says that
+    /// `Auto` should take branch-and-bound (our model on a small grid).
+    fn backend(self, small: bool) -> Option<Box<dyn mixcone::Backend>> {
         match self {
-            MicpAlgorithm::Auto if cells <= AUTO_BNB_MAX_CELLS => {
-                Some(mixcone::backends::branch_and_bound())
-            }
+            MicpAlgorithm::Auto if small => Some(mixcone::backends::branch_and_bound()),
             MicpAlgorithm::Auto => None,
             MicpAlgorithm::Bnb => Some(mixcone::backends::branch_and_bound()),
             MicpAlgorithm::Oa => Some(mixcone::backends::outer_approximation()),
@@ -536,12 +535,13 @@ pub(crate) fn encoded_binaries(model: &Model, what: &str) -> Result<usize, Grasp
     Ok(encoded.model.stats().binaries)
 }
 
-/// Solves a feasibility model with `options`' algorithm and time limit,
-/// from `start` when given: `Some` with the values when optimal, `None`
+/// Solves a feasibility model with `options`' algorithm and time limit
+/// (`small`: whether `Auto` takes branch-and-bound), from `start` when given: `Some` with the values when optimal, `None`
 /// when proven infeasible, an error when the solve ends without proof.
 pub(crate) fn solve_model(
     model: &Model,
     options: &IkOptions,
+    small: bool,
     start: Option<&[f64]>,
 ) -> Result<Option<(Vec<f64>, ModelSolution)>, GraspError> {
     let fail = |message: String| GraspError::Solve {
@@ -552,7 +552,7 @@ pub(crate) fn solve_model(
         time_limit: options.time_limit,
         ..Default::default()
     };
-    let backend = options.algorithm.backend(options.cells);
+    let backend = options.algorithm.backend(small);
     let s = match start {
         Some(x) => model.solve_from(backend.as_deref(), &solve_options, x),
         None => match &backend {
@@ -585,7 +585,8 @@ impl IkModel {
         options: &IkOptions,
         start: Option<&[f64]>,
     ) -> Result<Option<(Vec<f64>, ModelSolution)>, GraspError> {
-        solve_model(&self.model, options, start)
+        let small = options.cells <= AUTO_BNB_MAX_CELLS;
+        solve_model(&self.model, options, small, start)
     }
 
     /// Binaries of the model once encoded (logarithmic SOS encodings).
