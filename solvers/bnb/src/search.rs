@@ -166,9 +166,7 @@ impl<'a> Search<'a> {
     fn offer(&mut self, x: &[f64]) -> Result<(), BackendError> {
         let mut point = x.to_vec();
         self.form.round_integers(&mut point);
-        let scale = point.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-        let tol = self.bnb.feasibility_tolerance * scale;
-        if self.form.max_violation(&point) > tol {
+        if !self.point_is_feasible(&point) {
             // polish: the continuous part re-solved with the integers fixed
             let mut fixed = self.relaxed.clone();
             for ((lo, up), (&v, &int)) in fixed
@@ -189,7 +187,7 @@ impl<'a> Search<'a> {
                 }
                 _ => return Ok(()),
             }
-            if self.form.max_violation(&point) > tol {
+            if !self.point_is_feasible(&point) {
                 return Ok(());
             }
         }
