@@ -195,6 +195,29 @@ impl StandardForm {
         worst
     }
 
+    /// Whether `x` is feasible within `tolerance` relative to its size: its
+    /// [`max_violation`](Self::max_violation) is at most `tolerance` times the
+    /// largest of 1 and `|x_j|`. The test both mixed-integer algorithms apply
+    /// to a candidate before it becomes an incumbent.
+    ///
+    /// ```
+    /// use mixcone_api::StandardForm;
+    /// let form = StandardForm {
+    ///     objective: vec![0.0],
+    ///     col_lower: vec![0.0],
+    ///     col_upper: vec![1e6],
+    ///     integer: vec![false],
+    ///     ..Default::default()
+    /// };
+    /// assert!(form.is_feasible_within(&[-1e-7], 1e-6));
+    /// assert!(!form.is_feasible_within(&[-1e-5], 1e-6));
+    /// assert!(form.is_feasible_within(&[1e6 + 0.5], 1e-6));
+    /// ```
+    pub fn is_feasible_within(&self, x: &[f64], tolerance: f64) -> bool {
+        let scale = x.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        self.max_violation(x) <= tolerance * scale
+    }
+
     /// Checks dimensions, finiteness of coefficients (bounds may be infinite,
     /// never NaN), bound order and cone block sizes.
     pub fn validate(&self) -> Result<(), FormError> {

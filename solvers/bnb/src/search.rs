@@ -201,8 +201,8 @@ impl<'a> Search<'a> {
 
     /// Whether `x` satisfies the original form within the incumbent tolerance.
     fn point_is_feasible(&self, x: &[f64]) -> bool {
-        let scale = x.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-        self.form.max_violation(x) <= self.bnb.feasibility_tolerance * scale
+        self.form
+            .is_feasible_within(x, self.bnb.feasibility_tolerance)
     }
 
     fn relaxation_solve(&mut self, form: &StandardForm) -> Result<Solution, BackendError> {

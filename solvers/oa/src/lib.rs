@@ -228,8 +228,8 @@ impl<'a> Run<'a> {
     }
 
     fn feasible(&self, x: &[f64]) -> bool {
-        let scale = x.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-        self.form.max_violation(x) <= self.oa.feasibility_tolerance * scale
+        self.form
+            .is_feasible_within(x, self.oa.feasibility_tolerance)
     }
 
     fn offer(&mut self, x: Vec<f64>) {
