@@ -96,6 +96,38 @@ fn bad_input_exits_two_with_file_and_line() {
 }
 
 #[test]
+fn a_cutoff_beyond_the_optimum_is_a_proof() {
+    // ex1sos minimises to -9
+    let file = instance("sos/ex1sos.mps");
+    for backend in ["highs", "bnb", "oa"] {
+        for (cutoff, status) in [("-9.5", "cutoff"), ("-8.5", "optimal")] {
+            let (code, out, err) = mixcone(&[
+                "solve",
+                &file,
+                "--backend",
+                backend,
+                "--cutoff",
+                cutoff,
+                "--json",
+                "--quiet",
+            ]);
+            assert_eq!(code, 0, "{backend}: {err}");
+            let v: Value = serde_json::from_str(&out).unwrap();
+            assert_eq!(v["status"], status, "{backend} {cutoff}: {v}");
+            if status == "optimal" {
+                assert!(
+                    (v["objective"].as_f64().unwrap() + 9.0).abs() < 1e-6,
+                    "{backend}: {v}"
+                );
+            }
+        }
+    }
+    let (code, _, err) = mixcone(&["solve", &file, "--cutoff", "NaN"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--cutoff"), "{err}");
+}
+
+#[test]
 fn infeasible_is_definitive() {
     let path = temp("infeasible.json");
     let mut m = mixcone::Model::new();

@@ -43,6 +43,10 @@ enum Command {
         /// Relative optimality gap.
         #[arg(long)]
         gap: Option<f64>,
+        /// Only points better than this objective value count (lower when
+        /// minimising, higher when maximising); none: status `cutoff`.
+        #[arg(long, allow_hyphen_values = true)]
+        cutoff: Option<f64>,
         /// Print one JSON object instead of text.
         #[arg(long)]
         json: bool,
@@ -142,6 +146,7 @@ fn run(cli: Cli) -> Result<ExitCode, Fatal> {
             sos_encoding,
             time_limit,
             gap,
+            cutoff,
             json,
             quiet,
             verbose,
@@ -160,6 +165,12 @@ fn run(cli: Cli) -> Result<ExitCode, Fatal> {
                     )));
                 }
                 options.rel_gap = g;
+            }
+            if let Some(c) = cutoff {
+                if !c.is_finite() {
+                    return Err(Fatal(format!("--cutoff must be a finite number, got {c}")));
+                }
+                options.cutoff = Some(c);
             }
             if let Some(t) = time_limit {
                 if t.is_nan() || t < 0.0 {
