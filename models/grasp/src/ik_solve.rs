@@ -23,6 +23,10 @@ pub struct IkRequest {
     pub directions: usize,
     /// Most MICP solves of the collision loop (default 10); beyond it the check is unresolved.
     pub max_solves: usize,
+    /// Wall-clock seconds for the whole call (default: none): each MICP
+    /// gets at most what is left, and none starts once it is spent (the
+    /// check is then unresolved).
+    pub time_budget: Option<f64>,
 }
 
 impl Default for IkRequest {
@@ -32,6 +36,7 @@ impl Default for IkRequest {
             local: Some(LocalOptions::default()),
             directions: 8,
             max_solves: 10,
+            time_budget: None,
         }
     }
 }
@@ -114,6 +119,12 @@ pub fn solve_node_ik(
     request: &IkRequest,
     warm: Option<&IkAnswer>,
 ) -> Result<IkOutcome, GraspError> {
+    if request.directions == 0 {
+        return Err(GraspError::input(
+            "directions",
+            "needs at least one separating direction per colliding pair",
+        ));
+    }
     let clock = Instant::now();
     let mut outcome = IkOutcome {
         answer: None,
@@ -155,10 +166,19 @@ pub fn solve_node_ik(
         })
     };
     let mut proven_infeasible = false;
+    let mut micp_options = request.ik.clone();
     while outcome.micp_solves < request.max_solves {
+        if let Some(budget) = request.time_budget {
+            let left = budget - clock.elapsed().as_secs_f64();
+            if left <= 0.0 {
+                outcome.unresolved = Some(format!("out of its {budget} s budget"));
+                break;
+            }
+            micp_options.time_limit = Some(request.ik.time_limit.map_or(left, |t| t.min(left)));
+        }
         outcome.micp_solves += 1;
         let micp_clock = Instant::now();
-        let solved = ik.solve_from(&request.ik, last.as_deref());
+        let solved = ik.solve_from(&micp_options, last.as_deref());
         outcome.micp_seconds += micp_clock.elapsed().as_secs_f64();
         let solved = match solved {
             Ok(s) => s,

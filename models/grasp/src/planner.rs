@@ -90,6 +90,39 @@ impl Default for PlanOptions {
     }
 }
 
+/// Checks the settings of a restricted space shared by the planner and the
+/// annealing baseline: a sample per finger at least, a metric direction and
+/// a separating direction.
+pub(crate) fn check_space(
+    gripper: &Gripper,
+    points: usize,
+    metric_directions: usize,
+    directions: usize,
+) -> Result<(), GraspError> {
+    if points < gripper.fingertips.len() {
+        return Err(GraspError::input(
+            "points",
+            format!(
+                "need at least one sample per finger ({}), got {points}",
+                gripper.fingertips.len()
+            ),
+        ));
+    }
+    if metric_directions == 0 {
+        return Err(GraspError::input(
+            "metric_directions",
+            "needs at least one direction",
+        ));
+    }
+    if directions == 0 {
+        return Err(GraspError::input(
+            "directions",
+            "needs at least one separating direction per colliding pair",
+        ));
+    }
+    Ok(())
+}
+
 /// How a plan ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -402,22 +435,12 @@ pub fn plan(
     observer: &mut dyn PlanObserver,
 ) -> Result<PlanResult, GraspError> {
     let clock = Instant::now();
-    if options.points < gripper.fingertips.len() {
-        return Err(GraspError::input(
-            "points",
-            format!(
-                "need at least one sample per finger ({}), got {}",
-                gripper.fingertips.len(),
-                options.points
-            ),
-        ));
-    }
-    if options.metric_directions == 0 {
-        return Err(GraspError::input(
-            "metric_directions",
-            "needs at least one direction",
-        ));
-    }
+    check_space(
+        gripper,
+        options.points,
+        options.metric_directions,
+        options.directions,
+    )?;
     let samples = sample_surface(
         object,
         &SampleOptions {
