@@ -109,6 +109,127 @@ fn penetration(
     (c.dist < -tol).then(|| (from_parry(c.point1), from_parry(c.point2), -c.dist))
 }
 
+/// The parry shapes of a gripper's links, built once for many queries
+/// (the annealing baseline and the collision loop query the same gripper
+/// thousands of times).
+pub struct LinkShapes {
+    shapes: Vec<Vec<Option<Box<dyn ParryShape>>>>,
+    finger_of: Vec<Option<usize>>,
+    tips: Vec<usize>,
+}
+
+impl LinkShapes {
+    /// The shapes of `gripper`'s links.
+    pub fn new(gripper: &Gripper) -> LinkShapes {
+        LinkShapes {
+            shapes: gripper
+                .links
+                .iter()
+                .map(|l| l.shapes.iter().map(link_shape).collect())
+                .collect(),
+            finger_of: (0..gripper.links.len())
+                .map(|l| {
+                    (0..gripper.fingertips.len())
+                        .find(|&f| l != 0 && gripper.finger_chain(f).contains(&l))
+                })
+                .collect(),
+            tips: gripper.tip_links().to_vec(),
+        }
+    }
+
+    /// Whether any shape of `link` penetrates a part of `object` (placed by
+    /// `rotation`, `translation` in the palm frame) deeper than the tolerance of [`detect`].
+    pub fn link_hits_object(
+        &self,
+        object: &Object,
+        kin: &Kinematics,
+        link: usize,
+        rotation: &Rotation3<f64>,
+        translation: &Vector3<f64>,
+    ) -> bool {
+        let tol = 1e-6 * object.r_max.max(1e-3);
+        let object_pose = parry_pose(rotation, translation);
+        let pose = link_pose(kin, link);
+        self.shapes[link].iter().flatten().any(|s| {
+            object.parts.iter().any(|part| {
+                penetration(&object_pose, &part.shape, &pose, s.as_ref(), tol).is_some()
+            })
+        })
+    }
+
+    /// Every colliding pair at a configuration, as [`detect`].
+    pub fn detect(
+        &self,
+        object: Option<&Object>,
+        kin: &Kinematics,
+        rotation: &Rotation3<f64>,
+        translation: &Vector3<f64>,
+    ) -> Vec<Hit> {
+        let tol = 1e-6 * object.map_or(1e-3, |o| o.r_max.max(1e-3));
+        let mut hits = Vec::new();
+        let parts = object.map_or(&[][..], |o| &o.parts[..]);
+        let object_pose = parry_pose(rotation, translation);
+        let poses: Vec<Pose> = (0..kin.links.len()).map(|l| link_pose(kin, l)).collect();
+        for (l, link_shapes) in self.shapes.iter().enumerate() {
+            if self.tips.contains(&l) {
+                continue; // fingertip links touch the object at the contact (Eq. 7)
+            }
+            for (si, s) in link_shapes.iter().enumerate() {
+                let Some(s) = s else { continue };
+                for (pi, part) in parts.iter().enumerate() {
+                    if let Some((on_part, on_link, depth)) =
+                        penetration(&object_pose, &part.shape, &poses[l], s.as_ref(), tol)
+                    {
+                        hits.push(Hit {
+                            pair: Pair::LinkObject {
+                                link: l,
+                                shape: si,
+                                part: pi,
+                            },
+                            a: Point3::from(rotation.inverse() * (on_part.coords - translation)),
+                            b: kin.links[l].inverse() * on_link,
+                            depth,
+                        });
+                    }
+                }
+            }
+        }
+        let shapes = &self.shapes;
+        for la in 0..shapes.len() {
+            for lb in la + 1..shapes.len() {
+                match (self.finger_of[la], self.finger_of[lb]) {
+                    (Some(fa), Some(fb)) if fa != fb => {}
+                    _ => continue,
+                }
+                for (sa, a) in shapes[la].iter().enumerate() {
+                    for (sb, b) in shapes[lb].iter().enumerate() {
+                        let (Some(a), Some(b)) = (a, b) else { continue };
+                        if let Some((pa, pb, depth)) =
+                            penetration(&poses[la], a.as_ref(), &poses[lb], b.as_ref(), tol)
+                        {
+                            hits.push(Hit {
+                                pair: Pair::LinkLink {
+                                    a: (la, sa),
+                                    b: (lb, sb),
+                                },
+                                a: kin.links[la].inverse() * pa,
+                                b: kin.links[lb].inverse() * pb,
+                                depth,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        hits
+    }
+}
+
+fn link_pose(kin: &Kinematics, link: usize) -> Pose {
+    let p = &kin.links[link];
+    parry_pose(&p.rotation.to_rotation_matrix(), &p.translation.vector)
+}
+
 /// Every colliding pair at a configuration: the object (moved by `rotation`,
 /// `translation` into the palm frame) against non-fingertip links, and links
 /// of different fingers against each other (the palm against nothing: the
@@ -120,77 +241,7 @@ pub fn detect(
     rotation: &Rotation3<f64>,
     translation: &Vector3<f64>,
 ) -> Vec<Hit> {
-    let tol = 1e-6 * object.map_or(1e-3, |o| o.r_max.max(1e-3));
-    let finger_of: Vec<Option<usize>> = (0..gripper.links.len())
-        .map(|l| {
-            (0..gripper.fingertips.len()).find(|&f| l != 0 && gripper.finger_chain(f).contains(&l))
-        })
-        .collect();
-    let tips = gripper.tip_links();
-    let mut hits = Vec::new();
-    let parts = object.map_or(&[][..], |o| &o.parts[..]);
-    let object_pose = parry_pose(rotation, translation);
-    let shapes: Vec<Vec<Option<Box<dyn ParryShape>>>> = gripper
-        .links
-        .iter()
-        .map(|l| l.shapes.iter().map(link_shape).collect())
-        .collect();
-    let poses: Vec<Pose> = kin
-        .links
-        .iter()
-        .map(|p| parry_pose(&p.rotation.to_rotation_matrix(), &p.translation.vector))
-        .collect();
-    for (l, link_shapes) in shapes.iter().enumerate() {
-        if tips.contains(&l) {
-            continue; // fingertip links touch the object at the contact (Eq. 7)
-        }
-        for (si, s) in link_shapes.iter().enumerate() {
-            let Some(s) = s else { continue };
-            for (pi, part) in parts.iter().enumerate() {
-                if let Some((on_part, on_link, depth)) =
-                    penetration(&object_pose, &part.shape, &poses[l], s.as_ref(), tol)
-                {
-                    hits.push(Hit {
-                        pair: Pair::LinkObject {
-                            link: l,
-                            shape: si,
-                            part: pi,
-                        },
-                        a: Point3::from(rotation.inverse() * (on_part.coords - translation)),
-                        b: kin.links[l].inverse() * on_link,
-                        depth,
-                    });
-                }
-            }
-        }
-    }
-    for la in 0..shapes.len() {
-        for lb in la + 1..shapes.len() {
-            match (finger_of[la], finger_of[lb]) {
-                (Some(fa), Some(fb)) if fa != fb => {}
-                _ => continue,
-            }
-            for (sa, a) in shapes[la].iter().enumerate() {
-                for (sb, b) in shapes[lb].iter().enumerate() {
-                    let (Some(a), Some(b)) = (a, b) else { continue };
-                    if let Some((pa, pb, depth)) =
-                        penetration(&poses[la], a.as_ref(), &poses[lb], b.as_ref(), tol)
-                    {
-                        hits.push(Hit {
-                            pair: Pair::LinkLink {
-                                a: (la, sa),
-                                b: (lb, sb),
-                            },
-                            a: kin.links[la].inverse() * pa,
-                            b: kin.links[lb].inverse() * pb,
-                            depth,
-                        });
-                    }
-                }
-            }
-        }
-    }
-    hits
+    LinkShapes::new(gripper).detect(object, kin, rotation, translation)
 }
 
 /// A random in-range configuration whose links of different fingers do not
@@ -216,7 +267,8 @@ pub struct CollisionRows {
 }
 
 impl CollisionRows {
-    /// `s` separating directions (default 8), well spread on the sphere.
+    /// `s` separating directions (default 8), well spread on the sphere; at
+    /// least one (callers refuse `s = 0` as an input error).
     pub fn new(s: usize) -> CollisionRows {
         CollisionRows {
             directions: sphere_directions(s.max(1)),

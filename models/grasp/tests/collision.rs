@@ -55,15 +55,7 @@ fn a_cube_pressed_into_the_palm_is_detected_with_its_depth() {
 fn each_pair_gets_its_binaries_once_and_rows_every_time() {
     let g = Gripper::builtin("three-finger").unwrap();
     let kin = g.forward(&g.mid()).unwrap();
-    let targets: Vec<Contact> = kin
-        .tip_points
-        .iter()
-        .zip(&kin.tip_normals)
-        .map(|(p, n)| Contact {
-            point: *p,
-            inward_normal: *n,
-        })
-        .collect();
+    let targets = kin.contacts_on_object(&Rotation3::identity(), &Vector3::zeros());
     let mut ik = IkModel::build(&g, &targets, &IkOptions::default()).unwrap();
     let before = ik.model.stats();
     let binaries = |ik: &IkModel| {
@@ -154,4 +146,32 @@ fn a_detected_penetration_is_removed_by_the_collision_rows() {
         }
     }
     panic!("no collision removed by rows in 40 target sets");
+}
+
+#[test]
+fn a_spent_time_budget_leaves_the_check_unresolved_never_infeasible() {
+    let g = Gripper::builtin("three-finger").unwrap();
+    let kin = g.forward(&g.mid()).unwrap();
+    let targets: Vec<Contact> = kin
+        .tip_points
+        .iter()
+        .zip(&kin.tip_normals)
+        .map(|(p, n)| Contact {
+            point: *p,
+            inward_normal: *n,
+        })
+        .collect();
+    let request = mixcone_grasp::IkRequest {
+        ik: IkOptions {
+            cells: 2,
+            ..Default::default()
+        },
+        local: None,
+        time_budget: Some(0.0),
+        ..Default::default()
+    };
+    let o = mixcone_grasp::solve_grasp_ik(&g, None, &targets, &request).unwrap();
+    assert_eq!(o.feasible(), None, "{o:?}");
+    assert_eq!(o.micp_solves, 0);
+    assert!(o.unresolved.unwrap().contains("budget"));
 }
