@@ -4,13 +4,19 @@
 //! Conic Programming for Globally Optimal Grasp Planning", written as models on
 //! the mixcone DSL.
 //!
-//! Part 1 (this crate so far): objects ([`Object`]: mesh, volume centroid,
-//! `r_max`, convex parts), Poisson-disk surface samples
-//! ([`sample_surface`]), the KD-tree ([`KdTree`]) with per-node bounding
-//! spheres and normal cones ([`NodeBounds`]), the Q1 and Q_VEW metrics
-//! ([`WrenchSpace`]) and grippers as data files with forward kinematics
-//! ([`Gripper`]). Optimisation problems (bounding spheres, normal cones) are
-//! stated in the DSL and solved by its default registry.
+//! - Part 1: objects ([`Object`]: mesh, volume centroid, `r_max`, convex
+//!   parts), Poisson-disk surface samples ([`sample_surface`]), the KD-tree
+//!   ([`KdTree`]) with per-node bounding spheres and normal cones
+//!   ([`NodeBounds`]), the Q1 and Q_VEW metrics ([`WrenchSpace`]) and
+//!   grippers as data files with forward kinematics ([`Gripper`]).
+//! - Part 2: the IK as an MICP ([`IkModel`], and Dai et al.'s [`DaiModel`]),
+//!   lazy collision rows ([`collision`]), the local exact solve
+//!   ([`solve_local`]) and both together ([`solve_node_ik`]).
+//! - Part 3: the two-level branch-and-bound ([`plan`]) and the annealing
+//!   baseline it is compared with ([`anneal()`]).
+//!
+//! Every optimisation problem is stated in the DSL and solved by its
+//! default registry or a chosen algorithm.
 //!
 //! ```
 //! use mixcone_grasp::{Gripper, KdTree, NodeBounds, Object, SampleOptions, sample_surface};
@@ -25,6 +31,7 @@
 
 #![warn(missing_docs)]
 
+pub mod anneal;
 pub mod bounds;
 pub mod collision;
 pub mod dai;
@@ -45,6 +52,7 @@ pub mod rotation;
 pub mod sampling;
 pub mod tree_bounds;
 
+pub use anneal::{anneal, AnnealOptions, AnnealResult};
 pub use bounds::{bounding_sphere, eps_prime, normal_cone, NormalCone, Sphere};
 pub use dai::{solve_dai_ik, DaiModel};
 pub use error::GraspError;

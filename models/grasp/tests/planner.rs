@@ -1,11 +1,13 @@
 //! The two-level branch-and-bound: on a small case its optimum equals brute
 //! force over every tuple of distinct samples with the same exact kinematics
-//! check; an object far larger than the gripper is proven infeasible.
+//! check; an object far larger than the gripper is proven infeasible; the
+//! annealing baseline in the same restricted space never reports a grasp
+//! better than the proven optimum.
 
 use mixcone_grasp::metric::search_directions;
 use mixcone_grasp::{
-    plan, sample_surface, solve_grasp_ik, Contact, Gripper, IkOptions, IkRequest, Object,
-    PlanOptions, PlanStatus, SampleOptions, WrenchSpace,
+    anneal, plan, sample_surface, solve_grasp_ik, AnnealOptions, Contact, Gripper, IkOptions,
+    IkRequest, Object, PlanOptions, PlanStatus, SampleOptions, WrenchSpace,
 };
 
 fn small_case() -> (Object, Gripper, PlanOptions) {
@@ -117,4 +119,54 @@ fn an_object_far_larger_than_the_gripper_is_infeasible() {
     );
     assert!(result.grasps.is_empty());
     assert!(result.cut_by_kinematics > 0);
+}
+
+#[test]
+fn annealing_never_beats_the_proven_optimum() {
+    let (object, gripper, options) = small_case();
+    let result = plan(&object, &gripper, &options, &mut ()).unwrap();
+    assert_eq!(result.status, PlanStatus::Optimal);
+    let optimum = result.grasps[0].q1_search;
+    let mut found = 0;
+    for walk_seed in 0..3 {
+        let a = anneal(
+            &object,
+            &gripper,
+            &AnnealOptions {
+                iterations: 3000,
+                walk_seed,
+                ..AnnealOptions::matching(&options)
+            },
+        )
+        .unwrap();
+        assert_eq!(a.iterations, 3000);
+        assert!(a.checked <= a.candidates.min(20));
+        let Some(g) = a.grasp else { continue };
+        found += 1;
+        assert!(
+            g.q1_search <= optimum + 1e-12,
+            "walk {walk_seed}: annealing {} at {:?} above the proven optimum {optimum} at {:?}",
+            g.q1_search,
+            g.samples,
+            result.grasps[0].samples
+        );
+        assert!(g.q1 <= g.q1_search + 1e-12);
+        // the reported configuration's residuals are those of its fingertips
+        let kin = gripper.forward(&g.ik.joints).unwrap();
+        let worst = g
+            .contacts
+            .iter()
+            .enumerate()
+            .map(|(f, c)| {
+                (kin.tip_points[f].coords - (g.ik.rotation * c.point.coords + g.ik.translation))
+                    .norm()
+            })
+            .fold(0.0, f64::max);
+        assert!(
+            (worst - g.ik.position_residual).abs() < 1e-9,
+            "walk {walk_seed}: fingertips {worst} from their contacts, reported {}",
+            g.ik.position_residual
+        );
+    }
+    assert!(found > 0, "no walk found a grasp in 3000 steps");
 }

@@ -1,0 +1,512 @@
+//! The sampling baseline the seed paper compares with: GraspIt's simulated
+//! annealing over the hand's pose and posture with auto-grasp and the
+//! AUTO_GRASP_QUALITY_ENERGY (Miller and Allen 2004; schedule, neighbour and
+//! energy as in GraspIt's `simAnn.cpp`, facts in ../shared/REFERENCES.md).
+//!
+//! - **State**: the 6 extrinsic parameters in an approach space
+//!   ([`space`]) and one variable per degree of freedom (jump: half its range).
+//! - **Schedule, neighbour, acceptance**: GraspIt's defaults ([`schedule`]).
+//! - **Auto-grasp** ([`auto_grasp`]): the fingers close until their tips
+//!   reach the surface. A state whose closed hand penetrates the object with
+//!   a link other than a fingertip link, or whose fingers collide, is illegal
+//!   (redrawn, up to 10 tries per step, as GraspIt).
+//! - **Energy** with every fingertip in contact: `-(30 Q_VEW + 100 Q1)` of
+//!   the contacts, GraspIt's AUTO_GRASP_QUALITY_ENERGY (Q1 clamped at 0).
+//!   Two deviations, so that the baseline searches the planner's restricted
+//!   space and can be compared with its proof:
+//!   - each contact is snapped to its nearest surface sample, the quality is
+//!     that of the samples, and the fingertip's distance to its sample (in
+//!     mm, GraspIt's unit) plus the pad normal's misalignment beyond eps
+//!     (times 50) are added;
+//!   - where a finger made no contact the quality energy is flat, so the
+//!     energy there is 1000, plus 200 per missing contact, plus the
+//!     fingertips' summed distance to their nearest samples in mm (in the
+//!     spirit of GraspIt's CONTACT_ENERGY): above any state with every
+//!     contact.
+//! - **Report**: the `candidates` lowest-energy distinct sample tuples
+//!   (GraspIt's list of best states) are checked, best Q1 first, with the
+//!   planner's own kinematics check (the local exact solve
+//!   from the annealing's configuration, then the MICP with lazy collision
+//!   rows, the same options as the planner). Only a tuple that passes is
+//!   reported, so the baseline never claims a grasp the planner's
+//!   restricted space does not contain.
+
+pub mod auto_grasp;
+pub mod schedule;
+pub mod space;
+
+use std::collections::HashMap;
+use std::time::Instant;
+
+use nalgebra::Point3;
+use serde::{Deserialize, Serialize};
+
+use crate::collision::LinkShapes;
+use crate::directions::Wrench;
+use crate::ik::{answer_at, FingerTarget};
+use crate::ik_solve::{solve_node_ik, IkRequest};
+use crate::metric::search_directions;
+use crate::rng::SplitMix64;
+use crate::{
+    sample_surface, Contact, Grasp, GraspError, Gripper, IkAnswer, IkOptions, LocalOptions,
+    MicpAlgorithm, Object, PlanOptions, SampleOptions, SurfaceSamples, WrenchSpace,
+};
+use auto_grasp::{close, closing_motions, Closing};
+use schedule::{accept, neighbour, temperature, Variable};
+
+/// Options of the annealing baseline. The restricted space (samples, grid,
+/// eps, metric) is set as the planner's; [`AnnealOptions::matching`] copies
+/// it from a [`PlanOptions`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AnnealOptions {
+    /// Annealing steps (the seed paper ran 45,000).
+    pub iterations: usize,
+    /// Seed of the surface sampling (as the planner's, so that both search
+    /// the same samples).
+    pub seed: u64,
+    /// Seed of the annealing's random walk.
+    pub walk_seed: u64,
+    /// Wall-clock limit in seconds for the annealing steps (the check of the
+    /// candidates comes after it).
+    pub time_limit: Option<f64>,
+    /// Most sample tuples run through the kinematics check.
+    pub candidates: usize,
+    /// Surface samples, P.
+    pub points: usize,
+    /// Grid cells per axis of the check's MICP, N.
+    pub cells: usize,
+    /// Separating directions per colliding pair, S.
+    pub directions: usize,
+    /// Normal threshold eps (squared chord).
+    pub eps: f64,
+    /// Friction coefficient.
+    pub mu: f64,
+    /// Size of the fixed direction set of Q1.
+    pub metric_directions: usize,
+    /// The check tries the local exact solve before the MICP.
+    pub local: bool,
+    /// The mixed-integer conic algorithm of the check.
+    pub algorithm: MicpAlgorithm,
+    /// Seconds per MICP solve of the check.
+    pub micp_time_limit: Option<f64>,
+    /// Wall-clock budget in seconds for checking the candidates: no check
+    /// starts after it, and a check under way stops when it is spent (that
+    /// check is unresolved, never infeasible).
+    pub check_time_limit: Option<f64>,
+}
+
+impl Default for AnnealOptions {
+    fn default() -> Self {
+        AnnealOptions::matching(&PlanOptions::default())
+    }
+}
+
+impl AnnealOptions {
+    /// GraspIt's annealing (45,000 steps, 20 candidates) in the restricted
+    /// space of a plan with `plan`'s options.
+    pub fn matching(plan: &PlanOptions) -> AnnealOptions {
+        AnnealOptions {
+            iterations: 45_000,
+            seed: plan.seed,
+            walk_seed: 0,
+            time_limit: None,
+            candidates: 20,
+            points: plan.points,
+            cells: plan.cells,
+            directions: plan.directions,
+            eps: plan.eps,
+            mu: plan.mu,
+            metric_directions: plan.metric_directions,
+            local: plan.local,
+            algorithm: plan.algorithm,
+            micp_time_limit: plan.micp_time_limit,
+            check_time_limit: None,
+        }
+    }
+}
+
+/// The baseline's answer.
+#[derive(Clone, Debug)]
+pub struct AnnealResult {
+    /// The best checked grasp (`None`: no candidate passed the check).
+    pub grasp: Option<Grasp>,
+    /// The lowest energy reached.
+    pub best_energy: f64,
+    /// Steps run.
+    pub iterations: usize,
+    /// Steps whose state was taken.
+    pub accepted: usize,
+    /// Steps with all fingertips in contact at distinct samples.
+    pub grasping_steps: usize,
+    /// Distinct sample tuples the walk put every fingertip on.
+    pub candidates: usize,
+    /// Candidates run through the kinematics check.
+    pub checked: usize,
+    /// Checks that ended without a proof either way.
+    pub unresolved_checks: usize,
+    /// MICP solves of the checks.
+    pub micp_solves: usize,
+    /// Seconds annealing.
+    pub anneal_seconds: f64,
+    /// Seconds checking candidates.
+    pub check_seconds: f64,
+    /// The samples the contacts snap to.
+    pub samples: SurfaceSamples,
+}
+
+/// A state's evaluation.
+struct Evaluation {
+    energy: f64,
+    /// The snapped sample per finger, when every fingertip touches.
+    tuple: Option<Vec<usize>>,
+    /// The closed hand's configuration (a warm start for the check).
+    at: IkAnswer,
+}
+
+/// The energy of a state where some finger made no contact, on top of 200
+/// per missing contact: above every state with all contacts, whose energy
+/// is at most `3 (d + 4 MISALIGNMENT)` with `d` the distance to the samples
+/// in mm.
+const INCOMPLETE: f64 = 1000.0;
+/// The weight of a pad normal's misalignment beyond eps.
+const MISALIGNMENT: f64 = 50.0;
+
+struct Annealer<'a> {
+    gripper: &'a Gripper,
+    object: &'a Object,
+    samples: &'a SurfaceSamples,
+    shapes: LinkShapes,
+    space: WrenchSpace,
+    dirs: Vec<Wrench>,
+    vars: Vec<Variable>,
+    motions: Vec<Closing>,
+    eps: f64,
+}
+
+impl Annealer<'_> {
+    fn nearest_sample(&self, p: &Point3<f64>) -> usize {
+        let d = |i: usize| (self.samples.points[i] - p).norm_squared();
+        (0..self.samples.points.len())
+            .min_by(|&a, &b| d(a).total_cmp(&d(b)))
+            .unwrap_or(0)
+    }
+
+    fn contact(&self, i: usize) -> Contact {
+        Contact {
+            point: self.samples.points[i],
+            inward_normal: -self.samples.outward_normals[i],
+        }
+    }
+
+    /// The energy of state `x`; `None` when the closed hand is illegal.
+    fn evaluate(&self, x: &[f64]) -> Result<Option<Evaluation>, GraspError> {
+        let (r, t) = space::object_in_palm(&x[..6], &self.object.centroid);
+        let closed = close(
+            self.gripper,
+            &self.shapes,
+            self.object,
+            &self.motions,
+            &r,
+            &t,
+            &x[6..],
+        )?;
+        let kin = self.gripper.forward(&closed.joints)?;
+        if !self
+            .shapes
+            .detect(Some(self.object), &kin, &r, &t)
+            .is_empty()
+        {
+            return Ok(None);
+        }
+        let at = IkAnswer {
+            joints: closed.joints,
+            rotation: r,
+            translation: t,
+            position_residual: f64::NAN,
+            normal_residual: f64::NAN,
+        };
+        let to_object = |p: &Point3<f64>| Point3::from(r.inverse() * (p.coords - t));
+        let tips: Vec<Point3<f64>> = kin.tip_points.iter().map(to_object).collect();
+        if closed.contacts.iter().any(Option::is_none) {
+            let missing = closed.contacts.iter().filter(|c| c.is_none()).count() as f64;
+            let distance: f64 = tips
+                .iter()
+                .map(|p| (self.samples.points[self.nearest_sample(p)] - p).norm())
+                .sum();
+            return Ok(Some(Evaluation {
+                energy: INCOMPLETE + 200.0 * missing + 1000.0 * distance,
+                tuple: None,
+                at,
+            }));
+        }
+        let tuple: Vec<usize> = closed
+            .contacts
+            .iter()
+            .flatten()
+            .map(|p| self.nearest_sample(p))
+            .collect();
+        let mut off = 0.0;
+        for (f, &s) in tuple.iter().enumerate() {
+            off += 1000.0 * (self.samples.points[s] - tips[f]).norm();
+            let pad = r.inverse() * kin.tip_normals[f];
+            off += MISALIGNMENT
+                * ((pad + self.samples.outward_normals[s]).norm_squared() - self.eps).max(0.0);
+        }
+        let mut distinct = tuple.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        let contacts: Vec<Contact> = distinct.iter().map(|&i| self.contact(i)).collect();
+        let q1 = self.space.q1_on(&contacts, &self.dirs).max(0.0);
+        let volume = self.space.qvew(&contacts);
+        Ok(Some(Evaluation {
+            energy: -(30.0 * volume) - 100.0 * q1 + off,
+            tuple: (distinct.len() == tuple.len()).then_some(tuple),
+            at,
+        }))
+    }
+}
+
+/// Every distinct sample tuple the walk put all fingertips on, with the
+/// lowest energy it had and the configuration there.
+#[derive(Default)]
+struct Candidates {
+    seen: HashMap<Vec<usize>, (f64, IkAnswer)>,
+}
+
+impl Candidates {
+    fn offer(&mut self, energy: f64, tuple: &[usize], at: &IkAnswer) {
+        match self.seen.get_mut(tuple) {
+            Some(known) if energy < known.0 => *known = (energy, at.clone()),
+            Some(_) => {}
+            None => {
+                self.seen.insert(tuple.to_vec(), (energy, at.clone()));
+            }
+        }
+    }
+}
+
+fn check_options(options: &AnnealOptions, gripper: &Gripper) -> Result<(), GraspError> {
+    crate::planner::check_space(
+        gripper,
+        options.points,
+        options.metric_directions,
+        options.directions,
+    )?;
+    if options.candidates == 0 {
+        return Err(GraspError::input("candidates", "needs at least one"));
+    }
+    for (what, limit) in [
+        ("time_limit", options.time_limit),
+        ("check_time_limit", options.check_time_limit),
+        ("micp_time_limit", options.micp_time_limit),
+    ] {
+        if let Some(t) = limit {
+            if t.is_nan() || t < 0.0 {
+                return Err(GraspError::input(
+                    what,
+                    format!("must be a non-negative number of seconds, got {t}"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Runs the annealing baseline on `object` with `gripper`; deterministic
+/// for the seeds when no time limit cuts the steps short.
+///
+/// ```no_run
+/// use mixcone_grasp::{anneal, AnnealOptions, Gripper, PlanOptions};
+/// let object = mixcone_grasp::objects::embedded(1.0).unwrap();
+/// let gripper = Gripper::builtin("three-finger").unwrap();
+/// let plan = PlanOptions { points: 12, cells: 2, ..Default::default() };
+/// let options = AnnealOptions { iterations: 2000, ..AnnealOptions::matching(&plan) };
+/// let result = anneal(&object, &gripper, &options).unwrap();
+/// if let Some(g) = &result.grasp {
+///     println!("Q1 {:.4} at samples {:?}", g.q1, g.samples);
+/// }
+/// ```
+pub fn anneal(
+    object: &Object,
+    gripper: &Gripper,
+    options: &AnnealOptions,
+) -> Result<AnnealResult, GraspError> {
+    check_options(options, gripper)?;
+    let clock = Instant::now();
+    let samples = sample_surface(
+        object,
+        &SampleOptions {
+            points: options.points,
+            seed: options.seed,
+            ..Default::default()
+        },
+    )?;
+    let reach = (0..gripper.fingertips.len())
+        .map(|f| gripper.tip_reach(f))
+        .fold(0.0, f64::max);
+    let mut vars: Vec<Variable> = space::pose_variables(object.r_max, reach).to_vec();
+    vars.extend(gripper.dofs.iter().map(|d| Variable {
+        lower: d.lower,
+        upper: d.upper,
+        jump: 0.5 * (d.upper - d.lower),
+        circular: false,
+    }));
+    let a = Annealer {
+        gripper,
+        object,
+        samples: &samples,
+        shapes: LinkShapes::new(gripper),
+        space: WrenchSpace::new(object.centroid, object.r_max, options.mu)?,
+        dirs: search_directions(options.metric_directions),
+        vars,
+        motions: closing_motions(gripper)?,
+        eps: options.eps,
+    };
+    let mut rng = SplitMix64::new(options.walk_seed ^ 0xA22E_A1ED);
+    let mut candidates = Candidates::default();
+    // a legal start: the middle of every range, else random states
+    let mut x: Vec<f64> = a.vars.iter().map(Variable::mid).collect();
+    let mut current = a.evaluate(&x)?;
+    for _ in 0..1000 {
+        if current.is_some() {
+            break;
+        }
+        x = a
+            .vars
+            .iter()
+            .map(|v| v.lower + rng.uniform() * (v.upper - v.lower))
+            .collect();
+        current = a.evaluate(&x)?;
+    }
+    let mut energy = current.as_ref().map_or(f64::INFINITY, |c| c.energy);
+    let mut best_energy = energy;
+    let (mut steps, mut accepted, mut grasping_steps) = (0, 0, 0);
+    if let Some(Evaluation {
+        energy,
+        tuple: Some(tuple),
+        at,
+    }) = &current
+    {
+        candidates.offer(*energy, tuple, at);
+    }
+    for k in 0..options.iterations {
+        if options
+            .time_limit
+            .is_some_and(|l| clock.elapsed().as_secs_f64() >= l)
+        {
+            break;
+        }
+        steps += 1;
+        let t = temperature(k);
+        let mut next = None;
+        for _ in 0..10 {
+            let y: Vec<f64> = x
+                .iter()
+                .zip(&a.vars)
+                .map(|(&v, var)| neighbour(v, var, t, &mut rng))
+                .collect();
+            if let Some(e) = a.evaluate(&y)? {
+                next = Some((y, e));
+                break;
+            }
+        }
+        let Some((y, e)) = next else { continue };
+        if let Some(tuple) = &e.tuple {
+            grasping_steps += 1;
+            candidates.offer(e.energy, tuple, &e.at);
+        }
+        if accept(energy, e.energy, t, rng.uniform()) {
+            x = y;
+            energy = e.energy;
+            accepted += 1;
+            best_energy = best_energy.min(energy);
+        }
+    }
+    let anneal_seconds = clock.elapsed().as_secs_f64();
+    let kept = candidates.seen.len();
+    let (grasp, checked, unresolved, micp_solves) = check_candidates(&a, options, candidates)?;
+    Ok(AnnealResult {
+        grasp,
+        best_energy,
+        iterations: steps,
+        accepted,
+        grasping_steps,
+        candidates: kept,
+        checked,
+        unresolved_checks: unresolved,
+        micp_solves,
+        anneal_seconds,
+        check_seconds: clock.elapsed().as_secs_f64() - anneal_seconds,
+        samples,
+    })
+}
+
+/// Runs the `options.candidates` lowest-energy tuples (GraspIt's list of
+/// best states) through the planner's kinematics check, best Q1 first; the
+/// first that passes is the best of them. Returns it with the counts of
+/// checks, unresolved checks and MICP solves.
+fn check_candidates(
+    a: &Annealer,
+    options: &AnnealOptions,
+    candidates: Candidates,
+) -> Result<(Option<Grasp>, usize, usize, usize), GraspError> {
+    let clock = Instant::now();
+    let mut request = IkRequest {
+        ik: IkOptions {
+            cells: options.cells,
+            eps: options.eps,
+            algorithm: options.algorithm,
+            time_limit: options.micp_time_limit,
+        },
+        local: options.local.then(LocalOptions::default),
+        directions: options.directions,
+        ..Default::default()
+    };
+    let mut best: Vec<(Vec<usize>, (f64, IkAnswer))> = candidates.seen.into_iter().collect();
+    best.sort_by(|p, q| p.1 .0.total_cmp(&q.1 .0).then_with(|| p.0.cmp(&q.0)));
+    best.truncate(options.candidates);
+    let mut scored: Vec<(f64, Vec<usize>, IkAnswer)> = best
+        .into_iter()
+        .map(|(tuple, (_, at))| {
+            let contacts: Vec<Contact> = tuple.iter().map(|&i| a.contact(i)).collect();
+            (a.space.q1_on(&contacts, &a.dirs), tuple, at)
+        })
+        .collect();
+    scored.sort_by(|p, q| q.0.total_cmp(&p.0).then_with(|| p.1.cmp(&q.1)));
+    let (mut checked, mut unresolved, mut micp_solves) = (0, 0, 0);
+    for (q1_search, tuple, at) in scored {
+        if let Some(budget) = options.check_time_limit {
+            let left = budget - clock.elapsed().as_secs_f64();
+            if left <= 0.0 {
+                break;
+            }
+            request.time_budget = Some(left);
+        }
+        let contacts: Vec<Contact> = tuple.iter().map(|&i| a.contact(i)).collect();
+        let targets: Vec<FingerTarget> = contacts.iter().map(|&c| FingerTarget::Point(c)).collect();
+        let outcome = solve_node_ik(a.gripper, Some(a.object), &targets, &request, Some(&at))?;
+        checked += 1;
+        micp_solves += outcome.micp_solves;
+        match outcome.feasible() {
+            Some(true) => {
+                let mut ik = outcome.answer.expect("a feasible outcome has an answer");
+                if !outcome.exact {
+                    // the MICP's reconstruction: residuals with the best-fit translation
+                    ik = answer_at(a.gripper, &contacts, ik.joints, ik.rotation)?;
+                }
+                let grasp = Grasp {
+                    q1: a.space.q1_refined(&contacts),
+                    q1_search,
+                    samples: tuple,
+                    contacts,
+                    ik,
+                };
+                return Ok((Some(grasp), checked, unresolved, micp_solves));
+            }
+            Some(false) => {}
+            None => unresolved += 1,
+        }
+    }
+    Ok((None, checked, unresolved, micp_solves))
+}
