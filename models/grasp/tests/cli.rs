@@ -392,6 +392,98 @@ fn plan_prints_the_contract_keys_and_writes_its_files() {
 }
 
 #[test]
+fn anneal_prints_the_plan_keys_and_writes_its_files() {
+    let out = temp("anneal-out");
+    let out = out.to_str().unwrap();
+    let v = json(&[
+        "anneal",
+        "--points",
+        "12",
+        "--cells",
+        "2",
+        "--iterations",
+        "3000",
+        "--json",
+        "--out",
+        out,
+    ]);
+    for key in [
+        "status",
+        "q1",
+        "q1_search",
+        "joints",
+        "gripper_pose",
+        "contacts",
+        "samples",
+        "iterations",
+        "accepted",
+        "candidates",
+        "checked",
+        "micp_solves",
+        "seconds",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    // walk 0 finds a grasp on the embedded prism within 3000 steps
+    assert_eq!(v["status"], "found", "{v}");
+    assert_eq!(v["iterations"], 3000);
+    assert_eq!(v["joints"].as_array().unwrap().len(), 9);
+    assert_eq!(v["contacts"]["points"].as_array().unwrap().len(), 3);
+    let q1 = v["q1"].as_f64().unwrap();
+    assert!(q1 >= 0.0 && q1 <= v["q1_search"].as_f64().unwrap() + 1e-12);
+    for phase in ["anneal", "check", "total"] {
+        assert!(v["seconds"][phase].as_f64().unwrap() >= 0.0, "{phase}");
+    }
+    let rotation = &v["gripper_pose"]["rotation"];
+    assert_eq!(rotation.as_array().unwrap().len(), 3);
+    let written: Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{out}/result.json")).unwrap())
+            .unwrap();
+    assert_eq!(written["samples"], v["samples"]);
+    let svg = std::fs::read_to_string(format!("{out}/grasp.svg")).unwrap();
+    assert!(svg.starts_with("<svg"));
+    assert!(std::fs::read_to_string(format!("{out}/scene.obj"))
+        .unwrap()
+        .contains("\nf "));
+    // a spent check budget checks nothing and claims nothing
+    let v = json(&[
+        "anneal",
+        "--points",
+        "12",
+        "--cells",
+        "2",
+        "--iterations",
+        "300",
+        "--check-time-limit",
+        "0",
+        "--json",
+    ]);
+    assert_eq!(v["status"], "none", "{v}");
+    assert_eq!(v["checked"], 0);
+    assert!(v["candidates"].as_u64().unwrap() > 0, "{v}");
+    // bad options are one-line errors
+    for (args, says) in [
+        (&["anneal", "--points", "2"][..], "one sample per finger"),
+        (&["anneal", "--candidates", "0"][..], "candidates"),
+        (&["anneal", "--directions", "0"][..], "directions"),
+        (&["plan", "--directions", "0"][..], "directions"),
+        (&["anneal", "--time-limit", "-1"][..], "time_limit"),
+        (&["anneal", "--time-limit", "NaN"][..], "time_limit"),
+        (
+            &["anneal", "--check-time-limit", "-1"][..],
+            "check_time_limit",
+        ),
+    ] {
+        let (code, _, err) = run(args);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(
+            err.contains(says) && err.lines().count() == 1,
+            "{args:?}: {err}"
+        );
+    }
+}
+
+#[test]
 fn batch_shards_cover_every_job_once_and_resume() {
     let dir = temp("batch");
     std::fs::create_dir_all(&dir).unwrap();

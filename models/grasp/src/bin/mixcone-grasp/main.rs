@@ -10,10 +10,13 @@
 //! mixcone-grasp plan   [--object PATH] [--scale S] [--gripper NAME|PATH] [--points P] [--cells N]
 //!                      [--directions S] [--eps E] [--time-limit T] [--node-limit K] [--q-threshold Q]
 //!                      [--best K] [--seed K] [--out DIR] [--json]
+//! mixcone-grasp anneal [--object PATH] [--scale S] [--gripper NAME|PATH] [--points P] [--cells N]
+//!                      [--iterations K] [--walk-seed K] [--time-limit T] [--out DIR] [--json]
 //! mixcone-grasp batch  MANIFEST --shard i/n [--out FILE.jsonl] [--threads T]
 //! ```
 //! Bad files or arguments: a one-line error and exit code 2.
 
+mod anneal_command;
 mod batch_command;
 mod commands;
 mod ik_command;
@@ -55,6 +58,66 @@ struct SampleArgs {
     /// Seed of the sampling.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+}
+
+/// The object and gripper of a plan.
+#[derive(Args, Clone)]
+struct SceneArgs {
+    /// OBJ or STL mesh file (default: the embedded prism).
+    #[arg(long)]
+    object: Option<String>,
+    /// Multiplies the object's coordinates.
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    scale: f64,
+    /// A built-in gripper (three-finger, three-finger-small, barrett) or a gripper file.
+    #[arg(long, default_value = "three-finger")]
+    gripper: String,
+}
+
+/// The planner's restricted space and its kinematics check.
+#[derive(Args, Clone)]
+struct SpaceArgs {
+    /// Surface samples, P.
+    #[arg(long, default_value_t = 100)]
+    points: usize,
+    /// Grid cells per axis of the IK MICP, N.
+    #[arg(long, default_value_t = 8)]
+    cells: usize,
+    /// Separating directions per colliding pair, S.
+    #[arg(long, default_value_t = 8)]
+    directions: usize,
+    /// Normal threshold eps (squared chord).
+    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
+    eps: f64,
+    /// Friction coefficient.
+    #[arg(long, default_value_t = mixcone_grasp::DEFAULT_MU, allow_hyphen_values = true)]
+    mu: f64,
+    /// Seed of the sampling.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// The mixed-integer conic algorithm of the IK.
+    #[arg(long, value_enum, default_value = "auto")]
+    backend: MicpBackend,
+    /// Skips the local exact solve before each MICP.
+    #[arg(long)]
+    no_local: bool,
+}
+
+impl SpaceArgs {
+    /// The planner's options with these settings.
+    fn plan_options(&self) -> mixcone_grasp::PlanOptions {
+        mixcone_grasp::PlanOptions {
+            points: self.points,
+            seed: self.seed,
+            cells: self.cells,
+            directions: self.directions,
+            eps: self.eps,
+            mu: self.mu,
+            local: !self.no_local,
+            algorithm: algorithm(self.backend),
+            ..Default::default()
+        }
+    }
 }
 
 #[derive(Subcommand)]
@@ -114,30 +177,10 @@ enum Command {
     /// The globally optimal grasp (two-level branch-and-bound); with no
     /// arguments it plans the embedded prism with the 3-finger gripper.
     Plan {
-        /// OBJ or STL mesh file (default: the embedded prism).
-        #[arg(long)]
-        object: Option<String>,
-        /// Multiplies the object's coordinates.
-        #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
-        scale: f64,
-        /// A built-in gripper (three-finger, three-finger-small, barrett) or a gripper file.
-        #[arg(long, default_value = "three-finger")]
-        gripper: String,
-        /// Surface samples, P.
-        #[arg(long, default_value_t = 100)]
-        points: usize,
-        /// Grid cells per axis of the IK MICP, N.
-        #[arg(long, default_value_t = 8)]
-        cells: usize,
-        /// Separating directions per colliding pair, S.
-        #[arg(long, default_value_t = 8)]
-        directions: usize,
-        /// Normal threshold eps (squared chord).
-        #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
-        eps: f64,
-        /// Friction coefficient.
-        #[arg(long, default_value_t = mixcone_grasp::DEFAULT_MU, allow_hyphen_values = true)]
-        mu: f64,
+        #[command(flatten)]
+        scene: SceneArgs,
+        #[command(flatten)]
+        space: SpaceArgs,
         /// Wall-clock limit in seconds.
         #[arg(long)]
         time_limit: Option<f64>,
@@ -150,21 +193,42 @@ enum Command {
         /// How many best distinct grasps to keep.
         #[arg(long, default_value_t = 1)]
         best: usize,
-        /// Seed of the sampling.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// The mixed-integer conic algorithm of the IK.
-        #[arg(long, value_enum, default_value = "auto")]
-        backend: MicpBackend,
-        /// Skips the local exact solve before each MICP.
-        #[arg(long)]
-        no_local: bool,
         /// Writes result.json, grasp.svg, convergence.svg and scene.obj here.
         #[arg(long)]
         out: Option<String>,
         /// No progress line.
         #[arg(long)]
         quiet: bool,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The sampling baseline: GraspIt's simulated annealing with auto-grasp,
+    /// its candidates checked by the planner's kinematics check in the same
+    /// restricted space (samples, grid, eps).
+    Anneal {
+        #[command(flatten)]
+        scene: SceneArgs,
+        #[command(flatten)]
+        space: SpaceArgs,
+        /// Annealing steps (the seed paper ran 45,000).
+        #[arg(long, default_value_t = 45_000)]
+        iterations: usize,
+        /// Seed of the annealing's random walk.
+        #[arg(long, default_value_t = 0)]
+        walk_seed: u64,
+        /// Wall-clock limit in seconds for the annealing steps.
+        #[arg(long, allow_hyphen_values = true)]
+        time_limit: Option<f64>,
+        /// Most sample tuples run through the kinematics check.
+        #[arg(long, default_value_t = 20)]
+        candidates: usize,
+        /// Wall-clock budget in seconds for checking the candidates.
+        #[arg(long, allow_hyphen_values = true)]
+        check_time_limit: Option<f64>,
+        /// Writes result.json, grasp.svg and scene.obj here.
+        #[arg(long)]
+        out: Option<String>,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -284,46 +348,54 @@ fn main() -> ExitCode {
             json,
         } => commands::fk(&gripper, &joints, json),
         Command::Plan {
-            object,
-            scale,
-            gripper,
-            points,
-            cells,
-            directions,
-            eps,
-            mu,
+            scene,
+            space,
             time_limit,
             node_limit,
             q_threshold,
             best,
-            seed,
-            backend,
-            no_local,
             out,
             quiet,
             json,
         } => plan_command::plan_command(&plan_command::PlanArgs {
-            object,
-            scale,
-            gripper,
+            object: scene.object,
+            scale: scene.scale,
+            gripper: scene.gripper,
             options: mixcone_grasp::PlanOptions {
-                points,
-                seed,
-                cells,
-                directions,
-                eps,
-                mu,
                 time_limit,
                 node_limit,
                 q_threshold,
                 best,
-                local: !no_local,
-                algorithm: algorithm(backend),
-                ..Default::default()
+                ..space.plan_options()
             },
             out,
             json,
             quiet,
+        }),
+        Command::Anneal {
+            scene,
+            space,
+            iterations,
+            walk_seed,
+            time_limit,
+            candidates,
+            check_time_limit,
+            out,
+            json,
+        } => anneal_command::anneal_command(&anneal_command::AnnealArgs {
+            object: scene.object,
+            scale: scene.scale,
+            gripper: scene.gripper,
+            options: mixcone_grasp::AnnealOptions {
+                iterations,
+                walk_seed,
+                time_limit,
+                candidates,
+                check_time_limit,
+                ..mixcone_grasp::AnnealOptions::matching(&space.plan_options())
+            },
+            out,
+            json,
         }),
         Command::Batch {
             manifest,

@@ -2,14 +2,13 @@
 //! pictures and the scene.
 
 use std::io::{IsTerminal, Write as _};
-use std::path::PathBuf;
 use std::time::Instant;
 
 use mixcone_grasp::{plan, GraspError, Gripper, Object, PlanObserver, PlanOptions, PlanResult};
 use serde_json::{json, Value};
 
 use crate::commands::pretty;
-use crate::output::{point, vector};
+use crate::output::{contacts, gripper_pose, load_scene, write_files};
 use crate::render;
 
 /// The `plan` command's settings.
@@ -59,24 +58,13 @@ impl PlanObserver for ProgressLine {
 
 pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
     let best = r.grasps.first();
-    let pose = best.map(|g| {
-        let (rot, t) = g.gripper_pose();
-        let m = rot.matrix();
-        json!({
-            "rotation": (0..3).map(|i| json!([m[(i, 0)], m[(i, 1)], m[(i, 2)]])).collect::<Vec<_>>(),
-            "translation": vector(&t),
-        })
-    });
     let grasps: Vec<Value> = r
         .grasps
         .iter()
         .map(|g| {
             json!({
                 "q1": g.q1, "q1_search": g.q1_search, "joints": g.ik.joints, "samples": g.samples,
-                "contacts": {
-                    "points": g.contacts.iter().map(|c| point(&c.point)).collect::<Vec<_>>(),
-                    "inward_normals": g.contacts.iter().map(|c| vector(&c.inward_normal)).collect::<Vec<_>>(),
-                },
+                "contacts": contacts(&g.contacts),
             })
         })
         .collect();
@@ -86,11 +74,8 @@ pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
         "q1_search": best.map(|g| g.q1_search),
         "bound": r.bound,
         "joints": best.map(|g| g.ik.joints.clone()),
-        "gripper_pose": pose,
-        "contacts": best.map(|g| json!({
-            "points": g.contacts.iter().map(|c| point(&c.point)).collect::<Vec<_>>(),
-            "inward_normals": g.contacts.iter().map(|c| vector(&c.inward_normal)).collect::<Vec<_>>(),
-        })),
+        "gripper_pose": best.map(gripper_pose),
+        "contacts": best.map(|g| contacts(&g.contacts)),
         "nodes": r.nodes,
         "cut_by_bound": r.cut_by_bound,
         "cut_by_kinematics": r.cut_by_kinematics,
@@ -111,14 +96,8 @@ pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
 }
 
 pub fn plan_command(args: &PlanArgs) -> Result<String, GraspError> {
-    let (object, object_name) = match &args.object {
-        Some(path) => (Object::load(path, args.scale)?, path.clone()),
-        None => (
-            mixcone_grasp::objects::embedded(args.scale)?,
-            "prism.obj (embedded)".to_string(),
-        ),
-    };
-    let gripper = Gripper::named_or_file(&args.gripper)?;
+    let (object, object_name, gripper) =
+        load_scene(args.object.as_deref(), args.scale, &args.gripper)?;
     let mut progress = ProgressLine {
         clock: Instant::now(),
         last: 0.0,
@@ -160,21 +139,13 @@ fn write_outputs(
     object: &Object,
     gripper: &Gripper,
 ) -> Result<(), GraspError> {
-    let dir = PathBuf::from(dir);
-    let io = |path: &PathBuf, e: std::io::Error| GraspError::Io {
-        path: path.display().to_string(),
-        source: e,
-    };
-    std::fs::create_dir_all(&dir).map_err(|e| io(&dir, e))?;
-    let write = |name: &str, text: &str| {
-        let path = dir.join(name);
-        std::fs::write(&path, text).map_err(|e| io(&path, e))
-    };
-    write("result.json", &pretty(v))?;
-    write("convergence.svg", &render::convergence_svg(&result.history))?;
+    let mut files = vec![
+        ("result.json", pretty(v)),
+        ("convergence.svg", render::convergence_svg(&result.history)),
+    ];
     if let Some(best) = result.grasps.first() {
-        write("grasp.svg", &render::grasp_svg(object, gripper, best))?;
-        write("scene.obj", &render::scene_obj(object, gripper, best))?;
+        files.push(("grasp.svg", render::grasp_svg(object, gripper, best)));
+        files.push(("scene.obj", render::scene_obj(object, gripper, best)));
     }
-    Ok(())
+    write_files(dir, &files)
 }

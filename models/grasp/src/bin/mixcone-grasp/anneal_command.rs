@@ -1,0 +1,92 @@
+//! `mixcone-grasp anneal`: the annealing baseline with the plan command's
+//! outputs (result JSON, grasp picture, scene).
+
+use mixcone_grasp::{anneal, AnnealOptions, AnnealResult, GraspError, Gripper, Object};
+use serde_json::{json, Value};
+
+use crate::commands::pretty;
+use crate::output::{contacts, gripper_pose, load_scene, write_files};
+use crate::render;
+
+/// The `anneal` command's settings.
+pub struct AnnealArgs {
+    pub object: Option<String>,
+    pub scale: f64,
+    pub gripper: String,
+    pub options: AnnealOptions,
+    pub out: Option<String>,
+    pub json: bool,
+}
+
+/// The result JSON: the plan command's grasp keys (`q1`, `q1_search`,
+/// `joints`, `gripper_pose`, `contacts`, `seconds`), with `status` "found"
+/// (a checked grasp, no proof of optimality) or "none".
+pub fn result_json(r: &AnnealResult, object: &str, gripper: &str) -> Value {
+    let g = r.grasp.as_ref();
+    json!({
+        "status": if g.is_some() { "found" } else { "none" },
+        "q1": g.map(|g| g.q1),
+        "q1_search": g.map(|g| g.q1_search),
+        "joints": g.map(|g| g.ik.joints.clone()),
+        "gripper_pose": g.map(gripper_pose),
+        "contacts": g.map(|g| contacts(&g.contacts)),
+        "samples": g.map(|g| g.samples.clone()),
+        "iterations": r.iterations,
+        "accepted": r.accepted,
+        "grasping_steps": r.grasping_steps,
+        "best_energy": r.best_energy,
+        "candidates": r.candidates,
+        "checked": r.checked,
+        "unresolved_checks": r.unresolved_checks,
+        "micp_solves": r.micp_solves,
+        "seconds": {
+            "anneal": r.anneal_seconds,
+            "check": r.check_seconds,
+            "total": r.anneal_seconds + r.check_seconds,
+        },
+        "object": object,
+        "gripper": gripper,
+    })
+}
+
+pub fn anneal_command(args: &AnnealArgs) -> Result<String, GraspError> {
+    let (object, object_name, gripper) =
+        load_scene(args.object.as_deref(), args.scale, &args.gripper)?;
+    let result = anneal(&object, &gripper, &args.options)?;
+    let v = result_json(&result, &object_name, &gripper.name);
+    if let Some(dir) = &args.out {
+        write_outputs(dir, &v, &result, &object, &gripper)?;
+    }
+    Ok(if args.json {
+        pretty(&v)
+    } else {
+        let g = result.grasp.as_ref();
+        format!(
+            "{}: Q1 {} (search {}), {} steps ({} with every contact), {} of {} candidates checked, {:.2} s{}",
+            if g.is_some() { "found" } else { "none" },
+            g.map_or("-".into(), |g| format!("{:.5}", g.q1)),
+            g.map_or("-".into(), |g| format!("{:.5}", g.q1_search)),
+            result.iterations,
+            result.grasping_steps,
+            result.checked,
+            result.candidates,
+            result.anneal_seconds + result.check_seconds,
+            args.out.as_ref().map_or(String::new(), |d| format!("; wrote {d}/result.json")),
+        )
+    })
+}
+
+fn write_outputs(
+    dir: &str,
+    v: &Value,
+    result: &AnnealResult,
+    object: &Object,
+    gripper: &Gripper,
+) -> Result<(), GraspError> {
+    let mut files = vec![("result.json", pretty(v))];
+    if let Some(g) = &result.grasp {
+        files.push(("grasp.svg", render::grasp_svg(object, gripper, g)));
+        files.push(("scene.obj", render::scene_obj(object, gripper, g)));
+    }
+    write_files(dir, &files)
+}
