@@ -5,12 +5,15 @@
 //! mixcone-grasp-bench ik-table2 [--trials 30] [--cells 2,4,8] [--time-limit 60] [--out docs/results/ik-table2.md]
 //! mixcone-grasp-bench table3 [--points 100 --cells 8 --time-limit 600] [--objects a.obj,...] [--grippers three-finger,barrett] [--size 0.06]
 //! mixcone-grasp-bench scale  [--points 100 --cells 8 --time-limit 600] [--object duck_vhacd.obj] [--factors 1,2,4,8]
+//! mixcone-grasp-bench anneal [--points 100 --cells 8 --time-limit 600] [--objects a.obj,...] [--grippers ...] [--factor 10]
 //! ```
 //! `ik-table2` is the seed paper's Table II: random IK trials with the
 //! 3-finger gripper (targets by forward kinematics of a random collision-free
 //! configuration under a random object pose), one MICP solve each (no local
 //! solve, no collision rows), for our formulation with each mixed-integer
 //! conic algorithm and for Dai et al.'s with the default one.
+
+mod anneal_table;
 
 use std::fmt::Write as _;
 use std::process::ExitCode;
@@ -63,19 +66,8 @@ enum Command {
     Table3 {
         #[command(flatten)]
         plan: PlanArgs,
-        /// Objects (file names in models/grasp/objects or paths).
-        #[arg(
-            long,
-            value_delimiter = ',',
-            default_value = "bunny.obj,cylinder.obj,duck_vhacd.obj,mug.obj,prism.obj,teddy2_VHACD_CHs.obj,torus.obj"
-        )]
-        objects: Vec<String>,
-        /// Grippers.
-        #[arg(long, value_delimiter = ',', default_value = "three-finger,barrett")]
-        grippers: Vec<String>,
-        /// Each object is scaled so that its r_max is this (metres).
-        #[arg(long, default_value_t = 0.06)]
-        size: f64,
+        #[command(flatten)]
+        set: ObjectSet,
         /// Where the table goes.
         #[arg(long, default_value = "docs/results/planner-table3.md")]
         out: String,
@@ -100,6 +92,37 @@ enum Command {
         #[arg(long, default_value = "docs/results/planner-scale.md")]
         out: String,
     },
+    /// Figs. 7-8: the planner's Q1 against the annealing baseline at equal time and at ten times it.
+    Anneal {
+        #[command(flatten)]
+        plan: PlanArgs,
+        #[command(flatten)]
+        set: ObjectSet,
+        /// The longer annealing run's time as a multiple of the plan's.
+        #[arg(long, default_value_t = 10.0)]
+        factor: f64,
+        /// Where the table goes.
+        #[arg(long, default_value = "docs/results/planner-anneal.md")]
+        out: String,
+    },
+}
+
+/// The objects and grippers of the per-object benches.
+#[derive(clap::Args, Clone)]
+struct ObjectSet {
+    /// Objects (file names in models/grasp/objects or paths).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "bunny.obj,cylinder.obj,duck_vhacd.obj,mug.obj,prism.obj,teddy2_VHACD_CHs.obj,torus.obj"
+    )]
+    objects: Vec<String>,
+    /// Grippers.
+    #[arg(long, value_delimiter = ',', default_value = "three-finger,barrett")]
+    grippers: Vec<String>,
+    /// Each object is scaled so that its r_max is this (metres).
+    #[arg(long, default_value_t = 0.06)]
+    size: f64,
 }
 
 /// The planner's settings shared by the planner benches.
@@ -177,20 +200,15 @@ fn write_table(out: &str, table: &str) -> Result<(), String> {
     Ok(())
 }
 
-fn table3(
-    plan_args: &PlanArgs,
-    objects: &[String],
-    grippers: &[String],
-    size: f64,
-    out: &str,
-) -> Result<(), String> {
+fn table3(plan_args: &PlanArgs, set: &ObjectSet, out: &str) -> Result<(), String> {
+    let size = set.size;
     let mut t = format!(
         "# The planner per object (the seed paper's Table III)\n\nWritten by `mixcone-grasp-bench table3 {} --size {size}` (release build). Each object scaled to r_max = {size} m. Status `limit`: stopped by the time limit (Q1 is then the best found, not proven).\n\n| object | gripper | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|\n",
         plan_args.describe()
     );
-    for o in objects {
+    for o in &set.objects {
         let object = object_at(o, size)?;
-        for g in grippers {
+        for g in &set.grippers {
             let gripper = Gripper::named_or_file(g).map_err(|e| e.to_string())?;
             let row = plan_row(&object, &gripper, &plan_args.options())?;
             eprintln!("{o} {g}: {row}");
@@ -411,13 +429,7 @@ fn main() -> ExitCode {
             variants,
             out,
         } => ik_table2(trials, &cells, time_limit, &gripper, &variants, &out),
-        Command::Table3 {
-            plan,
-            objects,
-            grippers,
-            size,
-            out,
-        } => table3(&plan, &objects, &grippers, size, &out),
+        Command::Table3 { plan, set, out } => table3(&plan, &set, &out),
         Command::Scale {
             plan,
             object,
@@ -426,6 +438,12 @@ fn main() -> ExitCode {
             factors,
             out,
         } => scale_table(&plan, &object, &gripper, size, &factors, &out),
+        Command::Anneal {
+            plan,
+            set,
+            factor,
+            out,
+        } => anneal_table::anneal_table(&plan, &set, factor, &out),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,77 @@
+//! Figs. 7-8 of the seed paper: the planner's Q1 against the annealing
+//! baseline's, the baseline given the planner's time and ten times it.
+
+use std::fmt::Write as _;
+
+use mixcone_grasp::{anneal, plan, AnnealOptions, Gripper};
+
+use crate::{object_at, write_table, ObjectSet, PlanArgs};
+
+/// One row per object and gripper: the plan, then annealing at equal time
+/// and at `factor` times the plan's time, in the same restricted space.
+pub fn anneal_table(
+    plan_args: &PlanArgs,
+    set: &ObjectSet,
+    factor: f64,
+    out: &str,
+) -> Result<(), String> {
+    let size = set.size;
+    let mut t = format!(
+        "# The planner against the annealing baseline (the seed paper's Figs. 7-8)\n\n\
+         Written by `mixcone-grasp-bench anneal {} --size {size} --factor {factor}` (release build). \
+         Each object scaled to r_max = {size} m. The baseline (GraspIt's simulated annealing with \
+         auto-grasp, `mixcone_grasp::anneal`) searches the planner's restricted space: its contacts \
+         snap to the same samples and its candidates pass the same kinematics check. It runs for the \
+         plan's total time (equal time) and for {factor} times it, then checks its \
+         candidates for at most as long again; its seconds include both. Q1 is the refined value, Q1 (search) the monotone one the \
+         planner maximises; `-`: no grasp found.\n\n\
+         | object | gripper | plan status | plan Q1 | plan Q1 (search) | plan s | anneal Q1 (search), equal time | steps | s | anneal Q1 (search), {factor}x time | steps | s |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        plan_args.describe()
+    );
+    let q = |g: Option<&mixcone_grasp::Grasp>| {
+        g.map_or("-".to_string(), |g| {
+            format!("{:.4} ({:.4})", g.q1, g.q1_search)
+        })
+    };
+    for o in &set.objects {
+        let object = object_at(o, size)?;
+        for g in &set.grippers {
+            let gripper = Gripper::named_or_file(g).map_err(|e| e.to_string())?;
+            let options = plan_args.options();
+            let p = plan(&object, &gripper, &options, &mut ()).map_err(|e| e.to_string())?;
+            let best = p.grasps.first();
+            let mut row = format!(
+                "| {o} | {g} | {} | {} | {} | {:.1} |",
+                p.status.as_str(),
+                best.map_or("-".into(), |b| format!("{:.4}", b.q1)),
+                best.map_or("-".into(), |b| format!("{:.4}", b.q1_search)),
+                p.seconds.total
+            );
+            for scale in [1.0, factor] {
+                let a = anneal(
+                    &object,
+                    &gripper,
+                    &AnnealOptions {
+                        iterations: usize::MAX,
+                        time_limit: Some(scale * p.seconds.total),
+                        check_time_limit: Some(scale * p.seconds.total),
+                        ..AnnealOptions::matching(&options)
+                    },
+                )
+                .map_err(|e| e.to_string())?;
+                write!(
+                    row,
+                    " {} | {} | {:.1} |",
+                    q(a.grasp.as_ref()),
+                    a.iterations,
+                    a.anneal_seconds + a.check_seconds
+                )
+                .unwrap();
+            }
+            eprintln!("{row}");
+            writeln!(t, "{row}").unwrap();
+        }
+    }
+    write_table(out, &t)
+}
