@@ -61,5 +61,6 @@ pub use stats::ModelStats;
 pub use var::{Var, VarDef, VarKind};
 
 pub use mixcone_api::{
-    Backend, BackendError, Capabilities, Sense, Solution, SolveOptions, StandardForm, Status,
+    Backend, BackendError, BoundSession, Capabilities, Sense, Solution, SolveOptions, StandardForm,
+    Status,
 };

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::{ConeKind, FormError, Solution, StandardForm};
+use crate::{BoundSession, ConeKind, FormError, FreshSolves, Solution, StandardForm};
 
 /// What a backend can take.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -165,6 +165,18 @@ pub trait Backend {
     /// take with [`BackendError::Unsupported`], and map statuses conservatively:
     /// a status that is not a proof is never reported as one.
     fn solve(&self, form: &StandardForm, options: &SolveOptions) -> Result<Solution, BackendError>;
+
+    /// A session for solving `form` repeatedly under changing column bounds
+    /// ([`BoundSession`]). The default solves a copy of the form afresh each
+    /// time; backends that can keep their set-up between solves override it.
+    fn session<'a>(
+        &'a self,
+        form: &StandardForm,
+    ) -> Result<Box<dyn BoundSession + 'a>, BackendError> {
+        form.validate()?;
+        self.ensure_supports(form)?;
+        Ok(Box::new(FreshSolves::new(self, form)))
+    }
 
     /// Returns an error when `form` needs a capability this backend lacks.
     fn ensure_supports(&self, form: &StandardForm) -> Result<(), BackendError> {

@@ -33,6 +33,7 @@ mod cones;
 mod csc;
 mod form;
 mod progress;
+mod session;
 mod solution;
 
 pub use backend::{Backend, BackendError, Capabilities, SolveOptions};
@@ -40,4 +41,5 @@ pub use cones::{ConeBlock, ConeKind, ConeRows};
 pub use csc::{CscError, CscMatrix};
 pub use form::{FormError, Sense, StandardForm};
 pub use progress::progress_line;
+pub use session::{empty_box, BoundSession, FreshSolves};
 pub use solution::{Solution, Status};

@@ -1,0 +1,165 @@
+//! Bound sessions: one Clarabel solver re-solved under changing column
+//! boxes (fixed columns substituted out, bounds turning infinite) gives the
+//! answers of fresh solves, and on LPs the answers of HiGHS.
+
+use mixcone::{Backend, Constraint, LinExpr, Model, SolveOptions, StandardForm, Status};
+use mixcone_clarabel::ClarabelBackend;
+use mixcone_highs::HighsBackend;
+use proptest::prelude::*;
+
+#[derive(Clone, Debug)]
+struct Problem {
+    n: usize,
+    rows: Vec<(Vec<i32>, i32)>,
+    objective: Vec<i32>,
+    /// `||(x_0 - 1, x_1)|| <= x_{n-1} + 2`, when set.
+    cone: bool,
+}
+
+/// How one column's box changes: kept, tightened, fixed, or opened below.
+#[derive(Clone, Copy, Debug)]
+enum Change {
+    Keep,
+    Tighten(f64, f64),
+    Fix(f64),
+    OpenBelow,
+}
+
+fn problem() -> impl Strategy<Value = Problem> {
+    (3usize..6).prop_flat_map(|n| {
+        (
+            prop::collection::vec((prop::collection::vec(-3i32..4, n), -2i32..6), 1..4),
+            prop::collection::vec(-4i32..5, n),
+            any::<bool>(),
+        )
+            .prop_map(move |(rows, objective, cone)| Problem {
+                n,
+                rows,
+                objective,
+                cone,
+            })
+    })
+}
+
+fn change() -> impl Strategy<Value = Change> {
+    prop_oneof![
+        2 => Just(Change::Keep),
+        2 => (0.0f64..1.0, 0.0f64..1.0).prop_map(|(a, b)| Change::Tighten(a.min(b), a.max(b))),
+        3 => (0.0f64..1.0).prop_map(Change::Fix),
+        1 => Just(Change::OpenBelow),
+    ]
+}
+
+fn form_of(p: &Problem) -> StandardForm {
+    let mut m = Model::new();
+    let x: Vec<_> = (0..p.n).map(|_| m.continuous(-2.0, 3.0).unwrap()).collect();
+    for (coefs, rhs) in &p.rows {
+        let e: LinExpr = coefs.iter().zip(&x).map(|(&c, &v)| f64::from(c) * v).sum();
+        m.add(e.leq(f64::from(*rhs))).unwrap();
+    }
+    if p.cone {
+        m.add(Constraint::soc(x[p.n - 1] + 2.0, [x[0] - 1.0, x[1].into()]))
+            .unwrap();
+    }
+    let e: LinExpr = p
+        .objective
+        .iter()
+        .zip(&x)
+        .map(|(&c, &v)| f64::from(c) * v)
+        .sum();
+    m.minimize(e).unwrap();
+    m.lower().unwrap().form
+}
+
+/// The box of `changes` applied to the form's own bounds.
+fn box_of(form: &StandardForm, changes: &[Change]) -> (Vec<f64>, Vec<f64>) {
+    let (mut lower, mut upper) = (form.col_lower.clone(), form.col_upper.clone());
+    for (j, c) in changes.iter().enumerate() {
+        let (l, u) = (form.col_lower[j], form.col_upper[j]);
+        let at = |t: f64| l + t * (u - l);
+        match *c {
+            Change::Keep => {}
+            Change::Tighten(a, b) => (lower[j], upper[j]) = (at(a), at(b)),
+            Change::Fix(t) => (lower[j], upper[j]) = (at(t), at(t)),
+            Change::OpenBelow => lower[j] = f64::NEG_INFINITY,
+        }
+    }
+    (lower, upper)
+}
+
+fn close(a: Option<f64>, b: Option<f64>) -> bool {
+    match (a, b) {
+        (Some(a), Some(b)) => (a - b).abs() <= 1e-5 * (1.0 + a.abs().max(b.abs())),
+        _ => false,
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn a_reused_session_answers_as_fresh_solves_do(
+        p in problem(),
+        boxes in prop::collection::vec(prop::collection::vec(change(), 5), 1..6),
+    ) {
+        let form = form_of(&p);
+        let clarabel = ClarabelBackend::default();
+        let options = SolveOptions::default();
+        let mut session = clarabel.session(&form).unwrap();
+        for changes in &boxes {
+            let (lower, upper) = box_of(&form, &changes[..form.num_cols()]);
+            let reused = session.solve_within(&lower, &upper, &options).unwrap();
+            let mut fresh_form = form.clone();
+            fresh_form.col_lower.clone_from(&lower);
+            fresh_form.col_upper.clone_from(&upper);
+            let fresh = clarabel.solve(&fresh_form, &options).unwrap();
+            prop_assert_eq!(reused.status, fresh.status, "{:?} {:?}", lower, upper);
+            if reused.status == Status::Optimal {
+                prop_assert!(close(reused.objective, fresh.objective), "{:?} vs {:?}", reused.objective, fresh.objective);
+                let x = reused.x.as_ref().unwrap();
+                for j in 0..x.len() {
+                    if lower[j] == upper[j] {
+                        prop_assert_eq!(x[j], lower[j], "a fixed column keeps its value");
+                    }
+                }
+                prop_assert!(fresh_form.max_violation(x) <= 1e-6, "violation {}", fresh_form.max_violation(x));
+                prop_assert!(close(Some(fresh_form.objective_value(x)), reused.objective));
+            }
+            if !p.cone {
+                let highs = HighsBackend::default().solve(&fresh_form, &options).unwrap();
+                if reused.status.is_definitive() && highs.status.is_definitive() {
+                    prop_assert_eq!(reused.status, highs.status);
+                    if highs.status == Status::Optimal {
+                        prop_assert!(close(reused.objective, highs.objective), "{:?} vs HiGHS {:?}", reused.objective, highs.objective);
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn an_empty_box_is_infeasible_and_a_wrong_length_an_error() {
+    let p = Problem {
+        n: 3,
+        rows: vec![(vec![1, 1, 1], 2)],
+        objective: vec![1, -1, 0],
+        cone: true,
+    };
+    let form = form_of(&p);
+    let clarabel = ClarabelBackend::default();
+    let mut session = clarabel.session(&form).unwrap();
+    let options = SolveOptions::default();
+    let (mut lower, upper) = (form.col_lower.clone(), form.col_upper.clone());
+    lower[1] = upper[1] + 1.0;
+    let s = session.solve_within(&lower, &upper, &options).unwrap();
+    assert_eq!(s.status, Status::Infeasible);
+    assert!(session.solve_within(&lower[..2], &upper, &options).is_err());
+    lower[1] = f64::NAN;
+    assert!(session.solve_within(&lower, &upper, &options).is_err());
+    // and the session still answers a good box afterwards
+    let s = session
+        .solve_within(&form.col_lower, &form.col_upper, &options)
+        .unwrap();
+    assert_eq!(s.status, Status::Optimal);
+}
