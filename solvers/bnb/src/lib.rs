@@ -99,6 +99,6 @@ impl Backend for BranchAndBound {
     fn solve(&self, form: &StandardForm, options: &SolveOptions) -> Result<Solution, BackendError> {
         form.validate()?;
         self.ensure_supports(form)?;
-        search::Search::new(self, form, options).run()
+        search::Search::new(self, form, options)?.run()
     }
 }

@@ -5,7 +5,9 @@ use std::collections::BinaryHeap;
 use std::rc::Rc;
 use std::time::Instant;
 
-use mixcone_api::{progress_line, BackendError, Solution, SolveOptions, StandardForm, Status};
+use mixcone_api::{
+    progress_line, BackendError, BoundSession, Solution, SolveOptions, StandardForm, Status,
+};
 
 use crate::branching::{PseudoCosts, DOWN, UP};
 use crate::BranchAndBound;
@@ -65,6 +67,8 @@ pub(crate) struct Search<'a> {
     options: &'a SolveOptions,
     /// The relaxation: integrality dropped, integer bounds rounded inwards.
     relaxed: StandardForm,
+    /// The relaxation backend's session on `relaxed`: nodes change only bounds.
+    session: Box<dyn BoundSession + 'a>,
     /// +1 to minimise, -1 to maximise: internal values are `sign * objective`.
     sign: f64,
     start: Instant,
@@ -94,7 +98,7 @@ impl<'a> Search<'a> {
         bnb: &'a BranchAndBound,
         form: &'a StandardForm,
         options: &'a SolveOptions,
-    ) -> Self {
+    ) -> Result<Self, BackendError> {
         let mut relaxed = form.clone();
         for j in 0..relaxed.num_cols() {
             if relaxed.integer[j] {
@@ -103,11 +107,13 @@ impl<'a> Search<'a> {
                 relaxed.integer[j] = false;
             }
         }
-        Search {
+        let session = bnb.relaxation.session(&relaxed)?;
+        Ok(Search {
             bnb,
             form,
             options,
             relaxed,
+            session,
             sign: form.sense.sign(),
             start: Instant::now(),
             incumbent: None,
@@ -118,7 +124,7 @@ impl<'a> Search<'a> {
             pseudo: PseudoCosts::new(form.num_cols()),
             last_report: 0.0,
             improvements: 0,
-        }
+        })
     }
 
     /// One progress line on stderr: nodes, open nodes, incumbent, bound, gap, time.
@@ -168,18 +174,16 @@ impl<'a> Search<'a> {
         self.form.round_integers(&mut point);
         if !self.point_is_feasible(&point) {
             // polish: the continuous part re-solved with the integers fixed
-            let mut fixed = self.relaxed.clone();
-            for ((lo, up), (&v, &int)) in fixed
-                .col_lower
-                .iter_mut()
-                .zip(fixed.col_upper.iter_mut())
-                .zip(point.iter().zip(&self.form.integer))
-            {
-                if int {
-                    (*lo, *up) = (v, v);
+            let (mut lower, mut upper) = (
+                self.relaxed.col_lower.clone(),
+                self.relaxed.col_upper.clone(),
+            );
+            for (j, &v) in point.iter().enumerate() {
+                if self.form.integer[j] {
+                    (lower[j], upper[j]) = (v, v);
                 }
             }
-            let s = self.relaxation_solve(&fixed)?;
+            let s = self.relaxation_solve(&lower, &upper)?;
             match (s.status, s.x) {
                 (Status::Optimal, Some(y)) => {
                     point = y;
@@ -205,15 +209,20 @@ impl<'a> Search<'a> {
             .is_feasible_within(x, self.bnb.feasibility_tolerance)
     }
 
-    fn relaxation_solve(&mut self, form: &StandardForm) -> Result<Solution, BackendError> {
+    /// The relaxation under the column box `[lower, upper]`.
+    fn relaxation_solve(&mut self, lower: &[f64], upper: &[f64]) -> Result<Solution, BackendError> {
         let opts = self.options.for_inner_solve(self.elapsed());
-        let s = self.bnb.relaxation.solve(form, &opts)?;
+        let s = self.session.solve_within(lower, upper, &opts)?;
         self.iterations += s.iterations;
         Ok(s)
     }
 
-    fn node_form(&self, node: &Node) -> StandardForm {
-        let mut f = self.relaxed.clone();
+    /// The column box of `node`: the relaxation's, tightened along its path.
+    fn node_box(&self, node: &Node) -> (Vec<f64>, Vec<f64>) {
+        let (mut lower, mut upper) = (
+            self.relaxed.col_lower.clone(),
+            self.relaxed.col_upper.clone(),
+        );
         let mut chain = Vec::with_capacity(node.depth);
         let mut at = node.changes.as_ref();
         while let Some(c) = at {
@@ -221,10 +230,10 @@ impl<'a> Search<'a> {
             at = c.parent.as_ref();
         }
         for c in chain.into_iter().rev() {
-            f.col_lower[c.col] = f.col_lower[c.col].max(c.lower);
-            f.col_upper[c.col] = f.col_upper[c.col].min(c.upper);
+            lower[c.col] = lower[c.col].max(c.lower);
+            upper[c.col] = upper[c.col].min(c.upper);
         }
-        f
+        (lower, upper)
     }
 
     fn child(
@@ -296,11 +305,11 @@ impl<'a> Search<'a> {
                 break;
             }
             self.nodes += 1;
-            let f = self.node_form(&node);
-            if (0..f.num_cols()).any(|j| f.col_lower[j] > f.col_upper[j]) {
+            let (lower, upper) = self.node_box(&node);
+            if lower.iter().zip(&upper).any(|(l, u)| l > u) {
                 continue; // empty box: infeasible
             }
-            let s = self.relaxation_solve(&f)?;
+            let s = self.relaxation_solve(&lower, &upper)?;
             match (s.status, s.x.as_ref()) {
                 (Status::Infeasible, _) => continue,
                 (Status::Optimal, Some(x)) => {
@@ -362,23 +371,23 @@ impl<'a> Search<'a> {
                         self.pruned = self.pruned.min(bound);
                         continue;
                     }
-                    if (0..f.num_cols()).all(|j| f.col_lower[j] == f.col_upper[j]) {
+                    if lower.iter().zip(&upper).all(|(l, u)| l == u) {
                         // a single point: decide it by evaluation
-                        if self.point_is_feasible(&f.col_lower) {
-                            self.offer(&f.col_lower)?;
+                        if self.point_is_feasible(&lower) {
+                            self.offer(&lower)?;
                         }
                         continue;
                     }
                     // branch on an unfixed integer
-                    let open = (0..f.num_cols())
-                        .filter(|&j| self.form.integer[j] && f.col_lower[j] < f.col_upper[j])
+                    let open = (0..lower.len())
+                        .filter(|&j| self.form.integer[j] && lower[j] < upper[j])
                         .max_by(|&a, &b| {
-                            let w = |j: usize| f.col_upper[j] - f.col_lower[j];
+                            let w = |j: usize| upper[j] - lower[j];
                             w(a).total_cmp(&w(b))
                         });
                     match open {
                         Some(col) => {
-                            let (lo, up) = (f.col_lower[col], f.col_upper[col]);
+                            let (lo, up) = (lower[col], upper[col]);
                             let mid = if lo.is_finite() && up.is_finite() {
                                 ((lo + up) / 2.0).floor()
                             } else if lo.is_finite() {

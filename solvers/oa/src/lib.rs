@@ -51,8 +51,8 @@ mod cones;
 use std::time::Instant;
 
 use mixcone_api::{
-    progress_line, Backend, BackendError, Capabilities, CscMatrix, Solution, SolveOptions,
-    StandardForm, Status,
+    progress_line, Backend, BackendError, BoundSession, Capabilities, CscMatrix, Solution,
+    SolveOptions, StandardForm, Status,
 };
 
 use cones::{Cut, Soc};
@@ -99,7 +99,7 @@ impl Backend for OuterApproximation {
     fn solve(&self, form: &StandardForm, options: &SolveOptions) -> Result<Solution, BackendError> {
         form.validate()?;
         self.ensure_supports(form)?;
-        Run::new(self, form, options).go()
+        Run::new(self, form, options)?.go()
     }
 }
 
@@ -109,6 +109,9 @@ struct Run<'a> {
     options: &'a SolveOptions,
     cones: Vec<Soc>,
     cuts: Vec<Cut>,
+    /// The conic backend's session on the continuous relaxation: the
+    /// relaxation itself and every subproblem with the integers fixed.
+    conic: Box<dyn BoundSession + 'a>,
     sign: f64,
     start: Instant,
     incumbent: Option<(f64, Vec<f64>)>,
@@ -121,17 +124,25 @@ struct Run<'a> {
 }
 
 impl<'a> Run<'a> {
-    fn new(oa: &'a OuterApproximation, form: &'a StandardForm, options: &'a SolveOptions) -> Self {
+    fn new(
+        oa: &'a OuterApproximation,
+        form: &'a StandardForm,
+        options: &'a SolveOptions,
+    ) -> Result<Self, BackendError> {
         let (cones, mut cuts) = Soc::all(form);
         for c in &cones {
             cuts.extend(c.initial());
         }
-        Run {
+        let mut relaxed = form.clone();
+        relaxed.integer.iter_mut().for_each(|b| *b = false);
+        let conic = oa.conic.session(&relaxed)?;
+        Ok(Run {
             oa,
             form,
             options,
             cones,
             cuts,
+            conic,
             sign: form.sense.sign(),
             start: Instant::now(),
             incumbent: None,
@@ -140,7 +151,7 @@ impl<'a> Run<'a> {
             nodes: 0,
             last_report: 0.0,
             improvements: 0,
-        }
+        })
     }
 
     fn remaining(&self) -> SolveOptions {
@@ -247,9 +258,10 @@ impl<'a> Run<'a> {
     /// without proof only loses these cuts; infeasibility of the relaxation
     /// is a proof for the whole problem.
     fn relaxation_cuts(&mut self) -> Result<Option<Status>, BackendError> {
-        let mut relaxed = self.form.clone();
-        relaxed.integer.iter_mut().for_each(|b| *b = false);
-        let s = self.oa.conic.solve(&relaxed, &self.remaining())?;
+        let options = self.remaining();
+        let s = self
+            .conic
+            .solve_within(&self.form.col_lower, &self.form.col_upper, &options)?;
         match (s.status, s.x) {
             (Status::Optimal, Some(x)) => {
                 self.bound = self
@@ -363,15 +375,14 @@ impl<'a> Run<'a> {
                 }
             }
             // the conic subproblem with the integers fixed
-            let mut sub = self.form.clone();
+            let (mut lower, mut upper) = (self.form.col_lower.clone(), self.form.col_upper.clone());
             for (j, &v) in point.iter().enumerate() {
-                if sub.integer[j] {
-                    sub.col_lower[j] = v;
-                    sub.col_upper[j] = v;
-                    sub.integer[j] = false;
+                if self.form.integer[j] {
+                    (lower[j], upper[j]) = (v, v);
                 }
             }
-            let s = self.oa.conic.solve(&sub, &self.remaining())?;
+            let options = self.remaining();
+            let s = self.conic.solve_within(&lower, &upper, &options)?;
             let before = self.cuts.len();
             if let (Status::Optimal, Some(y)) = (s.status, s.x) {
                 let mut y = y;
