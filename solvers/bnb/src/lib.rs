@@ -1,11 +1,18 @@
 //! Branch-and-bound for mixed-integer conic programs over any continuous backend.
 //!
 //! - Node relaxations are solved by the given continuous backend (Clarabel for
-//!   SOCP) with the integer columns relaxed and their bounds tightened by branching.
+//!   SOCP) with the integer columns relaxed and their bounds tightened by
+//!   branching, all in one [`BoundSession`](mixcone_api::BoundSession) of it.
+//! - Before its relaxation, each node's box goes through bound propagation
+//!   over the linear rows: a row that cannot be met proves the node
+//!   infeasible, and integers the rows force are fixed
+//!   ([`BranchAndBound::propagation`]).
 //! - Best-bound node selection, with a depth-first dive after every branching
 //!   (into the child the relaxation leans to) for early incumbents.
 //! - Branching on pseudo-costs (product rule) once both directions of a
-//!   variable have been observed, most-fractional before.
+//!   variable have been observed, most-fractional before, weighted up for
+//!   variables whose children were cut off (what decides a feasibility
+//!   problem, whose objective gives no gains).
 //! - Incumbents are verified against the form (bounds, integrality, rows, cones)
 //!   before they are accepted; an integral relaxation point that fails is
 //!   polished by a solve with the integers fixed.
@@ -48,6 +55,7 @@
 #![warn(missing_docs)]
 
 mod branching;
+mod propagate;
 mod search;
 
 use mixcone_api::{Backend, BackendError, Capabilities, Solution, SolveOptions, StandardForm};
@@ -62,6 +70,10 @@ pub struct BranchAndBound {
     /// A known feasible point to start from (verified before use), tried
     /// with `SolveOptions::start` when both are given.
     pub warm_start: Option<Vec<f64>>,
+    /// Bound propagation over the linear rows at every node before its
+    /// relaxation (default true): proves some nodes infeasible without a
+    /// solve and fixes the integers the rows force.
+    pub propagation: bool,
 }
 
 impl BranchAndBound {
@@ -72,6 +84,7 @@ impl BranchAndBound {
             integrality_tolerance: 1e-6,
             feasibility_tolerance: 1e-6,
             warm_start: None,
+            propagation: true,
         }
     }
 

@@ -10,6 +10,7 @@ use mixcone_api::{
 };
 
 use crate::branching::{PseudoCosts, DOWN, UP};
+use crate::propagate::Propagator;
 use crate::BranchAndBound;
 
 /// One bound change on the path from the root, shared between siblings' descendants.
@@ -69,6 +70,8 @@ pub(crate) struct Search<'a> {
     relaxed: StandardForm,
     /// The relaxation backend's session on `relaxed`: nodes change only bounds.
     session: Box<dyn BoundSession + 'a>,
+    /// Bound propagation over the linear rows, when enabled.
+    propagator: Option<Propagator>,
     /// +1 to minimise, -1 to maximise: internal values are `sign * objective`.
     sign: f64,
     start: Instant,
@@ -108,12 +111,16 @@ impl<'a> Search<'a> {
             }
         }
         let session = bnb.relaxation.session(&relaxed)?;
+        let propagator = bnb
+            .propagation
+            .then(|| Propagator::new(form, &form.integer, bnb.integrality_tolerance));
         Ok(Search {
             bnb,
             form,
             options,
             relaxed,
             session,
+            propagator,
             sign: form.sense.sign(),
             start: Instant::now(),
             incumbent: None,
@@ -305,13 +312,26 @@ impl<'a> Search<'a> {
                 break;
             }
             self.nodes += 1;
-            let (lower, upper) = self.node_box(&node);
+            let (mut lower, mut upper) = self.node_box(&node);
             if lower.iter().zip(&upper).any(|(l, u)| l > u) {
                 continue; // empty box: infeasible
             }
+            if let Some(p) = &self.propagator {
+                if !p.tighten(&mut lower, &mut upper) {
+                    if let Some(o) = node.origin {
+                        self.pseudo.record_cutoff(o.col, o.dir);
+                    }
+                    continue; // the rows prove the box empty
+                }
+            }
             let s = self.relaxation_solve(&lower, &upper)?;
             match (s.status, s.x.as_ref()) {
-                (Status::Infeasible, _) => continue,
+                (Status::Infeasible, _) => {
+                    if let Some(o) = node.origin {
+                        self.pseudo.record_cutoff(o.col, o.dir);
+                    }
+                    continue;
+                }
                 (Status::Optimal, Some(x)) => {
                     let value = self.sign * s.objective.unwrap_or(f64::NAN);
                     let dual = s.bound.map_or(value, |b| self.sign * b);
@@ -323,6 +343,9 @@ impl<'a> Search<'a> {
                             .record(o.col, o.dir, o.distance, bound - o.parent_bound);
                     }
                     if bound >= self.cutoff() {
+                        if let Some(o) = node.origin {
+                            self.pseudo.record_cutoff(o.col, o.dir);
+                        }
                         self.pruned = self.pruned.min(bound);
                         continue;
                     }

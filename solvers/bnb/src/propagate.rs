@@ -1,0 +1,330 @@
+//! Bound propagation over the linear rows at a node, before its relaxation.
+//!
+//! Feasibility-based bound tightening (the activity arguments of Savelsbergh,
+//! *Preprocessing and probing techniques for mixed integer programming
+//! problems*, ORSA J. Computing 6 (1994)): a row `L <= a'x <= U` whose least
+//! activity over the node's box exceeds `U` (or whose greatest falls short of
+//! `L`) proves the node infeasible without a solve; otherwise each entry
+//! bounds its column by what the rest of the row leaves. A few passes carry
+//! the consequences along chains of rows: fixing a Gray-code binary empties
+//! the weights it excludes, which moves the marginals they feed.
+//!
+//! Tightened bounds of continuous columns are used only inside the passes;
+//! only integer columns leave with new bounds (rounded inwards, which is exact
+//! for integers), so the relaxation never meets a sliver of a box. A margin
+//! proportional to the magnitudes in each row keeps rounding in the sums from
+//! turning a near miss into a claim.
+
+use mixcone_api::StandardForm;
+
+/// Relative margin on every activity comparison.
+const MARGIN: f64 = 1e-9;
+/// Passes over the rows at most.
+const PASSES: usize = 4;
+
+/// The rows of a form kept row-wise for propagation.
+pub(crate) struct Propagator {
+    rows: Vec<Vec<(usize, f64)>>,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    integer: Vec<bool>,
+    integrality_tolerance: f64,
+}
+
+/// The least (or greatest) activity of a row over a box: the finite part,
+/// the number of infinite terms, and the sum of the finite terms' magnitudes.
+struct Activity {
+    finite: f64,
+    infinite: usize,
+    magnitude: f64,
+}
+
+impl Activity {
+    fn of(row: &[(usize, f64)], ends: impl Fn(usize, f64) -> f64) -> Activity {
+        let mut a = Activity {
+            finite: 0.0,
+            infinite: 0,
+            magnitude: 0.0,
+        };
+        for &(j, c) in row {
+            let t = c * ends(j, c);
+            if t.is_finite() {
+                a.finite += t;
+                a.magnitude += t.abs();
+            } else {
+                a.infinite += 1;
+            }
+        }
+        a
+    }
+
+    /// The activity without the term `t` of one column, if finite.
+    fn without(&self, t: f64) -> Option<f64> {
+        match (self.infinite, t.is_finite()) {
+            (0, _) => Some(self.finite - t),
+            (1, false) => Some(self.finite),
+            _ => None,
+        }
+    }
+}
+
+impl Propagator {
+    /// A propagator over the linear rows of `form`, with the columns that
+    /// `integer` marks rounded to integers.
+    pub(crate) fn new(form: &StandardForm, integer: &[bool], integrality_tolerance: f64) -> Self {
+        let mut rows = vec![Vec::new(); form.num_rows()];
+        for (r, c, v) in form.rows.triplets() {
+            if v != 0.0 {
+                rows[r].push((c, v));
+            }
+        }
+        Propagator {
+            rows,
+            lower: form.row_lower.clone(),
+            upper: form.row_upper.clone(),
+            integer: integer.to_vec(),
+            integrality_tolerance,
+        }
+    }
+
+    /// Tightens the integer columns of the box `[lower, upper]` in place.
+    /// Returns `false` when the rows prove that the box holds no point.
+    pub(crate) fn tighten(&self, lower: &mut [f64], upper: &mut [f64]) -> bool {
+        let (mut lo, mut up) = (lower.to_vec(), upper.to_vec());
+        for _ in 0..PASSES {
+            let mut changed = false;
+            for (i, row) in self.rows.iter().enumerate() {
+                match self.row_pass(row, self.lower[i], self.upper[i], &mut lo, &mut up) {
+                    None => return false,
+                    Some(c) => changed |= c,
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        for j in 0..lower.len() {
+            if self.integer[j] {
+                lower[j] = lower[j].max(lo[j]);
+                upper[j] = upper[j].min(up[j]);
+            }
+        }
+        true
+    }
+
+    /// One row: `None` if it cannot be met over the box, else whether a bound moved.
+    fn row_pass(
+        &self,
+        row: &[(usize, f64)],
+        row_lower: f64,
+        row_upper: f64,
+        lo: &mut [f64],
+        up: &mut [f64],
+    ) -> Option<bool> {
+        let least = Activity::of(row, |j, c| if c > 0.0 { lo[j] } else { up[j] });
+        let most = Activity::of(row, |j, c| if c > 0.0 { up[j] } else { lo[j] });
+        let margin = |a: &Activity, bound: f64| MARGIN * (1.0 + bound.abs() + a.magnitude);
+        if row_upper.is_finite()
+            && least.infinite == 0
+            && least.finite > row_upper + margin(&least, row_upper)
+        {
+            return None;
+        }
+        if row_lower.is_finite()
+            && most.infinite == 0
+            && most.finite < row_lower - margin(&most, row_lower)
+        {
+            return None;
+        }
+        let mut changed = false;
+        for &(j, c) in row {
+            let (l, u) = (lo[j], up[j]);
+            // from a'x <= U: c x_j <= U - (least activity of the rest)
+            if row_upper.is_finite() {
+                let own = c * if c > 0.0 { l } else { u };
+                if let Some(rest) = least.without(own) {
+                    let limit = (row_upper - rest) / c;
+                    let slack = margin(&least, row_upper) / c.abs();
+                    changed |= self.apply(j, c > 0.0, limit, slack, lo, up)?;
+                }
+            }
+            // from a'x >= L: c x_j >= L - (greatest activity of the rest)
+            if row_lower.is_finite() {
+                let own = c * if c > 0.0 { u } else { l };
+                if let Some(rest) = most.without(own) {
+                    let limit = (row_lower - rest) / c;
+                    let slack = margin(&most, row_lower) / c.abs();
+                    changed |= self.apply(j, c < 0.0, limit, slack, lo, up)?;
+                }
+            }
+        }
+        Some(changed)
+    }
+
+    /// Applies `x_j <= limit + slack` (`is_upper`) or `x_j >= limit - slack`.
+    /// `None` if the column's interval becomes empty, else whether it moved.
+    fn apply(
+        &self,
+        j: usize,
+        is_upper: bool,
+        limit: f64,
+        slack: f64,
+        lo: &mut [f64],
+        up: &mut [f64],
+    ) -> Option<bool> {
+        if !limit.is_finite() {
+            return Some(false);
+        }
+        let tol = self.integrality_tolerance;
+        let moved = if is_upper {
+            let mut bound = limit + slack + MARGIN * (1.0 + limit.abs());
+            if self.integer[j] {
+                bound = (bound + tol).floor();
+            }
+            let significant = bound < up[j] - 1e-6 * (1.0 + up[j].abs().min(1e12));
+            if significant || (self.integer[j] && bound < up[j]) {
+                up[j] = bound;
+                true
+            } else {
+                false
+            }
+        } else {
+            let mut bound = limit - slack - MARGIN * (1.0 + limit.abs());
+            if self.integer[j] {
+                bound = (bound - tol).ceil();
+            }
+            let significant = bound > lo[j] + 1e-6 * (1.0 + lo[j].abs().min(1e12));
+            if significant || (self.integer[j] && bound > lo[j]) {
+                lo[j] = bound;
+                true
+            } else {
+                false
+            }
+        };
+        if lo[j] > up[j] + MARGIN * (1.0 + lo[j].abs().max(up[j].abs())) {
+            return None;
+        }
+        Some(moved)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mixcone_api::CscMatrix;
+
+    /// x0 + x1 + x2 = 1 over binaries, with x0 + x1 <= 0.5 (so x2 = 1).
+    fn form() -> StandardForm {
+        StandardForm {
+            objective: vec![0.0; 3],
+            col_lower: vec![0.0; 3],
+            col_upper: vec![1.0; 3],
+            integer: vec![true; 3],
+            rows: CscMatrix::from_triplets(
+                2,
+                3,
+                &[
+                    (0, 0, 1.0),
+                    (0, 1, 1.0),
+                    (0, 2, 1.0),
+                    (1, 0, 1.0),
+                    (1, 1, 1.0),
+                ],
+            )
+            .unwrap(),
+            row_lower: vec![1.0, f64::NEG_INFINITY],
+            row_upper: vec![1.0, 0.5],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn rows_fix_what_they_force_and_refuse_what_they_exclude() {
+        let f = form();
+        let p = Propagator::new(&f, &f.integer, 1e-6);
+        let (mut lo, mut up) = (f.col_lower.clone(), f.col_upper.clone());
+        assert!(p.tighten(&mut lo, &mut up));
+        assert_eq!(
+            (lo.clone(), up.clone()),
+            (vec![0.0, 0.0, 1.0], vec![0.0, 0.0, 1.0])
+        );
+        // x2 = 0 leaves x0 + x1 = 1 against x0 + x1 <= 0.5
+        let (mut lo, mut up) = (f.col_lower.clone(), f.col_upper.clone());
+        up[2] = 0.0;
+        assert!(!p.tighten(&mut lo, &mut up));
+    }
+
+    /// Every integer point of a small box, in order.
+    fn points(lo: &[f64], up: &[f64]) -> Vec<Vec<f64>> {
+        let mut all = vec![vec![]];
+        for (l, u) in lo.iter().zip(up) {
+            let values: Vec<f64> = (l.ceil() as i64..=u.floor() as i64)
+                .map(|v| v as f64)
+                .collect();
+            all = all
+                .into_iter()
+                .flat_map(|p| {
+                    values.iter().map(move |&v| {
+                        let mut q = p.clone();
+                        q.push(v);
+                        q
+                    })
+                })
+                .collect();
+        }
+        all
+    }
+
+    proptest::proptest! {
+        /// Over random pure-integer rows: a refusal means no integer point of
+        /// the box meets the rows, and tightening keeps every one that does.
+        #[test]
+        fn propagation_never_loses_a_feasible_integer_point(
+            n in 2usize..4,
+            rows in proptest::collection::vec(
+                (proptest::collection::vec(-3i32..4, 3), -4i32..3, 0i32..5), 1..4),
+            bounds in proptest::collection::vec((-2i32..1, 0i32..3), 3),
+        ) {
+            let triplets: Vec<(usize, usize, f64)> = rows
+                .iter()
+                .enumerate()
+                .flat_map(|(r, (a, _, _))| a.iter().take(n).enumerate().map(move |(c, &v)| (r, c, f64::from(v))))
+                .collect();
+            let f = StandardForm {
+                objective: vec![0.0; n],
+                col_lower: bounds.iter().take(n).map(|b| f64::from(b.0)).collect(),
+                col_upper: bounds.iter().take(n).map(|b| f64::from(b.1)).collect(),
+                integer: vec![true; n],
+                rows: CscMatrix::from_triplets(rows.len(), n, &triplets).unwrap(),
+                row_lower: rows.iter().map(|r| f64::from(r.1)).collect(),
+                row_upper: rows.iter().map(|r| f64::from(r.1 + r.2)).collect(),
+                ..Default::default()
+            };
+            let feasible: Vec<Vec<f64>> = points(&f.col_lower, &f.col_upper)
+                .into_iter()
+                .filter(|x| f.max_violation(x) == 0.0)
+                .collect();
+            let p = Propagator::new(&f, &f.integer, 1e-6);
+            let (mut lo, mut up) = (f.col_lower.clone(), f.col_upper.clone());
+            let kept = p.tighten(&mut lo, &mut up);
+            if !kept {
+                proptest::prop_assert!(feasible.is_empty(), "refused a box holding {:?}", feasible);
+            }
+            for x in &feasible {
+                for j in 0..n {
+                    proptest::prop_assert!(lo[j] <= x[j] && x[j] <= up[j], "{:?} lost by [{:?}, {:?}]", x, lo, up);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn continuous_columns_keep_their_bounds() {
+        let mut f = form();
+        f.integer = vec![false; 3];
+        let p = Propagator::new(&f, &f.integer, 1e-6);
+        let (mut lo, mut up) = (f.col_lower.clone(), f.col_upper.clone());
+        assert!(p.tighten(&mut lo, &mut up));
+        assert_eq!((lo, up), (f.col_lower.clone(), f.col_upper.clone()));
+    }
+}
