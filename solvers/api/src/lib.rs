@@ -33,6 +33,7 @@ mod cones;
 mod csc;
 mod form;
 mod progress;
+mod propagate;
 mod session;
 mod solution;
 
@@ -41,5 +42,6 @@ pub use cones::{ConeBlock, ConeKind, ConeRows};
 pub use csc::{CscError, CscMatrix};
 pub use form::{FormError, Sense, StandardForm};
 pub use progress::progress_line;
+pub use propagate::BoundPropagator;
 pub use session::{empty_box, BoundSession, FreshSolves};
 pub use solution::{Solution, Status};

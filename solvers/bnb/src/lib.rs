@@ -55,7 +55,6 @@
 #![warn(missing_docs)]
 
 mod branching;
-mod propagate;
 mod search;
 
 use mixcone_api::{Backend, BackendError, Capabilities, Solution, SolveOptions, StandardForm};

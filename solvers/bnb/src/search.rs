@@ -6,11 +6,11 @@ use std::rc::Rc;
 use std::time::Instant;
 
 use mixcone_api::{
-    progress_line, BackendError, BoundSession, Solution, SolveOptions, StandardForm, Status,
+    progress_line, BackendError, BoundPropagator, BoundSession, Solution, SolveOptions,
+    StandardForm, Status,
 };
 
 use crate::branching::{PseudoCosts, DOWN, UP};
-use crate::propagate::Propagator;
 use crate::BranchAndBound;
 
 /// One bound change on the path from the root, shared between siblings' descendants.
@@ -71,7 +71,7 @@ pub(crate) struct Search<'a> {
     /// The relaxation backend's session on `relaxed`: nodes change only bounds.
     session: Box<dyn BoundSession + 'a>,
     /// Bound propagation over the linear rows, when enabled.
-    propagator: Option<Propagator>,
+    propagator: Option<BoundPropagator>,
     /// +1 to minimise, -1 to maximise: internal values are `sign * objective`.
     sign: f64,
     start: Instant,
@@ -113,7 +113,7 @@ impl<'a> Search<'a> {
         let session = bnb.relaxation.session(&relaxed)?;
         let propagator = bnb
             .propagation
-            .then(|| Propagator::new(form, &form.integer, bnb.integrality_tolerance));
+            .then(|| BoundPropagator::new(form, bnb.integrality_tolerance));
         Ok(Search {
             bnb,
             form,

@@ -47,12 +47,13 @@
 #![warn(missing_docs)]
 
 mod cones;
+mod feasibility;
 
 use std::time::Instant;
 
 use mixcone_api::{
-    progress_line, Backend, BackendError, BoundSession, Capabilities, CscMatrix, Solution,
-    SolveOptions, StandardForm, Status,
+    progress_line, Backend, BackendError, BoundPropagator, BoundSession, Capabilities, CscMatrix,
+    Solution, SolveOptions, StandardForm, Status,
 };
 
 use cones::{Cut, Soc};
@@ -112,6 +113,10 @@ struct Run<'a> {
     /// The conic backend's session on the continuous relaxation: the
     /// relaxation itself and every subproblem with the integers fixed.
     conic: Box<dyn BoundSession + 'a>,
+    /// Bound propagation over the form's rows, applied to each subproblem's box.
+    propagator: BoundPropagator,
+    /// The session on the feasibility subproblem, built at its first use.
+    feasibility: Option<Box<dyn BoundSession + 'a>>,
     sign: f64,
     start: Instant,
     incumbent: Option<(f64, Vec<f64>)>,
@@ -143,6 +148,8 @@ impl<'a> Run<'a> {
             cones,
             cuts,
             conic,
+            propagator: BoundPropagator::new(form, 1e-6),
+            feasibility: None,
             sign: form.sense.sign(),
             start: Instant::now(),
             incumbent: None,
@@ -251,6 +258,40 @@ impl<'a> Run<'a> {
                 self.improvements += 1;
             }
         }
+    }
+
+    /// Cuts that exclude an integer assignment whose conic subproblem (the
+    /// box `[lower, upper]`) is infeasible: tangents at the optimum of the
+    /// feasibility subproblem ([`feasibility`]) on every cone it leaves
+    /// tight or violated. Without an optimum it adds nothing.
+    fn feasibility_cuts(&mut self, lower: &[f64], upper: &[f64]) -> Result<(), BackendError> {
+        let session = match &mut self.feasibility {
+            Some(s) => s,
+            None => self.feasibility.insert(
+                self.oa
+                    .conic
+                    .session(&feasibility::feasibility_form(self.form))?,
+            ),
+        };
+        let (mut lo, mut up) = (lower.to_vec(), upper.to_vec());
+        lo.push(0.0);
+        up.push(f64::INFINITY);
+        let options = self
+            .options
+            .for_inner_solve(self.start.elapsed().as_secs_f64());
+        let s = session.solve_within(&lo, &up, &options)?;
+        if let (Status::Optimal, Some(mut y)) = (s.status, s.x) {
+            y.truncate(self.form.num_cols());
+            let tol = self.oa.feasibility_tolerance * y.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            let cuts: Vec<Cut> = self
+                .cones
+                .iter()
+                .filter(|c| c.slack(&y) <= tol)
+                .flat_map(|c| c.cuts_at(&y, None))
+                .collect();
+            self.cuts.extend(cuts);
+        }
+        Ok(())
     }
 
     /// Tangent cuts at the optimum of the continuous relaxation, where the
@@ -381,8 +422,15 @@ impl<'a> Run<'a> {
                     (lower[j], upper[j]) = (v, v);
                 }
             }
+            // rows that force continuous columns to a point (the weights
+            // the fixed binaries exclude) would leave the subproblem no interior
+            let refuted = !self.propagator.tighten(&mut lower, &mut upper);
             let options = self.remaining();
-            let s = self.conic.solve_within(&lower, &upper, &options)?;
+            let s = if refuted {
+                Solution::with_status(Status::Infeasible)
+            } else {
+                self.conic.solve_within(&lower, &upper, &options)?
+            };
             let before = self.cuts.len();
             if let (Status::Optimal, Some(y)) = (s.status, s.x) {
                 let mut y = y;
@@ -394,6 +442,8 @@ impl<'a> Run<'a> {
                     .collect();
                 self.cuts.extend(cuts);
                 self.offer(y);
+            } else if s.status == Status::Infeasible {
+                self.feasibility_cuts(&lower, &upper)?;
             }
             // separation at the master point
             let tol = self.oa.feasibility_tolerance * x.iter().fold(1.0f64, |m, v| m.max(v.abs()));

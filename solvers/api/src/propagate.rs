@@ -9,21 +9,50 @@
 //! the consequences along chains of rows: fixing a Gray-code binary empties
 //! the weights it excludes, which moves the marginals they feed.
 //!
-//! Tightened bounds of continuous columns are used only inside the passes;
-//! only integer columns leave with new bounds (rounded inwards, which is exact
-//! for integers), so the relaxation never meets a sliver of a box. A margin
-//! proportional to the magnitudes in each row keeps rounding in the sums from
-//! turning a near miss into a claim.
+//! Integer columns leave with their implied bounds rounded inwards (exact
+//! for integers). A continuous column leaves with new bounds only when its
+//! implied interval lies within `1e-7 (1 + |l|)` of one of its own bounds
+//! `l`: it is then fixed there, which an interior-point relaxation needs,
+//! since rows that force `x_j = 0` over `x_j >= 0` leave it no interior (the
+//! weights a fixed Gray-code binary excludes). A column pinned elsewhere is
+//! left alone: fixing it at a rounded value could leave the rest of the
+//! problem a hair infeasible. Other tightened continuous bounds are used only inside
+//! the passes, so a relaxation never meets a sliver of a box. A margin
+//! proportional to the magnitudes in each row keeps rounding in the sums
+//! from turning a near miss into a claim.
 
-use mixcone_api::StandardForm;
+use crate::StandardForm;
 
 /// Relative margin on every activity comparison.
 const MARGIN: f64 = 1e-9;
 /// Passes over the rows at most.
 const PASSES: usize = 4;
+/// A continuous column whose implied interval lies this close to one of its
+/// own bounds, relative to `1 + |bound|`, is fixed at that bound.
+const COLLAPSED: f64 = 1e-7;
 
-/// The rows of a form kept row-wise for propagation.
-pub(crate) struct Propagator {
+/// The linear rows of a form kept row-wise for bound propagation.
+///
+/// ```
+/// use mixcone_api::{BoundPropagator, CscMatrix, StandardForm};
+///
+/// // w0 + w1 <= z, w >= 0, z binary: z = 0 forces both weights to 0
+/// let form = StandardForm {
+///     objective: vec![0.0; 3],
+///     col_lower: vec![0.0; 3],
+///     col_upper: vec![1.0; 3],
+///     integer: vec![false, false, true],
+///     rows: CscMatrix::from_triplets(1, 3, &[(0, 0, 1.0), (0, 1, 1.0), (0, 2, -1.0)]).unwrap(),
+///     row_lower: vec![f64::NEG_INFINITY],
+///     row_upper: vec![0.0],
+///     ..Default::default()
+/// };
+/// let p = BoundPropagator::new(&form, 1e-6);
+/// let (mut lower, mut upper) = (vec![0.0; 3], vec![1.0, 1.0, 0.0]);
+/// assert!(p.tighten(&mut lower, &mut upper));
+/// assert_eq!(upper, vec![0.0, 0.0, 0.0]);
+/// ```
+pub struct BoundPropagator {
     rows: Vec<Vec<(usize, f64)>>,
     lower: Vec<f64>,
     upper: Vec<f64>,
@@ -68,28 +97,30 @@ impl Activity {
     }
 }
 
-impl Propagator {
-    /// A propagator over the linear rows of `form`, with the columns that
-    /// `integer` marks rounded to integers.
-    pub(crate) fn new(form: &StandardForm, integer: &[bool], integrality_tolerance: f64) -> Self {
+impl BoundPropagator {
+    /// A propagator over the linear rows of `form`; its integer columns'
+    /// bounds are rounded to integers within `integrality_tolerance`.
+    pub fn new(form: &StandardForm, integrality_tolerance: f64) -> Self {
         let mut rows = vec![Vec::new(); form.num_rows()];
         for (r, c, v) in form.rows.triplets() {
             if v != 0.0 {
                 rows[r].push((c, v));
             }
         }
-        Propagator {
+        BoundPropagator {
             rows,
             lower: form.row_lower.clone(),
             upper: form.row_upper.clone(),
-            integer: integer.to_vec(),
+            integer: form.integer.clone(),
             integrality_tolerance,
         }
     }
 
-    /// Tightens the integer columns of the box `[lower, upper]` in place.
-    /// Returns `false` when the rows prove that the box holds no point.
-    pub(crate) fn tighten(&self, lower: &mut [f64], upper: &mut [f64]) -> bool {
+    /// Tightens the box `[lower, upper]` in place: integer columns to their
+    /// implied bounds, continuous columns only when their implied interval
+    /// collapses onto one of their own bounds (then fixed there). Returns `false` when the rows prove that the
+    /// box holds no point.
+    pub fn tighten(&self, lower: &mut [f64], upper: &mut [f64]) -> bool {
         let (mut lo, mut up) = (lower.to_vec(), upper.to_vec());
         for _ in 0..PASSES {
             let mut changed = false;
@@ -107,6 +138,17 @@ impl Propagator {
             if self.integer[j] {
                 lower[j] = lower[j].max(lo[j]);
                 upper[j] = upper[j].min(up[j]);
+            } else if lower[j] < upper[j] {
+                // the implied interval lies within a hair of one of the
+                // column's own bounds: the column sits on that bound
+                let near = |bound: f64, end: f64| {
+                    bound.is_finite() && (end - bound).abs() <= COLLAPSED * (1.0 + bound.abs())
+                };
+                if near(lower[j], up[j]) {
+                    upper[j] = lower[j];
+                } else if near(upper[j], lo[j]) {
+                    lower[j] = upper[j];
+                }
             }
         }
         true
@@ -211,7 +253,7 @@ impl Propagator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use mixcone_api::CscMatrix;
+    use crate::CscMatrix;
 
     /// x0 + x1 + x2 = 1 over binaries, with x0 + x1 <= 0.5 (so x2 = 1).
     fn form() -> StandardForm {
@@ -241,7 +283,7 @@ mod tests {
     #[test]
     fn rows_fix_what_they_force_and_refuse_what_they_exclude() {
         let f = form();
-        let p = Propagator::new(&f, &f.integer, 1e-6);
+        let p = BoundPropagator::new(&f, 1e-6);
         let (mut lo, mut up) = (f.col_lower.clone(), f.col_upper.clone());
         assert!(p.tighten(&mut lo, &mut up));
         assert_eq!(
@@ -304,7 +346,7 @@ mod tests {
                 .into_iter()
                 .filter(|x| f.max_violation(x) == 0.0)
                 .collect();
-            let p = Propagator::new(&f, &f.integer, 1e-6);
+            let p = BoundPropagator::new(&f, 1e-6);
             let (mut lo, mut up) = (f.col_lower.clone(), f.col_upper.clone());
             let kept = p.tighten(&mut lo, &mut up);
             if !kept {
@@ -319,12 +361,22 @@ mod tests {
     }
 
     #[test]
-    fn continuous_columns_keep_their_bounds() {
+    fn continuous_columns_keep_their_bounds_unless_they_collapse() {
         let mut f = form();
         f.integer = vec![false; 3];
-        let p = Propagator::new(&f, &f.integer, 1e-6);
+        let p = BoundPropagator::new(&f, 1e-6);
         let (mut lo, mut up) = (f.col_lower.clone(), f.col_upper.clone());
         assert!(p.tighten(&mut lo, &mut up));
         assert_eq!((lo, up), (f.col_lower.clone(), f.col_upper.clone()));
+        // no bound at all, or only one, is never a point
+        let (mut lo, mut up) = (vec![f64::NEG_INFINITY, 0.0, 0.0], vec![f64::INFINITY; 3]);
+        assert!(p.tighten(&mut lo, &mut up));
+        assert_eq!(up[1], f64::INFINITY);
+        assert!(lo[0] < up[0] && lo[1] < up[1] && lo[2] < up[2]);
+        // with x2 = 1, x0 + x1 = 0 over x >= 0 collapses both to 0
+        let (mut lo, mut up) = (f.col_lower.clone(), f.col_upper.clone());
+        lo[2] = 1.0;
+        assert!(p.tighten(&mut lo, &mut up));
+        assert_eq!((lo, up), (vec![0.0, 0.0, 1.0], vec![0.0, 0.0, 1.0]));
     }
 }
