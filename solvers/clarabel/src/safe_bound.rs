@@ -24,8 +24,9 @@ use crate::conic_data::ConicData;
 const MARGIN: f64 = 1e-9;
 
 /// The projection of `z` onto the dual cone of `cones` (the cones are
-/// self-dual except the zero cone, whose dual is free).
-fn project_dual(cones: &[SupportedConeT<f64>], z: &[f64]) -> Vec<f64> {
+/// self-dual except the zero cone, whose dual is free); `None` for a cone
+/// kind it does not know, which then gives no bound and no proof.
+fn project_dual(cones: &[SupportedConeT<f64>], z: &[f64]) -> Option<Vec<f64>> {
     let mut out = z.to_vec();
     let mut start = 0;
     for cone in cones {
@@ -42,11 +43,12 @@ fn project_dual(cones: &[SupportedConeT<f64>], z: &[f64]) -> Vec<f64> {
                 project_soc(&mut out[start..start + d]);
                 *d
             }
-            _ => unreachable!("ConicData holds zero, nonnegative and second-order cones only"),
+            // ConicData builds only the three kinds above
+            _ => return None,
         };
         start += dim;
     }
-    out
+    Some(out)
 }
 
 /// Projects `(t, w)` onto `{ ||w|| <= t }` in place.
@@ -104,7 +106,7 @@ fn normalised_dual(data: &ConicData, z: &[f64]) -> Option<(Vec<f64>, f64, f64)> 
     if z.len() != data.b.len() || z.iter().any(|v| !v.is_finite()) {
         return None;
     }
-    let mut z = project_dual(&data.cones, z);
+    let mut z = project_dual(&data.cones, z)?;
     let largest = z.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if largest == 0.0 {
         return None;
@@ -139,7 +141,7 @@ pub(crate) fn lower_bound(
     if z.len() != data.b.len() || z.iter().any(|v| !v.is_finite()) {
         return None;
     }
-    let z = project_dual(&data.cones, z);
+    let z = project_dual(&data.cones, z)?;
     let bz: f64 = data.b.iter().zip(&z).map(|(b, v)| b * v).sum();
     let b_magnitude: f64 = data.b.iter().zip(&z).map(|(b, v)| (b * v).abs()).sum();
     let r: Vec<f64> = transpose_times(data, &z)
