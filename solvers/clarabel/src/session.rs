@@ -182,11 +182,7 @@ impl BoundSession for ClarabelSession<'_> {
             dual,
             iterations,
         } = self.run(&q, options)?;
-        for j in 0..x.len() {
-            if lower[j] == upper[j] {
-                x[j] = lower[j];
-            }
-        }
+        restore_fixed(&mut x, lower, upper);
         let sign = self.form.sense.sign();
         let offset = self.form.objective_constant;
         let to_user = |v: f64| sign * (v + constant) + offset;
@@ -223,11 +219,7 @@ impl BoundSession for ClarabelSession<'_> {
                 solution.status = match feasibility.outcome {
                     Outcome::Solved => {
                         let mut x = feasibility.x;
-                        for j in 0..x.len() {
-                            if lower[j] == upper[j] {
-                                x[j] = lower[j];
-                            }
-                        }
+                        restore_fixed(&mut x, lower, upper);
                         solution.x = Some(x);
                         Status::Unbounded
                     }
@@ -238,5 +230,14 @@ impl BoundSession for ClarabelSession<'_> {
         }
         solution.seconds = start.elapsed().as_secs_f64();
         Ok(solution)
+    }
+}
+
+/// Puts the substituted columns of the box `[lower, upper]` back at their values.
+fn restore_fixed(x: &mut [f64], lower: &[f64], upper: &[f64]) {
+    for ((xj, l), u) in x.iter_mut().zip(lower).zip(upper) {
+        if l == u {
+            *xj = *l;
+        }
     }
 }
