@@ -265,6 +265,7 @@ impl<'a> Run<'a> {
     /// feasibility subproblem ([`feasibility`]) on every cone it leaves
     /// tight or violated. Without an optimum it adds nothing.
     fn feasibility_cuts(&mut self, lower: &[f64], upper: &[f64]) -> Result<(), BackendError> {
+        let options = self.remaining();
         let session = match &mut self.feasibility {
             Some(s) => s,
             None => self.feasibility.insert(
@@ -276,9 +277,6 @@ impl<'a> Run<'a> {
         let (mut lo, mut up) = (lower.to_vec(), upper.to_vec());
         lo.push(0.0);
         up.push(f64::INFINITY);
-        let options = self
-            .options
-            .for_inner_solve(self.start.elapsed().as_secs_f64());
         let s = session.solve_within(&lo, &up, &options)?;
         if let (Status::Optimal, Some(mut y)) = (s.status, s.x) {
             y.truncate(self.form.num_cols());
@@ -442,7 +440,8 @@ impl<'a> Run<'a> {
                     .collect();
                 self.cuts.extend(cuts);
                 self.offer(y);
-            } else if s.status == Status::Infeasible {
+            } else if s.status == Status::Infeasible && !refuted {
+                // (a box the rows refute has no feasibility subproblem either)
                 self.feasibility_cuts(&lower, &upper)?;
             }
             // separation at the master point
