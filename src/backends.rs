@@ -2,7 +2,7 @@
 
 use mixcone_api::Backend;
 use mixcone_bnb::BranchAndBound;
-use mixcone_clarabel::ClarabelBackend;
+use mixcone_clarabel::{ClarabelBackend, Refinement};
 use mixcone_good_lp::GoodLpBackend;
 use mixcone_highs::HighsBackend;
 use mixcone_oa::OuterApproximation;
@@ -20,14 +20,24 @@ pub fn highs() -> Box<dyn Backend> {
     Box::new(HighsBackend::default())
 }
 
-/// Branch-and-bound over Clarabel relaxations (MISOCP).
+/// Branch-and-bound over Clarabel relaxations (MISOCP), refined only on
+/// numerical trouble ([`Refinement::OnTrouble`], Clarabel's default here).
 pub fn branch_and_bound() -> Box<dyn Backend> {
     Box::new(BranchAndBound::new(clarabel()))
 }
 
 /// Outer approximation: a HiGHS master and Clarabel subproblems (MISOCP).
+///
+/// The subproblems refine every KKT solve ([`Refinement::Always`]): the
+/// cuts are taken at their optima, and on sssd-weak-15-4 the cuts from
+/// unrefined optima led the master through 33,000 nodes in 14 s against
+/// 18,600 in 9 s.
 pub fn outer_approximation() -> Box<dyn Backend> {
-    Box::new(OuterApproximation::new(highs(), clarabel()))
+    let subproblems = ClarabelBackend {
+        refinement: Refinement::Always,
+        ..ClarabelBackend::default()
+    };
+    Box::new(OuterApproximation::new(highs(), Box::new(subproblems)))
 }
 
 /// A backend by name (one of [`NAMES`]).

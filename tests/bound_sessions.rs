@@ -1,9 +1,10 @@
 //! Bound sessions: one Clarabel solver re-solved under changing column
 //! boxes (fixed columns substituted out, bounds turning infinite) gives the
-//! answers of fresh solves, and on LPs the answers of HiGHS.
+//! answers of fresh solves, and on LPs the answers of HiGHS, whatever the
+//! session's policy for iterative refinement.
 
 use mixcone::{Backend, Constraint, LinExpr, Model, SolveOptions, StandardForm, Status};
-use mixcone_clarabel::ClarabelBackend;
+use mixcone_clarabel::{ClarabelBackend, Refinement};
 use mixcone_highs::HighsBackend;
 use proptest::prelude::*;
 
@@ -101,11 +102,18 @@ proptest! {
     fn a_reused_session_answers_as_fresh_solves_do(
         p in problem(),
         boxes in prop::collection::vec(prop::collection::vec(change(), 5), 1..6),
+        refinement in prop_oneof![
+            Just(Refinement::Always),
+            Just(Refinement::OnTrouble),
+            Just(Refinement::Never),
+        ],
     ) {
         let form = form_of(&p);
-        let clarabel = ClarabelBackend::default();
+        // the fresh solves refine every KKT solve, the session as drawn
+        let clarabel = ClarabelBackend { refinement: Refinement::Always, ..Default::default() };
+        let in_session = ClarabelBackend { refinement, ..Default::default() };
         let options = SolveOptions::default();
-        let mut session = clarabel.session(&form).unwrap();
+        let mut session = in_session.session(&form).unwrap();
         for changes in &boxes {
             let (lower, upper) = box_of(&form, &changes[..form.num_cols()]);
             let reused = session.solve_within(&lower, &upper, &options).unwrap();

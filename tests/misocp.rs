@@ -178,10 +178,14 @@ fn sssd_under_a_node_limit_brackets_the_reference() {
     }
 }
 
+/// Configured as `mixcone::backends::outer_approximation` is (refined subproblems).
 fn oa() -> mixcone_oa::OuterApproximation {
     mixcone_oa::OuterApproximation::new(
         Box::new(mixcone_highs::HighsBackend::default()),
-        Box::new(ClarabelBackend::default()),
+        Box::new(ClarabelBackend {
+            refinement: mixcone_clarabel::Refinement::Always,
+            ..ClarabelBackend::default()
+        }),
     )
 }
 

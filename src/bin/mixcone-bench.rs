@@ -11,16 +11,11 @@ use std::process::ExitCode;
 
 use mixcone::io::read_model;
 use mixcone::{Backend, SolveOptions};
-use mixcone_bnb::BranchAndBound;
-use mixcone_clarabel::ClarabelBackend;
-
+/// The MISOCP algorithms in the configuration `mixcone solve --backend` uses.
 fn algorithms() -> Vec<Box<dyn Backend>> {
     vec![
-        Box::new(BranchAndBound::new(Box::new(ClarabelBackend::default()))),
-        Box::new(mixcone_oa::OuterApproximation::new(
-            Box::new(mixcone_highs::HighsBackend::default()),
-            Box::new(ClarabelBackend::default()),
-        )),
+        mixcone::backends::branch_and_bound(),
+        mixcone::backends::outer_approximation(),
     ]
 }
 

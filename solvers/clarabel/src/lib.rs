@@ -21,6 +21,11 @@
 //! symbolic factorisation and updates only the numbers between solves; a
 //! single [`Backend::solve`] is a session used once.
 //!
+//! Clarabel's iterative refinement of the KKT solves runs only on a repeat
+//! of a run that ended in numerical trouble ([`Refinement::OnTrouble`]):
+//! it doubled the cost of every interior-point iteration of the grasp IK
+//! relaxations without changing one answer.
+//!
 //! ```
 //! use mixcone_api::{Backend, Sense, SolveOptions, StandardForm, Status};
 //! use mixcone_clarabel::ClarabelBackend;
@@ -59,6 +64,29 @@ pub struct ClarabelBackend {
     pub tolerance: f64,
     /// Interior-point iteration limit (default 200).
     pub max_iter: u32,
+    /// When Clarabel refines each KKT solve iteratively (default
+    /// [`Refinement::OnTrouble`]).
+    pub refinement: Refinement,
+}
+
+/// When Clarabel's iterative refinement of the KKT solves runs.
+///
+/// Refinement makes each interior-point iteration about twice as expensive
+/// (on the grasp IK relaxations it was half the solve time), and a run that
+/// ends `Solved` or with an infeasibility certificate has had its residuals
+/// checked by Clarabel against the unregularised data either way, so it
+/// only matters for runs that would otherwise end in numerical trouble.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Refinement {
+    /// Every run refines (Clarabel's own default).
+    Always,
+    /// A run goes without; one that ends without a proof (numerical trouble,
+    /// a stall, the iteration limit, but not the time limit) is repeated
+    /// with refinement.
+    #[default]
+    OnTrouble,
+    /// No run refines.
+    Never,
 }
 
 impl Default for ClarabelBackend {
@@ -66,6 +94,7 @@ impl Default for ClarabelBackend {
         ClarabelBackend {
             tolerance: 1e-8,
             max_iter: 200,
+            refinement: Refinement::default(),
         }
     }
 }

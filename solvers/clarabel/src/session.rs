@@ -23,7 +23,7 @@ use mixcone_api::{
 use crate::conic_data::{ColumnLayout, ConicData};
 use crate::safe_bound;
 use crate::status_map::{map_status, Outcome};
-use crate::ClarabelBackend;
+use crate::{ClarabelBackend, Refinement};
 
 /// A [`BoundSession`] over one Clarabel solver.
 pub struct ClarabelSession<'a> {
@@ -67,9 +67,14 @@ impl<'a> ClarabelSession<'a> {
         }
     }
 
-    fn settings(&self, options: &SolveOptions) -> Result<DefaultSettings<f64>, BackendError> {
+    fn settings(
+        &self,
+        options: &SolveOptions,
+        refine: bool,
+    ) -> Result<DefaultSettings<f64>, BackendError> {
         let tol = self.backend.tolerance;
         DefaultSettingsBuilder::default()
+            .iterative_refinement_enable(refine)
             .verbose(options.verbose)
             .max_iter(self.backend.max_iter)
             .time_limit(options.time_limit.unwrap_or(f64::INFINITY))
@@ -111,10 +116,38 @@ impl<'a> ClarabelSession<'a> {
         (q, constant, box_lower, box_upper)
     }
 
+    /// [`ClarabelSession::run_once`] under the backend's [`Refinement`] policy.
+    fn run(&mut self, q: &[f64], options: &SolveOptions) -> Result<Run, BackendError> {
+        let policy = self.backend.refinement;
+        let clock = Instant::now();
+        let first = self.run_once(q, options, policy == Refinement::Always)?;
+        let trouble = matches!(
+            first.outcome,
+            Outcome::Inaccurate(status) if status != Status::TimeLimit
+        );
+        if policy == Refinement::OnTrouble && trouble {
+            // the retry gets what is left of the time limit
+            let spent = clock.elapsed().as_secs_f64();
+            let rest = SolveOptions {
+                time_limit: options.time_limit.map(|t| (t - spent).max(0.0)),
+                ..options.clone()
+            };
+            let mut again = self.run_once(q, &rest, true)?;
+            again.iterations += first.iterations;
+            return Ok(again);
+        }
+        Ok(first)
+    }
+
     /// Runs Clarabel on `node` with cost `q`, building the solver on first
     /// use and otherwise updating its data in place.
-    fn run(&mut self, q: &[f64], options: &SolveOptions) -> Result<Run, BackendError> {
-        let settings = self.settings(options)?;
+    fn run_once(
+        &mut self,
+        q: &[f64],
+        options: &SolveOptions,
+        refine: bool,
+    ) -> Result<Run, BackendError> {
+        let settings = self.settings(options, refine)?;
         let error = |e: String| self.backend.error(e);
         let solver = match &mut self.solver {
             Some(solver) => {
