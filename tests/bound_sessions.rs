@@ -171,3 +171,35 @@ fn an_empty_box_is_infeasible_and_a_wrong_length_an_error() {
         .unwrap();
     assert_eq!(s.status, Status::Optimal);
 }
+
+/// A box Clarabel proved infeasible leaves its certificate in the session:
+/// a smaller box of the same conflict is refuted without a run, and a box
+/// outside it is still solved.
+#[test]
+fn a_kept_certificate_refutes_a_later_box_without_a_run() {
+    // x0 + x1 <= 1 with ||(x0 - 1, x1)|| <= x2 + 2 over [-2, 3]^3
+    let p = Problem {
+        n: 3,
+        rows: vec![(vec![1, 1, 0], 1)],
+        objective: vec![0, 0, 1],
+        cone: true,
+    };
+    let form = form_of(&p);
+    let clarabel = ClarabelBackend::default();
+    let mut session = clarabel.session(&form).unwrap();
+    let options = SolveOptions::default();
+    let (mut lower, mut upper) = (form.col_lower.clone(), form.col_upper.clone());
+    // x0 >= 2 and x1 >= 0 break the row
+    (lower[0], lower[1]) = (2.0, 0.0);
+    let first = session.solve_within(&lower, &upper, &options).unwrap();
+    assert_eq!(first.status, Status::Infeasible);
+    assert!(first.iterations > 0);
+    (lower[0], upper[2]) = (2.5, 1.0);
+    let second = session.solve_within(&lower, &upper, &options).unwrap();
+    assert_eq!(second.status, Status::Infeasible);
+    assert_eq!(second.iterations, 0, "refuted by the kept certificate");
+    (lower[0], lower[1]) = (0.5, 0.0);
+    let third = session.solve_within(&lower, &upper, &options).unwrap();
+    assert_eq!(third.status, Status::Optimal);
+    assert!(third.iterations > 0);
+}

@@ -46,6 +46,7 @@
 
 #![warn(missing_docs)]
 
+mod certificates;
 mod conic_data;
 mod safe_bound;
 mod session;

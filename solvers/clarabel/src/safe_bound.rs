@@ -21,12 +21,12 @@ use clarabel::solver::SupportedConeT;
 use crate::conic_data::ConicData;
 
 /// Relative margin applied to every recovered bound and certificate.
-const MARGIN: f64 = 1e-9;
+pub(crate) const MARGIN: f64 = 1e-9;
 
 /// The projection of `z` onto the dual cone of `cones` (the cones are
 /// self-dual except the zero cone, whose dual is free); `None` for a cone
 /// kind it does not know, which then gives no bound and no proof.
-fn project_dual(cones: &[SupportedConeT<f64>], z: &[f64]) -> Option<Vec<f64>> {
+pub(crate) fn project_dual(cones: &[SupportedConeT<f64>], z: &[f64]) -> Option<Vec<f64>> {
     let mut out = z.to_vec();
     let mut start = 0;
     for cone in cones {
@@ -71,7 +71,7 @@ fn project_soc(block: &mut [f64]) {
 
 /// `min over l <= x <= u of r'x` and the sum of the magnitudes involved, or
 /// `None` when a nonzero `r_j` meets an infinite bound.
-fn box_minimum(r: &[f64], lower: &[f64], upper: &[f64]) -> Option<(f64, f64)> {
+pub(crate) fn box_minimum(r: &[f64], lower: &[f64], upper: &[f64]) -> Option<(f64, f64)> {
     let mut value = 0.0;
     let mut magnitude = 0.0;
     for ((&rj, &l), &u) in r.iter().zip(lower).zip(upper) {
@@ -89,7 +89,7 @@ fn box_minimum(r: &[f64], lower: &[f64], upper: &[f64]) -> Option<(f64, f64)> {
 }
 
 /// `A'z` for Clarabel's column-compressed `A`.
-fn transpose_times(data: &ConicData, z: &[f64]) -> Vec<f64> {
+pub(crate) fn transpose_times(data: &ConicData, z: &[f64]) -> Vec<f64> {
     let a = &data.a;
     (0..data.n)
         .map(|j| {

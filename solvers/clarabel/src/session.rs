@@ -20,6 +20,7 @@ use mixcone_api::{
     empty_box, BackendError, BoundSession, Solution, SolveOptions, StandardForm, Status,
 };
 
+use crate::certificates::CertificatePool;
 use crate::conic_data::{ColumnLayout, ConicData};
 use crate::safe_bound;
 use crate::status_map::{map_status, Outcome};
@@ -37,6 +38,8 @@ pub struct ClarabelSession<'a> {
     node: ConicData,
     layout: ColumnLayout,
     solver: Option<DefaultSolver<f64>>,
+    /// Infeasibility certificates of earlier boxes, tried before each solve.
+    certificates: CertificatePool,
 }
 
 /// What one Clarabel run returned.
@@ -64,6 +67,7 @@ impl<'a> ClarabelSession<'a> {
             base,
             layout,
             solver: None,
+            certificates: CertificatePool::default(),
         }
     }
 
@@ -206,6 +210,11 @@ impl BoundSession for ClarabelSession<'_> {
         if let Some(empty) = empty_box(self.form.num_cols(), lower, upper)? {
             return Ok(empty);
         }
+        if self.certificates.refutes(lower, upper) {
+            let mut refuted = Solution::with_status(Status::Infeasible);
+            refuted.seconds = start.elapsed().as_secs_f64();
+            return Ok(refuted);
+        }
         let (q, constant, box_lower, box_upper) = self.prepare(lower, upper);
         let Run {
             outcome,
@@ -232,6 +241,7 @@ impl BoundSession for ClarabelSession<'_> {
                 if safe_bound::proves_infeasible(&self.node, &z, &box_lower, &box_upper) =>
             {
                 solution.status = Status::Infeasible;
+                self.certificates.keep(&self.base, &z, lower, upper);
             }
             Outcome::Inaccurate(status) => {
                 solution.status = status;
@@ -243,7 +253,10 @@ impl BoundSession for ClarabelSession<'_> {
                     safe_bound::lower_bound(&self.node, &q, &z, &box_lower, &box_upper)
                         .map(to_user);
             }
-            Outcome::PrimalInfeasible => solution.status = Status::Infeasible,
+            Outcome::PrimalInfeasible => {
+                solution.status = Status::Infeasible;
+                self.certificates.keep(&self.base, &z, lower, upper);
+            }
             Outcome::DualInfeasible => {
                 // The certificate says: infeasible or unbounded. Decide with a feasibility solve.
                 let zero = vec![0.0; q.len()];
