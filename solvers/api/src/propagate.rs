@@ -54,6 +54,8 @@ const COLLAPSED: f64 = 1e-7;
 /// ```
 pub struct BoundPropagator {
     rows: Vec<Vec<(usize, f64)>>,
+    /// The rows each column appears in.
+    rows_of: Vec<Vec<usize>>,
     lower: Vec<f64>,
     upper: Vec<f64>,
     integer: Vec<bool>,
@@ -102,13 +104,16 @@ impl BoundPropagator {
     /// bounds are rounded to integers within `integrality_tolerance`.
     pub fn new(form: &StandardForm, integrality_tolerance: f64) -> Self {
         let mut rows = vec![Vec::new(); form.num_rows()];
+        let mut rows_of = vec![Vec::new(); form.num_cols()];
         for (r, c, v) in form.rows.triplets() {
             if v != 0.0 {
                 rows[r].push((c, v));
+                rows_of[c].push(r);
             }
         }
         BoundPropagator {
             rows,
+            rows_of,
             lower: form.row_lower.clone(),
             upper: form.row_upper.clone(),
             integer: form.integer.clone(),
@@ -122,17 +127,41 @@ impl BoundPropagator {
     /// box holds no point.
     pub fn tighten(&self, lower: &mut [f64], upper: &mut [f64]) -> bool {
         let (mut lo, mut up) = (lower.to_vec(), upper.to_vec());
+        // the first pass visits every row, a later one the rows of the
+        // columns the pass before moved
+        let mut visit: Vec<usize> = (0..self.rows.len()).collect();
+        let mut queued = vec![false; self.rows.len()];
+        let mut moved = Vec::new();
         for _ in 0..PASSES {
-            let mut changed = false;
-            for (i, row) in self.rows.iter().enumerate() {
-                match self.row_pass(row, self.lower[i], self.upper[i], &mut lo, &mut up) {
-                    None => return false,
-                    Some(c) => changed |= c,
+            for &i in &visit {
+                let row = &self.rows[i];
+                if self
+                    .row_pass(
+                        row,
+                        self.lower[i],
+                        self.upper[i],
+                        &mut lo,
+                        &mut up,
+                        &mut moved,
+                    )
+                    .is_none()
+                {
+                    return false;
                 }
             }
-            if !changed {
+            visit.clear();
+            for j in moved.drain(..) {
+                for &i in &self.rows_of[j] {
+                    if !queued[i] {
+                        queued[i] = true;
+                        visit.push(i);
+                    }
+                }
+            }
+            if visit.is_empty() {
                 break;
             }
+            visit.iter().for_each(|&i| queued[i] = false);
         }
         for j in 0..lower.len() {
             if self.integer[j] {
@@ -154,7 +183,8 @@ impl BoundPropagator {
         true
     }
 
-    /// One row: `None` if it cannot be met over the box, else whether a bound moved.
+    /// One row: `None` if it cannot be met over the box, else the columns
+    /// whose bounds moved are pushed onto `moved`.
     fn row_pass(
         &self,
         row: &[(usize, f64)],
@@ -162,7 +192,8 @@ impl BoundPropagator {
         row_upper: f64,
         lo: &mut [f64],
         up: &mut [f64],
-    ) -> Option<bool> {
+        moved: &mut Vec<usize>,
+    ) -> Option<()> {
         let least = Activity::of(row, |j, c| if c > 0.0 { lo[j] } else { up[j] });
         let most = Activity::of(row, |j, c| if c > 0.0 { up[j] } else { lo[j] });
         let margin = |a: &Activity, bound: f64| MARGIN * (1.0 + bound.abs() + a.magnitude);
@@ -178,7 +209,6 @@ impl BoundPropagator {
         {
             return None;
         }
-        let mut changed = false;
         for &(j, c) in row {
             let (l, u) = (lo[j], up[j]);
             // from a'x <= U: c x_j <= U - (least activity of the rest)
@@ -187,7 +217,9 @@ impl BoundPropagator {
                 if let Some(rest) = least.without(own) {
                     let limit = (row_upper - rest) / c;
                     let slack = margin(&least, row_upper) / c.abs();
-                    changed |= self.apply(j, c > 0.0, limit, slack, lo, up)?;
+                    if self.apply(j, c > 0.0, limit, slack, lo, up)? {
+                        moved.push(j);
+                    }
                 }
             }
             // from a'x >= L: c x_j >= L - (greatest activity of the rest)
@@ -196,11 +228,13 @@ impl BoundPropagator {
                 if let Some(rest) = most.without(own) {
                     let limit = (row_lower - rest) / c;
                     let slack = margin(&most, row_lower) / c.abs();
-                    changed |= self.apply(j, c < 0.0, limit, slack, lo, up)?;
+                    if self.apply(j, c < 0.0, limit, slack, lo, up)? {
+                        moved.push(j);
+                    }
                 }
             }
         }
-        Some(changed)
+        Some(())
     }
 
     /// Applies `x_j <= limit + slack` (`is_upper`) or `x_j >= limit - slack`.
