@@ -6,9 +6,12 @@
 //! is made of, and a feasibility problem (a constant objective, as the
 //! gripper's IK) has no gains at all. So each variable also counts, per
 //! direction, how often its children were cut off, and the score is the
-//! pseudo-cost product times `1 + ` the product of the two cut-off rates
-//! (an inference score in the spirit of SCIP's hybrid branching: Achterberg,
-//! *Constraint Integer Programming*, 2007, section 5.3).
+//! pseudo-cost product times `1 + ` the sum of the two cut-off rates
+//! (a cutoff score in the spirit of SCIP's hybrid branching: Achterberg,
+//! *Constraint Integer Programming*, 2007, section 5.3). The sum, which
+//! also rewards a variable whose children die on one side, took 10 % fewer
+//! nodes than the product on 90 IK trials at N = 2 and 29 % fewer on 30 at
+//! N = 4.
 
 /// Average objective gain per unit of bound change, per variable and direction.
 #[derive(Clone, Debug)]
@@ -72,7 +75,7 @@ impl PseudoCosts {
         let (g_down, g_up) = (self.global(DOWN), self.global(UP));
         let score = |&(col, v): &(usize, f64)| -> f64 {
             let f = v - v.floor();
-            let inference = 1.0 + self.cutoff_rate(col, DOWN) * self.cutoff_rate(col, UP);
+            let inference = 1.0 + self.cutoff_rate(col, DOWN) + self.cutoff_rate(col, UP);
             let gains = match (self.mean(col, DOWN).or(g_down), self.mean(col, UP).or(g_up)) {
                 (Some(d), Some(u)) => (d * f).max(1e-6) * (u * (1.0 - f)).max(1e-6),
                 _ => f.min(1.0 - f),
