@@ -6,7 +6,9 @@
 //! limits report the incumbent (when HiGHS has one) and the dual bound. A MILP
 //! with [`SolveOptions::cutoff`] passes it as HiGHS's `objective_bound`, so an
 //! infeasible answer there is [`Status::Cutoff`]; [`SolveOptions::solution_limit`]
-//! is HiGHS's `mip_max_improving_sols`.
+//! is HiGHS's `mip_max_improving_sols`. A time limit is enforced twice: as
+//! HiGHS's `time_limit` and by an interrupt callback at the deadline, since
+//! HiGHS does not always stop a MIP at its own limit.
 //!
 //! ```
 //! use mixcone_api::{Backend, CscMatrix, Sense, SolveOptions, StandardForm, Status};
@@ -31,7 +33,11 @@
 
 #![warn(missing_docs)]
 
+mod deadline;
+
 use std::time::Instant;
+
+use deadline::Deadline;
 
 use highs::{ColProblem, HighsModelStatus, HighsOptionValue, HighsSolutionStatus, Row};
 use mixcone_api::{
@@ -133,6 +139,13 @@ impl HighsBackend {
             if start.len() == form.num_cols() && start.iter().all(|v| v.is_finite()) {
                 let _ = model.try_set_solution(Some(start), None, None, None);
             }
+        }
+        // HiGHS's own time limit, and the interrupt callback for when it
+        // does not stop there; declared before the solve so it outlives it
+        let deadline = options.time_limit.and_then(Deadline::after);
+        if let Some(d) = &deadline {
+            // SAFETY: the model is live, and `deadline` outlives its run below.
+            unsafe { d.install(model.as_mut_ptr()) }.map_err(|e| self.error(e))?;
         }
         let solved = model
             .try_solve()
@@ -247,7 +260,10 @@ impl Backend for HighsBackend {
             }
             other => {
                 solution.status = match other {
-                    HighsModelStatus::ReachedTimeLimit => Status::TimeLimit,
+                    // the only interrupt is the deadline's
+                    HighsModelStatus::ReachedTimeLimit | HighsModelStatus::ReachedInterrupt => {
+                        Status::TimeLimit
+                    }
                     HighsModelStatus::ReachedIterationLimit => Status::NodeLimit,
                     HighsModelStatus::ReachedSolutionLimit => Status::SolutionLimit,
                     _ => Status::NumericalError,
