@@ -170,7 +170,7 @@ pub enum MicpAlgorithm {
 }
 
 /// The largest grid for which [`MicpAlgorithm::Auto`] picks branch-and-bound.
-pub const AUTO_BNB_MAX_CELLS: usize = 2;
+pub const AUTO_BNB_MAX_CELLS: usize = 4;
 
 impl MicpAlgorithm {
     /// The backend; `None` for the default registry. `small` says that
