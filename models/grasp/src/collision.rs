@@ -114,6 +114,8 @@ fn penetration(
 /// thousands of times).
 pub struct LinkShapes {
     shapes: Vec<Vec<Option<Box<dyn ParryShape>>>>,
+    /// Each shape's bounding sphere in its link's frame (centre, radius).
+    spheres: Vec<Vec<Option<(Point3<f64>, f64)>>>,
     finger_of: Vec<Option<usize>>,
     tips: Vec<usize>,
 }
@@ -121,12 +123,27 @@ pub struct LinkShapes {
 impl LinkShapes {
     /// The shapes of `gripper`'s links.
     pub fn new(gripper: &Gripper) -> LinkShapes {
+        let shapes: Vec<Vec<Option<Box<dyn ParryShape>>>> = gripper
+            .links
+            .iter()
+            .map(|l| l.shapes.iter().map(link_shape).collect())
+            .collect();
+        let spheres = shapes
+            .iter()
+            .map(|link| {
+                link.iter()
+                    .map(|s| {
+                        s.as_ref().map(|s| {
+                            let b = s.compute_local_bounding_sphere();
+                            (from_parry(b.center()), b.radius())
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
         LinkShapes {
-            shapes: gripper
-                .links
-                .iter()
-                .map(|l| l.shapes.iter().map(link_shape).collect())
-                .collect(),
+            shapes,
+            spheres,
             finger_of: (0..gripper.links.len())
                 .map(|l| {
                     (0..gripper.fingertips.len())
@@ -150,11 +167,49 @@ impl LinkShapes {
         let tol = 1e-6 * object.r_max.max(1e-3);
         let object_pose = parry_pose(rotation, translation);
         let pose = link_pose(kin, link);
-        self.shapes[link].iter().flatten().any(|s| {
-            object.parts.iter().any(|part| {
-                penetration(&object_pose, &part.shape, &pose, s.as_ref(), tol).is_some()
-            })
+        let spheres = self.object_spheres(Some(object), rotation, translation);
+        self.shapes[link].iter().enumerate().any(|(si, s)| {
+            let Some(s) = s else { return false };
+            object
+                .parts
+                .iter()
+                .zip(&spheres)
+                .any(|(part, part_sphere)| {
+                    self.may_touch(kin, link, si, part_sphere)
+                        && penetration(&object_pose, &part.shape, &pose, s.as_ref(), tol).is_some()
+                })
         })
+    }
+
+    /// The bounding spheres of `object`'s parts in the palm frame.
+    fn object_spheres(
+        &self,
+        object: Option<&Object>,
+        rotation: &Rotation3<f64>,
+        translation: &Vector3<f64>,
+    ) -> Vec<(Point3<f64>, f64)> {
+        object.map_or_else(Vec::new, |o| {
+            o.parts
+                .iter()
+                .map(|p| (rotation * p.center + translation, p.radius))
+                .collect()
+        })
+    }
+
+    /// Whether shape `shape` of `link` can reach the sphere `(centre, radius)`
+    /// (palm frame): their bounding spheres overlap. When not, no query is
+    /// needed (the broad phase).
+    fn may_touch(
+        &self,
+        kin: &Kinematics,
+        link: usize,
+        shape: usize,
+        &(centre, radius): &(Point3<f64>, f64),
+    ) -> bool {
+        match self.spheres[link][shape] {
+            Some((c, r)) => (kin.links[link] * c - centre).norm() <= r + radius,
+            None => true,
+        }
     }
 
     /// Every colliding pair at a configuration, as [`detect`].
@@ -170,6 +225,7 @@ impl LinkShapes {
         let parts = object.map_or(&[][..], |o| &o.parts[..]);
         let object_pose = parry_pose(rotation, translation);
         let poses: Vec<Pose> = (0..kin.links.len()).map(|l| link_pose(kin, l)).collect();
+        let part_spheres = self.object_spheres(object, rotation, translation);
         for (l, link_shapes) in self.shapes.iter().enumerate() {
             if self.tips.contains(&l) {
                 continue; // fingertip links touch the object at the contact (Eq. 7)
@@ -177,6 +233,9 @@ impl LinkShapes {
             for (si, s) in link_shapes.iter().enumerate() {
                 let Some(s) = s else { continue };
                 for (pi, part) in parts.iter().enumerate() {
+                    if !self.may_touch(kin, l, si, &part_spheres[pi]) {
+                        continue;
+                    }
                     if let Some((on_part, on_link, depth)) =
                         penetration(&object_pose, &part.shape, &poses[l], s.as_ref(), tol)
                     {
@@ -204,6 +263,11 @@ impl LinkShapes {
                 for (sa, a) in shapes[la].iter().enumerate() {
                     for (sb, b) in shapes[lb].iter().enumerate() {
                         let (Some(a), Some(b)) = (a, b) else { continue };
+                        if let Some((c, r)) = self.spheres[lb][sb] {
+                            if !self.may_touch(kin, la, sa, &(kin.links[lb] * c, r)) {
+                                continue;
+                            }
+                        }
                         if let Some((pa, pb, depth)) =
                             penetration(&poses[la], a.as_ref(), &poses[lb], b.as_ref(), tol)
                         {
@@ -400,5 +464,104 @@ impl CollisionRows {
             self.rows += 1;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+
+    /// Every pair the exact query finds, without the broad phase.
+    fn all_pairs(
+        shapes: &LinkShapes,
+        object: &Object,
+        kin: &Kinematics,
+        rotation: &Rotation3<f64>,
+        translation: &Vector3<f64>,
+    ) -> Vec<Pair> {
+        let tol = 1e-6 * object.r_max.max(1e-3);
+        let object_pose = parry_pose(rotation, translation);
+        let poses: Vec<Pose> = (0..kin.links.len()).map(|l| link_pose(kin, l)).collect();
+        let mut pairs = Vec::new();
+        for (l, link) in shapes.shapes.iter().enumerate() {
+            if shapes.tips.contains(&l) {
+                continue;
+            }
+            for (si, s) in link.iter().enumerate() {
+                for (pi, part) in object.parts.iter().enumerate() {
+                    let Some(s) = s else { continue };
+                    if penetration(&object_pose, &part.shape, &poses[l], s.as_ref(), tol).is_some()
+                    {
+                        pairs.push(Pair::LinkObject {
+                            link: l,
+                            shape: si,
+                            part: pi,
+                        });
+                    }
+                }
+            }
+        }
+        for la in 0..shapes.shapes.len() {
+            for lb in la + 1..shapes.shapes.len() {
+                match (shapes.finger_of[la], shapes.finger_of[lb]) {
+                    (Some(fa), Some(fb)) if fa != fb => {}
+                    _ => continue,
+                }
+                for (sa, a) in shapes.shapes[la].iter().enumerate() {
+                    for (sb, b) in shapes.shapes[lb].iter().enumerate() {
+                        let (Some(a), Some(b)) = (a, b) else { continue };
+                        if penetration(&poses[la], a.as_ref(), &poses[lb], b.as_ref(), tol)
+                            .is_some()
+                        {
+                            pairs.push(Pair::LinkLink {
+                                a: (la, sa),
+                                b: (lb, sb),
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        pairs
+    }
+
+    #[test]
+    fn the_broad_phase_drops_no_colliding_pair() {
+        let object = crate::objects::embedded(0.06).unwrap();
+        let mut collisions = 0;
+        for name in ["three-finger", "barrett"] {
+            let g = Gripper::builtin(name).unwrap();
+            let shapes = LinkShapes::new(&g);
+            let mut rng = SplitMix64::new(7);
+            for seed in 0..300 {
+                let kin = g.forward(&g.random(seed)).unwrap();
+                let r = crate::rotation::exp(&Vector3::from_fn(|_, _| 3.0 * rng.uniform()));
+                let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.2);
+                let fast: Vec<Pair> = shapes
+                    .detect(Some(&object), &kin, &r, &t)
+                    .iter()
+                    .map(|h| h.pair)
+                    .collect();
+                let exact = all_pairs(&shapes, &object, &kin, &r, &t);
+                assert_eq!(fast, exact, "{name}, seed {seed}");
+                collisions += exact.len();
+                for link in 0..kin.links.len() {
+                    let hits_link = exact
+                        .iter()
+                        .any(|p| matches!(p, Pair::LinkObject { link: l, .. } if *l == link));
+                    if !shapes.tips.contains(&link) {
+                        assert_eq!(
+                            shapes.link_hits_object(&object, &kin, link, &r, &t),
+                            hits_link
+                        );
+                    }
+                }
+            }
+        }
+        assert!(
+            collisions > 50,
+            "the poses collide often enough to test: {collisions}"
+        );
     }
 }

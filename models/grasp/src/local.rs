@@ -18,7 +18,7 @@
 use nalgebra::{DMatrix, DVector, Matrix3, Point3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::collision::detect;
+use crate::collision::LinkShapes;
 use crate::ik::FingerTarget;
 use crate::{rotation, GraspError, Gripper, IkAnswer, Object};
 
@@ -67,6 +67,8 @@ const HINGE_MARGIN: f64 = 0.95;
 
 struct Problem<'a> {
     gripper: &'a Gripper,
+    /// The gripper's link shapes, built once for the many collision queries.
+    shapes: LinkShapes,
     targets: &'a [FingerTarget],
     object: Option<&'a Object>,
     eps: f64,
@@ -78,6 +80,12 @@ struct Problem<'a> {
 impl Problem<'_> {
     /// The residual vector at a configuration (`None` when kinematics fails).
     fn residuals(&self, s: &LocalStart) -> Option<Vec<f64>> {
+        self.residuals_with(s, true)
+    }
+
+    /// [`Problem::residuals`], the collision residual taken as 0 without a
+    /// query unless `collisions`.
+    fn residuals_with(&self, s: &LocalStart, collisions: bool) -> Option<Vec<f64>> {
         let kin = self.gripper.forward(&s.joints).ok()?;
         let mut r = Vec::with_capacity(6 * self.targets.len() + 1);
         let hinge = |x: f64| x.max(0.0);
@@ -103,10 +111,15 @@ impl Problem<'_> {
                 }
             }
         }
-        let depth2: f64 = detect(self.gripper, self.object, &kin, &s.rotation, &s.translation)
-            .iter()
-            .map(|h| h.depth * h.depth)
-            .sum();
+        let depth2: f64 = if collisions {
+            self.shapes
+                .detect(self.object, &kin, &s.rotation, &s.translation)
+                .iter()
+                .map(|h| h.depth * h.depth)
+                .sum()
+        } else {
+            0.0
+        };
         r.push(self.collision_weight * depth2.sqrt());
         Some(r)
     }
@@ -148,6 +161,9 @@ impl Problem<'_> {
             }
             let m = r.len();
             let mut jac = DMatrix::zeros(m, n);
+            // free of penetration here, the collision residual is 0 in a
+            // neighbourhood: its columns of the Jacobian need no queries
+            let colliding = r.last().is_some_and(|&c| c > 0.0);
             for k in 0..n {
                 let mut e = DVector::zeros(n);
                 e[k] = h;
@@ -160,7 +176,7 @@ impl Problem<'_> {
                     } else {
                         (moved, 1.0)
                     };
-                let Some(rk) = self.residuals(&moved) else {
+                let Some(rk) = self.residuals_with(&moved, colliding) else {
                     return s;
                 };
                 for i in 0..m {
@@ -284,6 +300,7 @@ pub fn solve_local(
     let scale = object.map(|o| o.r_max).unwrap_or(0.05).max(1e-6);
     let problem = Problem {
         gripper,
+        shapes: LinkShapes::new(gripper),
         targets,
         object,
         eps: options.eps,
@@ -355,13 +372,9 @@ fn accept(
     if position_residual > options.tolerance {
         return Ok(None);
     }
-    let hits = detect(
-        problem.gripper,
-        problem.object,
-        &kin,
-        &s.rotation,
-        &s.translation,
-    );
+    let hits = problem
+        .shapes
+        .detect(problem.object, &kin, &s.rotation, &s.translation);
     if hits.iter().any(|h| h.depth > options.tolerance) {
         return Ok(None);
     }

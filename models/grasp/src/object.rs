@@ -19,6 +19,10 @@ pub struct ConvexPart {
     pub planes: Vec<(Vector3<f64>, f64)>,
     /// The part for parry's queries.
     pub shape: ConvexPolyhedron,
+    /// Centre of a sphere holding the part (the vertices' mean).
+    pub center: Point3<f64>,
+    /// Radius of that sphere about `center`.
+    pub radius: f64,
 }
 
 impl std::fmt::Debug for ConvexPart {
@@ -54,10 +58,19 @@ impl ConvexPart {
                 (n, n.dot(&v.coords))
             })
             .collect();
+        let center = Point3::from(
+            vertices.iter().map(|v| v.coords).sum::<Vector3<f64>>() / vertices.len().max(1) as f64,
+        );
+        let radius = vertices
+            .iter()
+            .map(|v| (v - center).norm())
+            .fold(0.0, f64::max);
         Some(ConvexPart {
             vertices,
             planes,
             shape,
+            center,
+            radius,
         })
     }
 
