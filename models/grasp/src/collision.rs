@@ -109,13 +109,16 @@ fn penetration(
     (c.dist < -tol).then(|| (from_parry(c.point1), from_parry(c.point2), -c.dist))
 }
 
+/// A bounding sphere: centre and radius.
+type Sphere = (Point3<f64>, f64);
+
 /// The parry shapes of a gripper's links, built once for many queries
 /// (the annealing baseline and the collision loop query the same gripper
 /// thousands of times).
 pub struct LinkShapes {
     shapes: Vec<Vec<Option<Box<dyn ParryShape>>>>,
     /// Each shape's bounding sphere in its link's frame (centre, radius).
-    spheres: Vec<Vec<Option<(Point3<f64>, f64)>>>,
+    spheres: Vec<Vec<Option<Sphere>>>,
     finger_of: Vec<Option<usize>>,
     tips: Vec<usize>,
 }
@@ -187,7 +190,7 @@ impl LinkShapes {
         object: Option<&Object>,
         rotation: &Rotation3<f64>,
         translation: &Vector3<f64>,
-    ) -> Vec<(Point3<f64>, f64)> {
+    ) -> Vec<Sphere> {
         object.map_or_else(Vec::new, |o| {
             o.parts
                 .iter()
@@ -204,7 +207,7 @@ impl LinkShapes {
         kin: &Kinematics,
         link: usize,
         shape: usize,
-        &(centre, radius): &(Point3<f64>, f64),
+        &(centre, radius): &Sphere,
     ) -> bool {
         match self.spheres[link][shape] {
             Some((c, r)) => (kin.links[link] * c - centre).norm() <= r + radius,
