@@ -167,6 +167,7 @@ pub fn solve_node_ik(
     };
     let mut proven_infeasible = false;
     let mut micp_options = request.ik.clone();
+    let mut previous: Option<LocalStart> = None;
     while outcome.micp_solves < request.max_solves {
         if let Some(budget) = request.time_budget {
             let left = budget - clock.elapsed().as_secs_f64();
@@ -192,6 +193,22 @@ pub fn solve_node_ik(
             break;
         };
         let config = ik.configuration(gripper, &values);
+        if previous
+            .as_ref()
+            .is_some_and(|p| same_configuration(p, &config))
+        {
+            // The rows of the last collisions left the answer where it was:
+            // its links, interpolated over the grid, are apart where the
+            // exact ones collide, so more rows at the same witness points
+            // change nothing.
+            outcome.unresolved = Some(
+                "the collision rows leave the MICP's answer unchanged \
+                 (its interpolated links are apart where the exact ones collide)"
+                    .into(),
+            );
+            break;
+        }
+        previous = Some(config.clone());
         if let Some(exact) = solve_local(gripper, targets, object, Some(&config), &polish)? {
             outcome.answer = Some(exact);
             outcome.exact = true;
@@ -224,4 +241,21 @@ pub fn solve_node_ik(
         ));
     }
     Ok(outcome)
+}
+
+/// Whether two configurations agree to within 1e-9 in every joint, rotation
+/// entry and translation coordinate.
+fn same_configuration(a: &LocalStart, b: &LocalStart) -> bool {
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-9 * (1.0 + x.abs().max(y.abs()));
+    a.joints.len() == b.joints.len()
+        && a.joints.iter().zip(&b.joints).all(|(x, y)| close(*x, *y))
+        && a.rotation
+            .matrix()
+            .iter()
+            .zip(b.rotation.matrix().iter())
+            .all(|(x, y)| close(*x, *y))
+        && a.translation
+            .iter()
+            .zip(b.translation.iter())
+            .all(|(x, y)| close(*x, *y))
 }

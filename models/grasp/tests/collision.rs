@@ -175,3 +175,51 @@ fn a_spent_time_budget_leaves_the_check_unresolved_never_infeasible() {
     assert_eq!(o.micp_solves, 0);
     assert!(o.unresolved.unwrap().contains("budget"));
 }
+
+/// A collision the rows cannot see: at N = 2 the Barrett's interpolated
+/// links can be apart where the exact ones (at the reconstructed joints)
+/// collide. The rows of that collision then leave the MICP's answer where
+/// it was, and the loop stops at the repeat, unresolved (never infeasible),
+/// instead of solving the same model until its cap.
+#[test]
+fn a_collision_loop_that_cannot_move_its_answer_stops_unresolved() {
+    use mixcone_grasp::collision::random_free_configuration;
+    use mixcone_grasp::rng::SplitMix64;
+    use mixcone_grasp::{rotation, solve_node_ik, FingerTarget, IkRequest};
+    let g = Gripper::builtin("barrett").unwrap();
+    let request = IkRequest {
+        ik: IkOptions {
+            cells: 2,
+            ..Default::default()
+        },
+        local: None,
+        ..Default::default()
+    };
+    // seed 2: found by search; spheres of radius 5 cm about a reachable
+    // configuration's fingertips and wide normal cones
+    let seed = 2;
+    let q = random_free_configuration(&g, seed, 1000).unwrap();
+    let k = g.forward(&q).unwrap();
+    let mut rng = SplitMix64::new(seed);
+    let r = rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
+    let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
+    let region: Vec<FingerTarget> = k
+        .contacts_on_object(&r, &t)
+        .iter()
+        .map(|c| FingerTarget::Region {
+            spheres: vec![(c.point, 0.0025)],
+            cones: vec![(c.inward_normal, 0.5)],
+        })
+        .collect();
+    let outcome = solve_node_ik(&g, None, &region, &request, None).unwrap();
+    assert_eq!(outcome.feasible(), None, "{outcome:?}");
+    assert!(outcome.collisions_added > 0);
+    assert!(outcome.micp_solves < request.max_solves, "{outcome:?}");
+    assert!(
+        outcome
+            .unresolved
+            .as_deref()
+            .is_some_and(|why| why.contains("unchanged")),
+        "{outcome:?}"
+    );
+}
