@@ -94,7 +94,7 @@ fn each_pair_gets_its_binaries_once_and_rows_every_time() {
 fn a_detected_penetration_is_removed_by_the_collision_rows() {
     use mixcone_grasp::collision::{detect, random_free_configuration};
     use mixcone_grasp::rng::SplitMix64;
-    use mixcone_grasp::{rotation, solve_grasp_ik, IkRequest};
+    use mixcone_grasp::{rotation, solve_grasp_ik};
     // two opposed fingers at N = 2: among reachable targets, the first whose
     // first MICP answer has the fingers colliding; the rows of that collision
     // must send them apart
@@ -103,14 +103,7 @@ fn a_detected_penetration_is_removed_by_the_collision_rows() {
         "/tests/data/two-finger.json"
     ))
     .unwrap();
-    let request = IkRequest {
-        ik: IkOptions {
-            cells: 2,
-            ..Default::default()
-        },
-        local: None,
-        ..Default::default()
-    };
+    let request = micp_only_at_n2();
     let mut removed = 0;
     for seed in 0..40 {
         let q = random_free_configuration(&g, seed, 1000).unwrap();
@@ -185,16 +178,9 @@ fn a_spent_time_budget_leaves_the_check_unresolved_never_infeasible() {
 fn a_collision_loop_that_cannot_move_its_answer_stops_unresolved() {
     use mixcone_grasp::collision::random_free_configuration;
     use mixcone_grasp::rng::SplitMix64;
-    use mixcone_grasp::{rotation, solve_node_ik, FingerTarget, IkRequest};
+    use mixcone_grasp::{rotation, solve_node_ik, FingerTarget};
     let g = Gripper::builtin("barrett").unwrap();
-    let request = IkRequest {
-        ik: IkOptions {
-            cells: 2,
-            ..Default::default()
-        },
-        local: None,
-        ..Default::default()
-    };
+    let request = micp_only_at_n2();
     // seed 2: found by search; spheres of radius 5 cm about a reachable
     // configuration's fingertips and wide normal cones
     let seed = 2;
@@ -222,4 +208,16 @@ fn a_collision_loop_that_cannot_move_its_answer_stops_unresolved() {
             .is_some_and(|why| why.contains("unchanged")),
         "{outcome:?}"
     );
+}
+
+/// The IK request of these tests: the MICP alone (no local solve) at N = 2.
+fn micp_only_at_n2() -> mixcone_grasp::IkRequest {
+    mixcone_grasp::IkRequest {
+        ik: IkOptions {
+            cells: 2,
+            ..Default::default()
+        },
+        local: None,
+        ..Default::default()
+    }
 }

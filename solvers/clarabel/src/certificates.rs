@@ -99,26 +99,14 @@ impl CertificatePool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use mixcone_api::{ConeBlock, ConeKind, ConeRows, CscMatrix, Sense, StandardForm};
+    use crate::safe_bound::tests::ball_outside_box;
+    use mixcone_api::StandardForm;
 
     /// x in [-1, 3] x [-1, 1] with ||x - (3, 0)|| <= 1.
     fn ball_and_box() -> StandardForm {
-        StandardForm {
-            sense: Sense::Minimize,
-            objective: vec![1.0, 0.0],
-            col_lower: vec![-1.0, -1.0],
-            col_upper: vec![3.0, 1.0],
-            integer: vec![false, false],
-            cones: ConeRows {
-                matrix: CscMatrix::from_triplets(3, 2, &[(1, 0, 1.0), (2, 1, 1.0)]).unwrap(),
-                offset: vec![1.0, -3.0, 0.0],
-                blocks: vec![ConeBlock {
-                    kind: ConeKind::SecondOrder,
-                    dim: 3,
-                }],
-            },
-            ..Default::default()
-        }
+        let mut form = ball_outside_box();
+        form.col_upper[0] = 3.0;
+        form
     }
 
     #[test]

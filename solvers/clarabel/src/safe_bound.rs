@@ -157,12 +157,12 @@ pub(crate) fn lower_bound(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use mixcone_api::{ConeBlock, ConeKind, ConeRows, CscMatrix, Sense, StandardForm};
 
     /// x in [-1, 1]^2 with ||x - (3, 0)|| <= 1: infeasible (the ball misses the box).
-    fn ball_outside_box() -> StandardForm {
+    pub(crate) fn ball_outside_box() -> StandardForm {
         StandardForm {
             sense: Sense::Minimize,
             objective: vec![1.0, 0.0],
