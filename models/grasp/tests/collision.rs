@@ -1,5 +1,5 @@
-//! Collision detection and the lazy rows of Eqs. 9-10 (without solves: the
-//! end-to-end loop is too slow for the test suite yet, see ARCHITECTURE.md).
+//! Collision detection, the lazy rows of Eqs. 9-10, and the collision loop
+//! of `solve_node_ik` around them (small cases at N = 2).
 
 use mixcone_grasp::collision::{detect, CollisionRows, Pair};
 use mixcone_grasp::{Contact, Gripper, IkModel, IkOptions, Mesh, Object};

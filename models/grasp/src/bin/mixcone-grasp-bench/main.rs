@@ -310,17 +310,22 @@ fn run_trial(
     options: &IkOptions,
     tally: &mut Tally,
 ) -> Result<(), String> {
+    // the time of one IK solve: the model's build and its solve (the count
+    // of binaries, an encoding of its own, is taken outside it)
     let clock = Instant::now();
-    let result = if v.dai {
+    let (result, seconds) = if v.dai {
         let d = DaiModel::build(g, ts, options).map_err(|e| e.to_string())?;
+        let result = d.solve(options);
+        let seconds = clock.elapsed().as_secs_f64();
         tally.binaries = d.binaries().map_err(|e| e.to_string())?;
-        d.solve(options)
+        (result, seconds)
     } else {
         let m = IkModel::build(g, ts, options).map_err(|e| e.to_string())?;
+        let result = m.solve_from(options, None);
+        let seconds = clock.elapsed().as_secs_f64();
         tally.binaries = m.binaries().map_err(|e| e.to_string())?;
-        m.solve_from(options, None)
+        (result, seconds)
     };
-    let seconds = clock.elapsed().as_secs_f64();
     match result {
         Ok(Some(_)) => tally.feasible += 1,
         Ok(None) => tally.infeasible += 1,
