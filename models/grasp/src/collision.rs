@@ -316,10 +316,12 @@ pub fn detect(
 /// that is free, `None` after `tries` configurations.
 pub fn random_free_configuration(gripper: &Gripper, seed: u64, tries: usize) -> Option<Vec<f64>> {
     let id = Rotation3::identity();
+    let shapes = LinkShapes::new(gripper);
     (0..tries as u64).find_map(|i| {
         let q = gripper.random(seed.wrapping_add(i.wrapping_mul(0x9E37_79B9)));
         let kin = gripper.forward(&q).ok()?;
-        detect(gripper, None, &kin, &id, &Vector3::zeros())
+        shapes
+            .detect(None, &kin, &id, &Vector3::zeros())
             .is_empty()
             .then_some(q)
     })

@@ -216,6 +216,13 @@ impl<'a> Search<'a> {
             .is_feasible_within(x, self.bnb.feasibility_tolerance)
     }
 
+    /// Counts a child cut off (infeasible or pruned) for its branching variable.
+    fn record_cutoff(&mut self, origin: Option<Origin>) {
+        if let Some(o) = origin {
+            self.pseudo.record_cutoff(o.col, o.dir);
+        }
+    }
+
     /// The relaxation under the column box `[lower, upper]`.
     fn relaxation_solve(&mut self, lower: &[f64], upper: &[f64]) -> Result<Solution, BackendError> {
         let opts = self.options.for_inner_solve(self.elapsed());
@@ -318,18 +325,14 @@ impl<'a> Search<'a> {
             }
             if let Some(p) = &self.propagator {
                 if !p.tighten(&mut lower, &mut upper) {
-                    if let Some(o) = node.origin {
-                        self.pseudo.record_cutoff(o.col, o.dir);
-                    }
+                    self.record_cutoff(node.origin);
                     continue; // the rows prove the box empty
                 }
             }
             let s = self.relaxation_solve(&lower, &upper)?;
             match (s.status, s.x.as_ref()) {
                 (Status::Infeasible, _) => {
-                    if let Some(o) = node.origin {
-                        self.pseudo.record_cutoff(o.col, o.dir);
-                    }
+                    self.record_cutoff(node.origin);
                     continue;
                 }
                 (Status::Optimal, Some(x)) => {
@@ -343,9 +346,7 @@ impl<'a> Search<'a> {
                             .record(o.col, o.dir, o.distance, bound - o.parent_bound);
                     }
                     if bound >= self.cutoff() {
-                        if let Some(o) = node.origin {
-                            self.pseudo.record_cutoff(o.col, o.dir);
-                        }
+                        self.record_cutoff(node.origin);
                         self.pruned = self.pruned.min(bound);
                         continue;
                     }
