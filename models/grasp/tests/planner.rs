@@ -170,3 +170,45 @@ fn annealing_never_beats_the_proven_optimum() {
     }
     assert!(found > 0, "no walk found a grasp in 3000 steps");
 }
+
+#[test]
+fn a_plan_is_the_same_on_one_thread_and_on_two() {
+    let (object, gripper, options) = small_case();
+    let run = |threads| {
+        let options = PlanOptions {
+            threads,
+            ..options.clone()
+        };
+        plan(&object, &gripper, &options, &mut ()).unwrap()
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one.status, two.status);
+    assert_eq!(
+        (one.nodes, one.cut_by_bound, one.cut_by_kinematics),
+        (two.nodes, two.cut_by_bound, two.cut_by_kinematics)
+    );
+    let path = |r: &mixcone_grasp::PlanResult| -> Vec<(u64, f64, f64)> {
+        r.history
+            .iter()
+            .map(|h| (h.nodes, h.incumbent, h.bound))
+            .collect()
+    };
+    assert_eq!(path(&one), path(&two));
+    assert_eq!(one.grasps.len(), two.grasps.len());
+    for (a, b) in one.grasps.iter().zip(&two.grasps) {
+        assert_eq!((&a.samples, a.q1_search), (&b.samples, b.q1_search));
+        // (an MICP answer's residuals are NaN, so the fields one by one)
+        assert_eq!(
+            (&a.ik.joints, a.ik.rotation, a.ik.translation),
+            (&b.ik.joints, b.ik.rotation, b.ik.translation),
+            "the warm starts took another path"
+        );
+    }
+    // two threads check ahead up the chain: never fewer checks
+    assert!(
+        two.kinematics_checks >= one.kinematics_checks,
+        "{} checks on two threads, {} on one",
+        two.kinematics_checks,
+        one.kinematics_checks
+    );
+}

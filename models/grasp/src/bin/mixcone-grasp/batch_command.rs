@@ -101,7 +101,13 @@ fn run_job(job: &Job, base: &Path) -> Result<Value, GraspError> {
         ),
     };
     let gripper = Gripper::named_or_file(&job.gripper)?;
-    let result = plan(&object, &gripper, &job.options, &mut ())?;
+    // the jobs are the batch's parallelism: a plan checks one BBNode at a
+    // time unless its options ask for more (the plan is the same either way)
+    let options = PlanOptions {
+        threads: job.options.threads.max(1),
+        ..job.options.clone()
+    };
+    let result = plan(&object, &gripper, &options, &mut ())?;
     Ok(result_json(&result, &name, &gripper.name))
 }
 

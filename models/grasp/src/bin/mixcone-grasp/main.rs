@@ -101,6 +101,9 @@ struct SpaceArgs {
     /// Skips the local exact solve before each MICP.
     #[arg(long)]
     no_local: bool,
+    /// Kinematics checks run at once (0: one per core); the plan is the same for every value.
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
 }
 
 impl SpaceArgs {
@@ -115,6 +118,7 @@ impl SpaceArgs {
             mu: self.mu,
             local: !self.no_local,
             algorithm: algorithm(self.backend),
+            threads: self.threads,
             ..Default::default()
         }
     }

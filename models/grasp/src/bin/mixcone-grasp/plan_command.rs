@@ -82,6 +82,7 @@ pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
         "micp_solves": r.micp_solves,
         "local_hits": r.local_hits,
         "unresolved_checks": r.unresolved_checks,
+        "kinematics_checks": r.kinematics_checks,
         "seconds": {
             "precompute": r.seconds.precompute,
             "search": r.seconds.search,

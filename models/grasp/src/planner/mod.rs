@@ -20,6 +20,8 @@
 //! taken for infeasible: the BBNode counts as unproven and the plan's
 //! status becomes `limit` unless the incumbent beats its bound.
 
+mod check;
+
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::time::Instant;
@@ -27,8 +29,7 @@ use std::time::Instant;
 use nalgebra::{Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::ik::FingerTarget;
-use crate::ik_solve::{solve_node_ik, IkRequest};
+use crate::ik_solve::IkRequest;
 use crate::metric::search_directions;
 use crate::{
     sample_surface, Contact, GraspError, Gripper, IkAnswer, IkOptions, KdTree, LocalOptions,
@@ -63,10 +64,17 @@ pub struct PlanOptions {
     pub best: usize,
     /// Try the local exact solve before every MICP (Section V).
     pub local: bool,
-    /// The mixed-integer conic algorithm of the IK.
+    /// The mixed-integer conic algorithm of the IK. `Auto` takes
+    /// branch-and-bound at leaf BBNodes (point targets, which in a plan are
+    /// mostly infeasible: at N = 8 it proves that about three times faster
+    /// than outer approximation) and the IK's own choice at internal ones.
     pub algorithm: MicpAlgorithm,
     /// Seconds per MICP solve.
     pub micp_time_limit: Option<f64>,
+    /// Kinematics checks run at once, speculatively up a leaf's chain of
+    /// ancestors (0: one per core). The plan is the same for every value;
+    /// only its speed changes.
+    pub threads: usize,
 }
 
 impl Default for PlanOptions {
@@ -86,6 +94,7 @@ impl Default for PlanOptions {
             local: true,
             algorithm: MicpAlgorithm::Auto,
             micp_time_limit: None,
+            threads: 0,
         }
     }
 }
@@ -218,6 +227,8 @@ pub struct PlanResult {
     pub local_hits: u64,
     /// Kinematics checks that ended without proof (never taken for infeasible).
     pub unresolved_checks: u64,
+    /// Kinematics checks run (each a local solve, then MICP solves unless it hit).
+    pub kinematics_checks: u64,
     /// Seconds per phase.
     pub seconds: PhaseSeconds,
     /// Incumbent and bound over nodes and time.
@@ -274,6 +285,8 @@ struct Search<'a> {
     reach: Vec<f64>,
     /// When the plan's time limit runs out.
     deadline: Option<Instant>,
+    /// Kinematics checks run at once.
+    threads: usize,
     bb: Vec<BbNode>,
     /// Kinematics checks that ended without proof.
     unresolved: u64,
@@ -283,6 +296,7 @@ struct Search<'a> {
 
 #[derive(Default)]
 struct Counts {
+    checks: u64,
     micp_solves: u64,
     local_hits: u64,
     cut_by_kinematics: u64,
@@ -332,89 +346,6 @@ impl Search<'_> {
             .nodes
             .iter()
             .all(|&n| self.tree.nodes[n].members.len() == 1)
-    }
-
-    /// The kinematics check of one BBNode (Algorithm 4 with the local solve first).
-    fn check(
-        &mut self,
-        b: usize,
-        warm: Option<&IkAnswer>,
-    ) -> Result<Result<Option<IkAnswer>, String>, GraspError> {
-        let targets: Vec<FingerTarget> = self.bb[b]
-            .nodes
-            .iter()
-            .map(|&n| FingerTarget::of_node(&self.tree, &self.bounds, &self.samples, n))
-            .collect();
-        // the plan's time limit bounds every MICP solve too
-        let mut request = self.request.clone();
-        if let Some(deadline) = self.deadline {
-            let left = deadline
-                .saturating_duration_since(Instant::now())
-                .as_secs_f64();
-            if left <= 0.0 {
-                return Ok(Err("the plan's time limit".into()));
-            }
-            request.ik.time_limit = Some(request.ik.time_limit.map_or(left, |t| t.min(left)));
-        }
-        let outcome = solve_node_ik(self.gripper, Some(self.object), &targets, &request, warm)?;
-        self.result_counts.micp_solves += outcome.micp_solves as u64;
-        if outcome.local_hit {
-            self.result_counts.local_hits += 1;
-        }
-        self.seconds.micp += outcome.micp_seconds;
-        self.seconds.local += outcome.seconds - outcome.micp_seconds;
-        Ok(match outcome.unresolved {
-            Some(why) if outcome.answer.is_none() => Err(why),
-            _ => Ok(outcome.answer),
-        })
-    }
-
-    /// Algorithm 2 from leaf `b`: `Some(true)` feasible, `Some(false)`
-    /// infeasible (the leaf or an ancestor), `None` unproven.
-    fn bottom_up(&mut self, b: usize) -> Option<bool> {
-        // an ancestor already infeasible cuts the leaf
-        let mut at = Some(b);
-        while let Some(c) = at {
-            if self.bb[c].feasible == Some(false) {
-                self.bb[b].feasible = Some(false);
-                return Some(false);
-            }
-            at = self.bb[c].parent;
-        }
-        let mut at = Some(b);
-        let mut child_answer: Option<IkAnswer> = None;
-        let mut child_feasible = false;
-        while let Some(c) = at {
-            if self.bb[c].feasible.is_some() {
-                break;
-            }
-            if child_feasible {
-                self.bb[c].feasible = Some(true);
-                self.bb[c].answer = child_answer.clone();
-            } else {
-                match self
-                    .check(c, child_answer.as_ref())
-                    .unwrap_or_else(|e| Err(e.to_string()))
-                {
-                    Ok(Some(a)) => {
-                        self.bb[c].feasible = Some(true);
-                        self.bb[c].answer = Some(a.clone());
-                        child_answer = Some(a);
-                        child_feasible = true;
-                    }
-                    Ok(None) => {
-                        self.bb[c].feasible = Some(false);
-                    }
-                    Err(_) => {
-                        // no proof: stop here, the leaf stays unknown
-                        self.unresolved += 1;
-                        return if c == b { None } else { self.bb[b].feasible };
-                    }
-                }
-            }
-            at = self.bb[c].parent;
-        }
-        self.bb[b].feasible
     }
 }
 
@@ -477,6 +408,10 @@ pub fn plan(
             .time_limit
             .and_then(|t| std::time::Duration::try_from_secs_f64(t.max(0.0)).ok())
             .and_then(|d| clock.checked_add(d)),
+        threads: match options.threads {
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            n => n,
+        },
         bb: Vec::new(),
         unresolved: 0,
         result_counts: Counts::default(),
@@ -566,7 +501,7 @@ pub fn plan(
                     None => unproven = unproven.max(bound),
                 }
             }
-        } else if s.bb[b].feasible != Some(false) {
+        } else if !s.cut_above(b) {
             // branch on the largest X^i
             let (i, &n) = s.bb[b]
                 .nodes
@@ -645,6 +580,7 @@ pub fn plan(
         micp_solves: s.result_counts.micp_solves,
         local_hits: s.result_counts.local_hits,
         unresolved_checks: s.unresolved,
+        kinematics_checks: s.result_counts.checks,
         seconds: s.seconds,
         history,
         samples: s.samples,
