@@ -50,6 +50,7 @@ pub mod planner;
 pub mod rng;
 pub mod rotation;
 pub mod sampling;
+mod symmetry;
 pub mod tree_bounds;
 
 pub use anneal::{anneal, AnnealOptions, AnnealResult};

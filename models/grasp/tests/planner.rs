@@ -1,6 +1,7 @@
 //! The two-level branch-and-bound: on a small case its optimum equals brute
-//! force over every tuple of distinct samples with the same exact kinematics
-//! check; an object far larger than the gripper is proven infeasible; the
+//! force over every tuple of distinct samples (with the gripper's cyclic
+//! symmetry: over one tuple per shift class) with the same exact kinematics
+//! check; the plan is the same on one thread and on two; an object far larger than the gripper is proven infeasible; the
 //! annealing baseline in the same restricted space never reports a grasp
 //! better than the proven optimum.
 
@@ -23,8 +24,26 @@ fn small_case() -> (Object, Gripper, PlanOptions) {
 
 #[test]
 fn the_optimum_equals_brute_force_over_all_tuples() {
+    optimum_equals_brute_force(false);
+}
+
+#[test]
+fn with_symmetry_the_optimum_equals_brute_force_over_canonical_tuples() {
+    optimum_equals_brute_force(true);
+}
+
+/// The planner against every tuple of distinct samples, or with `symmetry`
+/// (the 3-finger gripper is cyclic) every tuple whose first sample has the
+/// smallest index.
+fn optimum_equals_brute_force(symmetry: bool) {
     let (object, gripper, options) = small_case();
+    let options = PlanOptions {
+        symmetry,
+        ..options
+    };
+    assert!(gripper.is_cyclic());
     let result = plan(&object, &gripper, &options, &mut ()).unwrap();
+    assert_eq!(result.cut_by_symmetry > 0, symmetry);
     assert_eq!(result.status, PlanStatus::Optimal);
     let best = &result.grasps[0];
     // brute force: every tuple of distinct samples by the same monotone
@@ -49,7 +68,8 @@ fn the_optimum_equals_brute_force_over_all_tuples() {
     for a in 0..p {
         for b in 0..p {
             for c in 0..p {
-                if a != b && b != c && a != c {
+                let canonical = a < b && a < c;
+                if a != b && b != c && a != c && (canonical || !symmetry) {
                     let q = space.q1_on(&[contact(a), contact(b), contact(c)], &dirs);
                     tuples.push((q, [a, b, c]));
                 }

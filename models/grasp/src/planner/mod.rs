@@ -12,7 +12,11 @@
 //! parent BBNode (spheres and cones of Eqs. 6 and 8), each check warm-started
 //! from its child's answer. Before any of that, a BBNode two of whose
 //! fingers' bounding spheres lie further apart than those fingertips can
-//! ever be is cut (the triangle inequality over the finger chains, exact). When the queue empties, the incumbent is
+//! ever be is cut (the triangle inequality over the finger chains, exact).
+//! With a cyclically symmetric gripper, a BBNode that holds no tuple whose
+//! first finger has the smallest sample index is cut too: every tuple has
+//! exactly one such cyclic shift, and the shifts are one grasp turned with
+//! the hand (`symmetry.rs`). When the queue empties, the incumbent is
 //! optimal in the restricted space (the samples); with no incumbent, no
 //! feasible grasp exists there.
 //!
@@ -71,6 +75,11 @@ pub struct PlanOptions {
     pub algorithm: MicpAlgorithm,
     /// Seconds per MICP solve.
     pub micp_time_limit: Option<f64>,
+    /// With a cyclically symmetric gripper ([`Gripper::is_cyclic`]), search
+    /// one tuple of samples of each cyclic shift class only: those whose
+    /// first finger's sample has the smallest index (a shifted tuple is the
+    /// same grasp with the hand turned by `2 pi / K`).
+    pub symmetry: bool,
     /// Kinematics checks run at once, speculatively up a leaf's chain of
     /// ancestors (0: one per core). The plan is the same for every value;
     /// only its speed changes.
@@ -94,6 +103,7 @@ impl Default for PlanOptions {
             local: true,
             algorithm: MicpAlgorithm::Auto,
             micp_time_limit: None,
+            symmetry: true,
             threads: 0,
         }
     }
@@ -221,6 +231,8 @@ pub struct PlanResult {
     pub cut_by_bound: u64,
     /// BBNodes cut by the kinematics check.
     pub cut_by_kinematics: u64,
+    /// BBNodes cut because they hold no canonical tuple of a cyclic gripper.
+    pub cut_by_symmetry: u64,
     /// MICP solves.
     pub micp_solves: u64,
     /// Kinematics checks settled by the local solve.
@@ -287,6 +299,10 @@ struct Search<'a> {
     deadline: Option<Instant>,
     /// Kinematics checks run at once.
     threads: usize,
+    /// Search canonical tuples only (a cyclic gripper, `symmetry` on).
+    cyclic: bool,
+    /// Per KD-tree node: its smallest and largest member.
+    member_range: Vec<(usize, usize)>,
     bb: Vec<BbNode>,
     /// Kinematics checks that ended without proof.
     unresolved: u64,
@@ -339,6 +355,16 @@ impl Search<'_> {
             }
         }
         false
+    }
+
+    /// Whether a BBNode may hold a canonical tuple: one whose first finger's
+    /// sample is below every other finger's (always true without symmetry).
+    fn may_be_canonical(&self, nodes: &[usize]) -> bool {
+        if !self.cyclic {
+            return true;
+        }
+        let first = self.member_range[nodes[0]].0;
+        nodes[1..].iter().all(|&n| self.member_range[n].1 > first)
     }
 
     fn is_leaf(&self, b: usize) -> bool {
@@ -412,11 +438,22 @@ pub fn plan(
             0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
             n => n,
         },
+        cyclic: options.symmetry && gripper.is_cyclic(),
+        member_range: Vec::new(),
         bb: Vec::new(),
         unresolved: 0,
         result_counts: Counts::default(),
         seconds: PhaseSeconds::default(),
     };
+    s.member_range = s
+        .tree
+        .nodes
+        .iter()
+        .map(|n| {
+            let lo = n.members.iter().copied().min().unwrap_or(0);
+            (lo, n.members.iter().copied().max().unwrap_or(0))
+        })
+        .collect();
     s.seconds.precompute = clock.elapsed().as_secs_f64();
     let search_clock = Instant::now();
     let root = 0; // the KD-tree's root is node 0
@@ -442,6 +479,7 @@ pub fn plan(
     };
     let mut nodes = 0u64;
     let mut cut_by_bound = 0u64;
+    let mut cut_by_symmetry = 0u64;
     let mut unproven: f64 = 0.0;
     let mut history = Vec::new();
     let mut stopped = false;
@@ -525,6 +563,8 @@ pub fn plan(
                 });
                 if threshold(&grasps) && child_bound <= incumbent(&grasps) {
                     cut_by_bound += 1;
+                } else if !s.may_be_canonical(&s.bb[id].nodes) {
+                    cut_by_symmetry += 1;
                 } else if s.out_of_reach(&s.bb[id].nodes) {
                     s.bb[id].feasible = Some(false);
                     s.result_counts.cut_by_kinematics += 1;
@@ -577,6 +617,7 @@ pub fn plan(
         nodes,
         cut_by_bound,
         cut_by_kinematics: s.result_counts.cut_by_kinematics,
+        cut_by_symmetry,
         micp_solves: s.result_counts.micp_solves,
         local_hits: s.result_counts.local_hits,
         unresolved_checks: s.unresolved,

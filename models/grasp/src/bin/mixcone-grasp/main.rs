@@ -101,6 +101,9 @@ struct SpaceArgs {
     /// Skips the local exact solve before each MICP.
     #[arg(long)]
     no_local: bool,
+    /// Searches every tuple even with a cyclically symmetric gripper.
+    #[arg(long)]
+    no_symmetry: bool,
     /// Kinematics checks run at once (0: one per core); the plan is the same for every value.
     #[arg(long, default_value_t = 0)]
     threads: usize,
@@ -119,6 +122,7 @@ impl SpaceArgs {
             local: !self.no_local,
             algorithm: algorithm(self.backend),
             threads: self.threads,
+            symmetry: !self.no_symmetry,
             ..Default::default()
         }
     }

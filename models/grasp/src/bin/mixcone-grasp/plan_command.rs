@@ -83,6 +83,7 @@ pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
         "local_hits": r.local_hits,
         "unresolved_checks": r.unresolved_checks,
         "kinematics_checks": r.kinematics_checks,
+        "cut_by_symmetry": r.cut_by_symmetry,
         "seconds": {
             "precompute": r.seconds.precompute,
             "search": r.seconds.search,
