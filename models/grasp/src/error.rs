@@ -37,6 +37,15 @@ pub enum GraspError {
         /// What is wrong with it.
         message: String,
     },
+    /// A solve stopped by one of its own limits (time, nodes) without proof
+    /// either way.
+    #[error("{what}: ended {} without proof", status.as_str())]
+    Limit {
+        /// Which problem.
+        what: String,
+        /// The limit's status.
+        status: mixcone::Status,
+    },
     /// An optimisation problem built on the DSL failed or ended without proof.
     #[error("{what}: {message}")]
     Solve {

@@ -117,6 +117,9 @@ pub struct IkOptions {
     /// Seconds per solve (default none). A solve stopped by it is an error,
     /// never taken for infeasible.
     pub time_limit: Option<f64>,
+    /// Most branch-and-bound nodes per solve (default none); like the time
+    /// limit, a solve stopped by it proves nothing.
+    pub node_limit: Option<u64>,
 }
 
 impl Default for IkOptions {
@@ -126,6 +129,7 @@ impl Default for IkOptions {
             eps: 0.05,
             algorithm: MicpAlgorithm::Auto,
             time_limit: None,
+            node_limit: None,
         }
     }
 }
@@ -550,6 +554,7 @@ pub(crate) fn solve_model(
     };
     let solve_options = mixcone::SolveOptions {
         time_limit: options.time_limit,
+        node_limit: options.node_limit,
         ..Default::default()
     };
     let backend = options.algorithm.backend(small);
@@ -570,6 +575,10 @@ pub(crate) fn solve_model(
             Ok(Some((values, s)))
         }
         Status::Infeasible => Ok(None),
+        status @ (Status::TimeLimit | Status::NodeLimit) => Err(GraspError::Limit {
+            what: "IK".into(),
+            status,
+        }),
         other => Err(fail(format!("ended {} without proof", other.as_str()))),
     }
 }

@@ -27,6 +27,11 @@ pub struct IkRequest {
     /// gets at most what is left, and none starts once it is spent (the
     /// check is then unresolved).
     pub time_budget: Option<f64>,
+    /// Only a proof of infeasibility is wanted (default false): the first
+    /// MICP answer ends the call, colliding or not, with
+    /// [`IkOutcome::collisions_unchecked`] set. Without its collision rows
+    /// the MICP is a relaxation, so its infeasibility is still a proof.
+    pub refute_only: bool,
 }
 
 impl Default for IkRequest {
@@ -37,6 +42,7 @@ impl Default for IkRequest {
             directions: 8,
             max_solves: 10,
             time_budget: None,
+            refute_only: false,
         }
     }
 }
@@ -66,6 +72,13 @@ pub struct IkOutcome {
     /// limit or numerical trouble, or the collision loop at its cap); `answer`
     /// is then `None` and proves nothing.
     pub unresolved: Option<String>,
+    /// The last MICP solve stopped at [`IkOptions::node_limit`] (so the
+    /// outcome is unresolved, and the same on every run).
+    pub node_limited: bool,
+    /// `answer` is the MICP's first answer, its collisions not looked at
+    /// ([`IkRequest::refute_only`]): it proves only that the MICP without
+    /// collision rows is feasible.
+    pub collisions_unchecked: bool,
 }
 
 impl IkOutcome {
@@ -136,6 +149,8 @@ pub fn solve_node_ik(
         seconds: 0.0,
         micp_seconds: 0.0,
         unresolved: None,
+        node_limited: false,
+        collisions_unchecked: false,
     };
     let local = request.local.clone().map(|l| LocalOptions {
         eps: request.ik.eps,
@@ -184,6 +199,13 @@ pub fn solve_node_ik(
         let solved = match solved {
             Ok(s) => s,
             Err(e) => {
+                outcome.node_limited = matches!(
+                    e,
+                    GraspError::Limit {
+                        status: mixcone::Status::NodeLimit,
+                        ..
+                    }
+                );
                 outcome.unresolved = Some(e.to_string());
                 break;
             }
@@ -209,6 +231,17 @@ pub fn solve_node_ik(
             break;
         }
         previous = Some(config.clone());
+        if request.refute_only {
+            outcome.answer = Some(IkAnswer {
+                joints: config.joints,
+                rotation: config.rotation,
+                translation: config.translation,
+                position_residual: f64::NAN,
+                normal_residual: f64::NAN,
+            });
+            outcome.collisions_unchecked = true;
+            break;
+        }
         if let Some(exact) = solve_local(gripper, targets, object, Some(&config), &polish)? {
             outcome.answer = Some(exact);
             outcome.exact = true;

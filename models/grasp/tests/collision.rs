@@ -210,6 +210,90 @@ fn a_collision_loop_that_cannot_move_its_answer_stops_unresolved() {
     );
 }
 
+/// `refute_only`: the first MICP answer ends the call, colliding or not
+/// (the region of the stalled loop above, whose first answer collides); it
+/// is a relaxation of the whole check, and proves infeasibility where the
+/// whole check's first MICP does.
+#[test]
+fn a_refuting_check_stops_at_the_first_answer_and_still_proves_infeasibility() {
+    use mixcone_grasp::collision::{detect, random_free_configuration};
+    use mixcone_grasp::rng::SplitMix64;
+    use mixcone_grasp::{rotation, solve_node_ik, FingerTarget};
+    let g = Gripper::builtin("barrett").unwrap();
+    let request = mixcone_grasp::IkRequest {
+        refute_only: true,
+        ..micp_only_at_n2()
+    };
+    let seed = 2;
+    let q = random_free_configuration(&g, seed, 1000).unwrap();
+    let k = g.forward(&q).unwrap();
+    let mut rng = SplitMix64::new(seed);
+    let r = rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
+    let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
+    let contacts = k.contacts_on_object(&r, &t);
+    let region: Vec<FingerTarget> = contacts
+        .iter()
+        .map(|c| FingerTarget::Region {
+            spheres: vec![(c.point, 0.0025)],
+            cones: vec![(c.inward_normal, 0.5)],
+        })
+        .collect();
+    let outcome = solve_node_ik(&g, None, &region, &request, None).unwrap();
+    assert_eq!(outcome.feasible(), Some(true), "{outcome:?}");
+    assert!(outcome.collisions_unchecked && !outcome.exact);
+    assert_eq!((outcome.micp_solves, outcome.collisions_added), (1, 0));
+    let a = outcome.answer.unwrap();
+    let kin = g.forward(&a.joints).unwrap();
+    assert!(
+        !detect(&g, None, &kin, &a.rotation, &a.translation).is_empty(),
+        "the first answer was expected to collide (the loop above adds rows)"
+    );
+    // a relaxation of the whole check: never infeasible where that is
+    // feasible, and infeasible where its first MICP is
+    let full = micp_only_at_n2();
+    let (mut feasible, mut infeasible) = (0, 0);
+    for seed in 0..30u64 {
+        let mut rng = SplitMix64::new(100 + seed);
+        let mut random = || Vector3::from_fn(|_, _| rng.uniform() - 0.5);
+        // even seeds: wide regions about nearby points; odd seeds: small
+        // spheres about far-shifted points and narrow cones about random axes
+        let wide = seed % 2 == 0;
+        let targets: Vec<FingerTarget> = contacts
+            .iter()
+            .map(|c| FingerTarget::Region {
+                spheres: if wide {
+                    vec![(c.point + random() * 0.02, 0.0025)]
+                } else {
+                    vec![(c.point + random() * 0.3, 0.0004)]
+                },
+                cones: if wide {
+                    vec![(c.inward_normal, 0.5)]
+                } else {
+                    vec![(random().normalize(), 0.05)]
+                },
+            })
+            .collect();
+        let whole = solve_node_ik(&g, None, &targets, &full, None).unwrap();
+        let refuting = solve_node_ik(&g, None, &targets, &request, None).unwrap();
+        if whole.feasible() == Some(true) {
+            assert_eq!(refuting.feasible(), Some(true), "seed {seed}: {refuting:?}");
+            feasible += 1;
+        }
+        if whole.feasible() == Some(false) && whole.micp_solves == 1 {
+            assert_eq!(
+                refuting.feasible(),
+                Some(false),
+                "seed {seed}: {refuting:?}"
+            );
+            infeasible += 1;
+        }
+    }
+    assert!(
+        feasible > 0 && infeasible > 0,
+        "{feasible} feasible, {infeasible} infeasible"
+    );
+}
+
 /// The IK request of these tests: the MICP alone (no local solve) at N = 2.
 fn micp_only_at_n2() -> mixcone_grasp::IkRequest {
     mixcone_grasp::IkRequest {

@@ -232,3 +232,32 @@ fn a_plan_is_the_same_on_one_thread_and_on_two() {
         one.kinematics_checks
     );
 }
+
+#[test]
+fn how_internal_bbnodes_are_checked_changes_the_work_not_the_optimum() {
+    let (object, gripper, options) = small_case();
+    let run = |o: PlanOptions| plan(&object, &gripper, &o, &mut ()).unwrap();
+    let default = run(options.clone());
+    // every refutation gives up before its first node: no pruning above the leaves
+    let no_nodes = run(PlanOptions {
+        refute_node_limit: Some(0),
+        ..options.clone()
+    });
+    // the paper's Algorithm 4 at every BBNode
+    let full = run(PlanOptions {
+        internal_collisions: true,
+        ..options
+    });
+    for other in [&no_nodes, &full] {
+        assert_eq!(other.status, PlanStatus::Optimal);
+        assert_eq!(
+            other.grasps[0].q1_search, default.grasps[0].q1_search,
+            "{:?} against {:?}",
+            other.grasps[0].samples, default.grasps[0].samples
+        );
+    }
+    assert!(default.refuted_internal > 0 && default.unrefuted_at_limit == 0);
+    assert_eq!(no_nodes.refuted_internal, 0);
+    assert!(no_nodes.unrefuted_at_limit > 0);
+    assert!(full.refuted_internal > 0 && full.unrefuted_at_limit == 0);
+}

@@ -458,6 +458,7 @@ fn check_candidates(
             eps: options.eps,
             algorithm: options.algorithm,
             time_limit: options.micp_time_limit,
+            node_limit: None,
         },
         local: options.local.then(LocalOptions::default),
         directions: options.directions,

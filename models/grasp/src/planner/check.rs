@@ -30,6 +30,9 @@ use super::Search;
 enum Checked {
     Feasible(IkAnswer),
     Infeasible,
+    /// An internal BBNode's refutation gave up at its node limit: treated
+    /// as feasible by the walk, without an answer.
+    NotRefuted,
     /// Nothing either way (a limit, numerical trouble, a stalled collision loop).
     Unproven,
 }
@@ -44,12 +47,21 @@ impl Search<'_> {
             .map(|&n| FingerTarget::of_node(&self.tree, &self.bounds, &self.samples, n))
             .collect();
         let mut request = self.request.clone();
-        if request.ik.algorithm == MicpAlgorithm::Auto
-            && targets.iter().all(|t| matches!(t, FingerTarget::Point(_)))
-        {
+        let leaf = targets.iter().all(|t| matches!(t, FingerTarget::Point(_)));
+        if leaf && request.ik.algorithm == MicpAlgorithm::Auto {
             // point targets are mostly infeasible in a plan, and
             // branch-and-bound proves that faster (see PlanOptions::algorithm)
             request.ik.algorithm = MicpAlgorithm::Bnb;
+        }
+        // an internal BBNode's check only has to refute
+        // (PlanOptions::internal_collisions, refute_node_limit): by
+        // branch-and-bound, whose node limit is deterministic
+        request.refute_only = !leaf && !self.internal_collisions;
+        if request.refute_only {
+            if let Some(limit) = self.refute_node_limit {
+                request.ik.algorithm = MicpAlgorithm::Bnb;
+                request.ik.node_limit = Some(limit);
+            }
         }
         // the plan's time limit bounds every MICP solve too
         if let Some(deadline) = self.deadline {
@@ -78,6 +90,9 @@ impl Search<'_> {
         }
         self.seconds.micp += outcome.micp_seconds;
         self.seconds.local += outcome.seconds - outcome.micp_seconds;
+        if outcome.node_limited && self.refute_node_limit.is_some() && !self.internal_collisions {
+            return Checked::NotRefuted;
+        }
         match (outcome.answer, outcome.unresolved) {
             (Some(a), _) => Checked::Feasible(a),
             (None, None) => Checked::Infeasible,
@@ -146,7 +161,17 @@ impl Search<'_> {
                         }
                         return self.bb[b].feasible;
                     }
+                    Checked::NotRefuted => {
+                        self.result_counts.unrefuted_at_limit += 1;
+                        for &d in &chain[c..] {
+                            self.bb[d].feasible = Some(true);
+                        }
+                        return self.bb[b].feasible;
+                    }
                     Checked::Infeasible => {
+                        if c > 0 {
+                            self.result_counts.refuted_internal += 1;
+                        }
                         self.bb[chain[c]].feasible = Some(false);
                         // an infeasible ancestor settles the leaf
                         self.bb[b].feasible = Some(false);

@@ -75,6 +75,18 @@ pub struct PlanOptions {
     pub algorithm: MicpAlgorithm,
     /// Seconds per MICP solve.
     pub micp_time_limit: Option<f64>,
+    /// Run the collision loop at internal BBNodes too (the seed paper's
+    /// Algorithm 4 everywhere). Off by default: an internal BBNode's check
+    /// only serves to cut its subtree, and the MICP without collision rows,
+    /// a relaxation, proves that as validly, in one solve, while the loop
+    /// can take many. Leaves always get the whole check.
+    pub internal_collisions: bool,
+    /// Branch-and-bound nodes an internal BBNode's refutation may take
+    /// (without `internal_collisions`; `None`: no limit). Past it the BBNode
+    /// counts as not refuted: like a feasible one, it is not checked again
+    /// and its subtree stays. Only pruning is lost, never a grasp, and the
+    /// limit, unlike a time limit, gives the same search on every run.
+    pub refute_node_limit: Option<u64>,
     /// With a cyclically symmetric gripper ([`Gripper::is_cyclic`]), search
     /// one tuple of samples of each cyclic shift class only: those whose
     /// first finger's sample has the smallest index (a shifted tuple is the
@@ -103,11 +115,18 @@ impl Default for PlanOptions {
             local: true,
             algorithm: MicpAlgorithm::Auto,
             micp_time_limit: None,
+            internal_collisions: false,
+            refute_node_limit: Some(DEFAULT_REFUTE_NODES),
             symmetry: true,
             threads: 0,
         }
     }
 }
+
+/// The default of [`PlanOptions::refute_node_limit`]: about 9 s of
+/// branch-and-bound on the internal BBNodes of the prism at N = 8, where the
+/// refutations that succeed took 0.7 to 7 s.
+pub const DEFAULT_REFUTE_NODES: u64 = 400;
 
 /// Checks the settings of a restricted space shared by the planner and the
 /// annealing baseline: a sample per finger at least, a metric direction and
@@ -241,6 +260,10 @@ pub struct PlanResult {
     pub unresolved_checks: u64,
     /// Kinematics checks run (each a local solve, then MICP solves unless it hit).
     pub kinematics_checks: u64,
+    /// Internal BBNodes proven infeasible (each cutting its subtree).
+    pub refuted_internal: u64,
+    /// Internal BBNodes whose refutation gave up at `refute_node_limit`.
+    pub unrefuted_at_limit: u64,
     /// Seconds per phase.
     pub seconds: PhaseSeconds,
     /// Incumbent and bound over nodes and time.
@@ -301,6 +324,10 @@ struct Search<'a> {
     threads: usize,
     /// Search canonical tuples only (a cyclic gripper, `symmetry` on).
     cyclic: bool,
+    /// The collision loop at internal BBNodes too.
+    internal_collisions: bool,
+    /// Nodes of an internal BBNode's refutation.
+    refute_node_limit: Option<u64>,
     /// Per KD-tree node: its smallest and largest member.
     member_range: Vec<(usize, usize)>,
     bb: Vec<BbNode>,
@@ -313,6 +340,8 @@ struct Search<'a> {
 #[derive(Default)]
 struct Counts {
     checks: u64,
+    refuted_internal: u64,
+    unrefuted_at_limit: u64,
     micp_solves: u64,
     local_hits: u64,
     cut_by_kinematics: u64,
@@ -424,6 +453,7 @@ pub fn plan(
                 eps: options.eps,
                 algorithm: options.algorithm,
                 time_limit: options.micp_time_limit,
+                node_limit: None,
             },
             local: options.local.then(LocalOptions::default),
             directions: options.directions,
@@ -439,6 +469,8 @@ pub fn plan(
             n => n,
         },
         cyclic: options.symmetry && gripper.is_cyclic(),
+        internal_collisions: options.internal_collisions,
+        refute_node_limit: options.refute_node_limit,
         member_range: Vec::new(),
         bb: Vec::new(),
         unresolved: 0,
@@ -622,6 +654,8 @@ pub fn plan(
         local_hits: s.result_counts.local_hits,
         unresolved_checks: s.unresolved,
         kinematics_checks: s.result_counts.checks,
+        refuted_internal: s.result_counts.refuted_internal,
+        unrefuted_at_limit: s.result_counts.unrefuted_at_limit,
         seconds: s.seconds,
         history,
         samples: s.samples,

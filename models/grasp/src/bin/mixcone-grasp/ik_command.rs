@@ -37,6 +37,7 @@ pub fn ik(args: &IkArgs) -> Result<String, GraspError> {
         eps: args.eps,
         algorithm: args.algorithm,
         time_limit: args.time_limit,
+        node_limit: None,
     };
     let clock = std::time::Instant::now();
     let export = |model: &mixcone::Model| -> Result<(), GraspError> {

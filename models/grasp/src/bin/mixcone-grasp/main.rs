@@ -101,6 +101,12 @@ struct SpaceArgs {
     /// Skips the local exact solve before each MICP.
     #[arg(long)]
     no_local: bool,
+    /// Runs the collision loop at internal BBNodes too (the paper's Algorithm 4 everywhere).
+    #[arg(long)]
+    internal_collisions: bool,
+    /// Branch-and-bound nodes an internal BBNode's refutation may take (0: no limit).
+    #[arg(long, default_value_t = mixcone_grasp::planner::DEFAULT_REFUTE_NODES)]
+    refute_node_limit: u64,
     /// Searches every tuple even with a cyclically symmetric gripper.
     #[arg(long)]
     no_symmetry: bool,
@@ -123,6 +129,8 @@ impl SpaceArgs {
             algorithm: algorithm(self.backend),
             threads: self.threads,
             symmetry: !self.no_symmetry,
+            internal_collisions: self.internal_collisions,
+            refute_node_limit: (self.refute_node_limit > 0).then_some(self.refute_node_limit),
             ..Default::default()
         }
     }

@@ -84,6 +84,8 @@ pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
         "unresolved_checks": r.unresolved_checks,
         "kinematics_checks": r.kinematics_checks,
         "cut_by_symmetry": r.cut_by_symmetry,
+        "refuted_internal": r.refuted_internal,
+        "unrefuted_at_limit": r.unrefuted_at_limit,
         "seconds": {
             "precompute": r.seconds.precompute,
             "search": r.seconds.search,
