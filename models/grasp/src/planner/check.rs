@@ -21,6 +21,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::ik::FingerTarget;
+use crate::ik::AUTO_BNB_MAX_CELLS;
 use crate::ik_solve::{solve_node_ik, IkOutcome};
 use crate::{IkAnswer, MicpAlgorithm};
 
@@ -61,6 +62,11 @@ impl Search<'_> {
             if let Some(limit) = self.refute_node_limit {
                 request.ik.algorithm = MicpAlgorithm::Bnb;
                 request.ik.node_limit = Some(limit);
+            }
+            if request.ik.cells <= AUTO_BNB_MAX_CELLS {
+                // on a small grid the MICP settles a refutation in
+                // milliseconds, a twentieth of a local solve
+                request.local = None;
             }
         }
         // the plan's time limit bounds every MICP solve too
