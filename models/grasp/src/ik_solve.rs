@@ -232,13 +232,7 @@ pub fn solve_node_ik(
         }
         previous = Some(config.clone());
         if request.refute_only {
-            outcome.answer = Some(IkAnswer {
-                joints: config.joints,
-                rotation: config.rotation,
-                translation: config.translation,
-                position_residual: f64::NAN,
-                normal_residual: f64::NAN,
-            });
+            outcome.answer = Some(reconstruction(config));
             outcome.collisions_unchecked = true;
             break;
         }
@@ -250,13 +244,7 @@ pub fn solve_node_ik(
         let kin = gripper.forward(&config.joints)?;
         let hits = detect(gripper, object, &kin, &config.rotation, &config.translation);
         if hits.is_empty() {
-            outcome.answer = Some(IkAnswer {
-                joints: config.joints,
-                rotation: config.rotation,
-                translation: config.translation,
-                position_residual: f64::NAN,
-                normal_residual: f64::NAN,
-            });
+            outcome.answer = Some(reconstruction(config));
             break;
         }
         for h in &hits {
@@ -274,6 +262,18 @@ pub fn solve_node_ik(
         ));
     }
     Ok(outcome)
+}
+
+/// An MICP answer as it is reconstructed from the grid (its residuals
+/// against the exact constraints not computed: NaN).
+fn reconstruction(config: LocalStart) -> IkAnswer {
+    IkAnswer {
+        joints: config.joints,
+        rotation: config.rotation,
+        translation: config.translation,
+        position_residual: f64::NAN,
+        normal_residual: f64::NAN,
+    }
 }
 
 /// Whether two configurations agree to within 1e-9 in every joint, rotation

@@ -176,27 +176,12 @@ fn a_spent_time_budget_leaves_the_check_unresolved_never_infeasible() {
 /// instead of solving the same model until its cap.
 #[test]
 fn a_collision_loop_that_cannot_move_its_answer_stops_unresolved() {
-    use mixcone_grasp::collision::random_free_configuration;
-    use mixcone_grasp::rng::SplitMix64;
-    use mixcone_grasp::{rotation, solve_node_ik, FingerTarget};
+    use mixcone_grasp::solve_node_ik;
     let g = Gripper::builtin("barrett").unwrap();
     let request = micp_only_at_n2();
     // seed 2: found by search; spheres of radius 5 cm about a reachable
     // configuration's fingertips and wide normal cones
-    let seed = 2;
-    let q = random_free_configuration(&g, seed, 1000).unwrap();
-    let k = g.forward(&q).unwrap();
-    let mut rng = SplitMix64::new(seed);
-    let r = rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
-    let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
-    let region: Vec<FingerTarget> = k
-        .contacts_on_object(&r, &t)
-        .iter()
-        .map(|c| FingerTarget::Region {
-            spheres: vec![(c.point, 0.0025)],
-            cones: vec![(c.inward_normal, 0.5)],
-        })
-        .collect();
+    let region = wide_regions(&barrett_contacts(&g));
     let outcome = solve_node_ik(&g, None, &region, &request, None).unwrap();
     assert_eq!(outcome.feasible(), None, "{outcome:?}");
     assert!(outcome.collisions_added > 0);
@@ -216,28 +201,16 @@ fn a_collision_loop_that_cannot_move_its_answer_stops_unresolved() {
 /// whole check's first MICP does.
 #[test]
 fn a_refuting_check_stops_at_the_first_answer_and_still_proves_infeasibility() {
-    use mixcone_grasp::collision::{detect, random_free_configuration};
+    use mixcone_grasp::collision::detect;
     use mixcone_grasp::rng::SplitMix64;
-    use mixcone_grasp::{rotation, solve_node_ik, FingerTarget};
+    use mixcone_grasp::{solve_node_ik, FingerTarget};
     let g = Gripper::builtin("barrett").unwrap();
     let request = mixcone_grasp::IkRequest {
         refute_only: true,
         ..micp_only_at_n2()
     };
-    let seed = 2;
-    let q = random_free_configuration(&g, seed, 1000).unwrap();
-    let k = g.forward(&q).unwrap();
-    let mut rng = SplitMix64::new(seed);
-    let r = rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
-    let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
-    let contacts = k.contacts_on_object(&r, &t);
-    let region: Vec<FingerTarget> = contacts
-        .iter()
-        .map(|c| FingerTarget::Region {
-            spheres: vec![(c.point, 0.0025)],
-            cones: vec![(c.inward_normal, 0.5)],
-        })
-        .collect();
+    let contacts = barrett_contacts(&g);
+    let region = wide_regions(&contacts);
     let outcome = solve_node_ik(&g, None, &region, &request, None).unwrap();
     assert_eq!(outcome.feasible(), Some(true), "{outcome:?}");
     assert!(outcome.collisions_unchecked && !outcome.exact);
@@ -292,6 +265,31 @@ fn a_refuting_check_stops_at_the_first_answer_and_still_proves_infeasibility() {
         feasible > 0 && infeasible > 0,
         "{feasible} feasible, {infeasible} infeasible"
     );
+}
+
+/// The contacts of a free Barrett configuration (seed 2, found by search),
+/// on an object turned and shifted at random.
+fn barrett_contacts(g: &Gripper) -> Vec<Contact> {
+    use mixcone_grasp::collision::random_free_configuration;
+    use mixcone_grasp::rng::SplitMix64;
+    let seed = 2;
+    let q = random_free_configuration(g, seed, 1000).unwrap();
+    let k = g.forward(&q).unwrap();
+    let mut rng = SplitMix64::new(seed);
+    let r = mixcone_grasp::rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
+    let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
+    k.contacts_on_object(&r, &t)
+}
+
+/// Spheres of radius 5 cm about the contacts and wide normal cones.
+fn wide_regions(contacts: &[Contact]) -> Vec<mixcone_grasp::FingerTarget> {
+    contacts
+        .iter()
+        .map(|c| mixcone_grasp::FingerTarget::Region {
+            spheres: vec![(c.point, 0.0025)],
+            cones: vec![(c.inward_normal, 0.5)],
+        })
+        .collect()
 }
 
 /// The IK request of these tests: the MICP alone (no local solve) at N = 2.
