@@ -6,22 +6,32 @@
 //! from a leaf up to its nearest ancestor already known feasible (or the
 //! root) one MICP at a time, stopping at the first feasible BBNode, whose
 //! ancestors are then feasible too; every infeasible BBNode on the way cuts
-//! its subtree. A check that proves nothing ends the walk, except while the
-//! leaf itself is unproven: then an infeasible BBNode further up can still
-//! prove it infeasible, so the walk goes on. With `threads` workers, the next `threads` BBNodes of the
-//! chain are checked at once, speculatively. Their answers are applied in
-//! chain order as the walk one at a time would have, and a check above the
-//! first feasible one is dropped unread: the memo, and so the whole search,
-//! is the same for every number of threads. Every check starts its local
-//! solve from the answer of the nearest ancestor known feasible (the warm
-//! start of Fig. 4d).
+//! its subtree.
+//!
+//! A leaf gets the whole check (local solve, MICP, collision loop). An
+//! internal BBNode only serves to cut, so unless
+//! `PlanOptions::internal_collisions` it gets a refutation: the MICP without
+//! collision rows (a relaxation), by branch-and-bound within
+//! `PlanOptions::refute_node_limit` nodes. "Feasible" at an internal BBNode
+//! therefore means "not refuted": it stops walks and is not checked again.
+//!
+//! A check that proves nothing ends the walk, except while the leaf itself
+//! is unproven: then an infeasible BBNode further up can still prove it
+//! infeasible, so the walk goes on.
+//!
+//! With `threads` workers, the next `threads` BBNodes of the chain are
+//! checked at once, speculatively. Their answers are applied in chain order
+//! as the walk one at a time would have, and a check above the first
+//! feasible one is dropped unread: the memo, and so the whole search, is the
+//! same for every number of threads. Every check starts its local solve from
+//! the answer of the nearest ancestor known feasible (the warm start of
+//! Fig. 4d).
 
 use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::ik::FingerTarget;
-use crate::ik::AUTO_BNB_MAX_CELLS;
+use crate::ik::{FingerTarget, AUTO_BNB_MAX_CELLS};
 use crate::ik_solve::{solve_node_ik, IkOutcome};
 use crate::{IkAnswer, MicpAlgorithm};
 
