@@ -215,6 +215,11 @@ pub fn solve_node_ik(
             break;
         };
         let config = ik.configuration(gripper, &values);
+        if request.refute_only {
+            outcome.answer = Some(reconstruction(config));
+            outcome.collisions_unchecked = true;
+            break;
+        }
         if previous
             .as_ref()
             .is_some_and(|p| same_configuration(p, &config))
@@ -231,11 +236,6 @@ pub fn solve_node_ik(
             break;
         }
         previous = Some(config.clone());
-        if request.refute_only {
-            outcome.answer = Some(reconstruction(config));
-            outcome.collisions_unchecked = true;
-            break;
-        }
         if let Some(exact) = solve_local(gripper, targets, object, Some(&config), &polish)? {
             outcome.answer = Some(exact);
             outcome.exact = true;

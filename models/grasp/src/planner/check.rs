@@ -59,20 +59,18 @@ impl Search<'_> {
             .collect();
         let mut request = self.request.clone();
         let leaf = targets.iter().all(|t| matches!(t, FingerTarget::Point(_)));
-        if leaf && request.ik.algorithm == MicpAlgorithm::Auto {
+        // an internal BBNode's check only has to refute
+        // (PlanOptions::internal_collisions, refute_node_limit)
+        request.refute_only = !leaf && !self.internal_collisions;
+        let limited = request.refute_only && self.refute_node_limit.is_some();
+        if request.ik.algorithm == MicpAlgorithm::Auto && (leaf || limited) {
             // point targets are mostly infeasible in a plan, and
-            // branch-and-bound proves that faster (see PlanOptions::algorithm)
+            // branch-and-bound proves that faster; its node limit is
+            // deterministic (see PlanOptions::algorithm)
             request.ik.algorithm = MicpAlgorithm::Bnb;
         }
-        // an internal BBNode's check only has to refute
-        // (PlanOptions::internal_collisions, refute_node_limit): by
-        // branch-and-bound, whose node limit is deterministic
-        request.refute_only = !leaf && !self.internal_collisions;
         if request.refute_only {
-            if let Some(limit) = self.refute_node_limit {
-                request.ik.algorithm = MicpAlgorithm::Bnb;
-                request.ik.node_limit = Some(limit);
-            }
+            request.ik.node_limit = self.refute_node_limit;
             if request.ik.cells <= AUTO_BNB_MAX_CELLS {
                 // on a small grid the MICP settles a refutation in
                 // milliseconds, a twentieth of a local solve
@@ -106,7 +104,8 @@ impl Search<'_> {
         }
         self.seconds.micp += outcome.micp_seconds;
         self.seconds.local += outcome.seconds - outcome.micp_seconds;
-        if outcome.node_limited && self.refute_node_limit.is_some() && !self.internal_collisions {
+        // only refutations get a node limit
+        if outcome.node_limited {
             return Checked::NotRefuted;
         }
         match (outcome.answer, outcome.unresolved) {

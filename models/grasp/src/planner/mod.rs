@@ -10,7 +10,7 @@
 //! infeasible BBNode cut at once, ancestors marked feasible from a feasible
 //! descendant (Lemma 5.1), and an infeasible leaf sending the check to its
 //! parent BBNode (spheres and cones of Eqs. 6 and 8), each check warm-started
-//! from its child's answer. Before any of that, a BBNode two of whose
+//! from the nearest feasible ancestor's answer (`check.rs`). Before any of that, a BBNode two of whose
 //! fingers' bounding spheres lie further apart than those fingertips can
 //! ever be is cut (the triangle inequality over the finger chains, exact).
 //! With a cyclically symmetric gripper, a BBNode that holds no tuple whose
@@ -71,7 +71,8 @@ pub struct PlanOptions {
     /// The mixed-integer conic algorithm of the IK. `Auto` takes
     /// branch-and-bound at leaf BBNodes (point targets, which in a plan are
     /// mostly infeasible: at N = 8 it proves that about three times faster
-    /// than outer approximation) and the IK's own choice at internal ones.
+    /// than outer approximation) and for refutations with a node limit
+    /// (which only branch-and-bound honours); the IK's own choice otherwise.
     pub algorithm: MicpAlgorithm,
     /// Seconds per MICP solve.
     pub micp_time_limit: Option<f64>,
@@ -82,7 +83,8 @@ pub struct PlanOptions {
     /// can take many. Leaves always get the whole check.
     pub internal_collisions: bool,
     /// Branch-and-bound nodes an internal BBNode's refutation may take
-    /// (without `internal_collisions`; `None`: no limit). Past it the BBNode
+    /// (without `internal_collisions`; `None`: no limit; outer approximation,
+    /// if asked for, has no node limit). Past it the BBNode
     /// counts as not refuted: like a feasible one, it is not checked again
     /// and its subtree stays. Only pruning is lost, never a grasp, and the
     /// limit, unlike a time limit, gives the same search on every run.
@@ -328,8 +330,6 @@ struct Search<'a> {
     internal_collisions: bool,
     /// Nodes of an internal BBNode's refutation.
     refute_node_limit: Option<u64>,
-    /// Per KD-tree node: its smallest and largest member.
-    member_range: Vec<(usize, usize)>,
     bb: Vec<BbNode>,
     /// Kinematics checks that ended without proof.
     unresolved: u64,
@@ -392,8 +392,11 @@ impl Search<'_> {
         if !self.cyclic {
             return true;
         }
-        let first = self.member_range[nodes[0]].0;
-        nodes[1..].iter().all(|&n| self.member_range[n].1 > first)
+        // members are ascending: the first is a node's smallest, the last its largest
+        let smallest = |n: usize| self.tree.nodes[n].members.first().copied();
+        let largest = |n: usize| self.tree.nodes[n].members.last().copied();
+        let first = smallest(nodes[0]);
+        nodes[1..].iter().all(|&n| largest(n) > first)
     }
 
     fn is_leaf(&self, b: usize) -> bool {
@@ -471,21 +474,11 @@ pub fn plan(
         cyclic: options.symmetry && gripper.is_cyclic(),
         internal_collisions: options.internal_collisions,
         refute_node_limit: options.refute_node_limit,
-        member_range: Vec::new(),
         bb: Vec::new(),
         unresolved: 0,
         result_counts: Counts::default(),
         seconds: PhaseSeconds::default(),
     };
-    s.member_range = s
-        .tree
-        .nodes
-        .iter()
-        .map(|n| {
-            let lo = n.members.iter().copied().min().unwrap_or(0);
-            (lo, n.members.iter().copied().max().unwrap_or(0))
-        })
-        .collect();
     s.seconds.precompute = clock.elapsed().as_secs_f64();
     let search_clock = Instant::now();
     let root = 0; // the KD-tree's root is node 0

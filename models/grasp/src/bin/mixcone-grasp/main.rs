@@ -101,18 +101,6 @@ struct SpaceArgs {
     /// Skips the local exact solve before each MICP.
     #[arg(long)]
     no_local: bool,
-    /// Runs the collision loop at internal BBNodes too (the paper's Algorithm 4 everywhere).
-    #[arg(long)]
-    internal_collisions: bool,
-    /// Branch-and-bound nodes an internal BBNode's refutation may take (0: no limit).
-    #[arg(long, default_value_t = mixcone_grasp::planner::DEFAULT_REFUTE_NODES)]
-    refute_node_limit: u64,
-    /// Searches every tuple even with a cyclically symmetric gripper.
-    #[arg(long)]
-    no_symmetry: bool,
-    /// Kinematics checks run at once (0: one per core); the plan is the same for every value.
-    #[arg(long, default_value_t = 0)]
-    threads: usize,
 }
 
 impl SpaceArgs {
@@ -127,11 +115,37 @@ impl SpaceArgs {
             mu: self.mu,
             local: !self.no_local,
             algorithm: algorithm(self.backend),
+            ..Default::default()
+        }
+    }
+}
+
+/// How the planner's search runs (the plan command only).
+#[derive(Args, Clone)]
+struct SearchArgs {
+    /// Runs the collision loop at internal BBNodes too (the paper's Algorithm 4 everywhere).
+    #[arg(long)]
+    internal_collisions: bool,
+    /// Branch-and-bound nodes an internal BBNode's refutation may take (0: no limit).
+    #[arg(long, default_value_t = mixcone_grasp::planner::DEFAULT_REFUTE_NODES)]
+    refute_node_limit: u64,
+    /// Searches every tuple even with a cyclically symmetric gripper.
+    #[arg(long)]
+    no_symmetry: bool,
+    /// Kinematics checks run at once (0: one per core); the plan is the same for every value.
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+}
+
+impl SearchArgs {
+    /// `options` with these settings.
+    fn apply(&self, options: mixcone_grasp::PlanOptions) -> mixcone_grasp::PlanOptions {
+        mixcone_grasp::PlanOptions {
             threads: self.threads,
             symmetry: !self.no_symmetry,
             internal_collisions: self.internal_collisions,
             refute_node_limit: (self.refute_node_limit > 0).then_some(self.refute_node_limit),
-            ..Default::default()
+            ..options
         }
     }
 }
@@ -197,6 +211,8 @@ enum Command {
         scene: SceneArgs,
         #[command(flatten)]
         space: SpaceArgs,
+        #[command(flatten)]
+        search: SearchArgs,
         /// Wall-clock limit in seconds.
         #[arg(long)]
         time_limit: Option<f64>,
@@ -366,6 +382,7 @@ fn main() -> ExitCode {
         Command::Plan {
             scene,
             space,
+            search,
             time_limit,
             node_limit,
             q_threshold,
@@ -382,7 +399,7 @@ fn main() -> ExitCode {
                 node_limit,
                 q_threshold,
                 best,
-                ..space.plan_options()
+                ..search.apply(space.plan_options())
             },
             out,
             json,
