@@ -43,8 +43,23 @@ fn optimum_equals_brute_force(symmetry: bool) {
     };
     assert!(gripper.is_cyclic());
     let result = plan(&object, &gripper, &options, &mut ()).unwrap();
-    assert_eq!(result.cut_by_symmetry > 0, symmetry);
     assert_eq!(result.status, PlanStatus::Optimal);
+    // on the seed paper's bound alone the search is longer and meets
+    // BBNodes without canonical tuples (with exact bounds, so few BBNodes
+    // are popped here that it may meet none)
+    let monotone = plan(
+        &object,
+        &gripper,
+        &PlanOptions {
+            tuple_limit: 0,
+            ..options.clone()
+        },
+        &mut (),
+    )
+    .unwrap();
+    assert_eq!(monotone.cut_by_symmetry > 0, symmetry);
+    assert!(symmetry || result.cut_by_symmetry == 0);
+    assert_eq!(monotone.grasps[0].q1_search, result.grasps[0].q1_search);
     let best = &result.grasps[0];
     // brute force: every tuple of distinct samples by the same monotone
     // metric, best first; the first that passes the kinematics check is the optimum
@@ -236,6 +251,12 @@ fn a_plan_is_the_same_on_one_thread_and_on_two() {
 #[test]
 fn how_internal_bbnodes_are_checked_changes_the_work_not_the_optimum() {
     let (object, gripper, options) = small_case();
+    // every internal BBNode on a chain is checked (by default, at these
+    // few samples, none holds enough tuples above the incumbent)
+    let options = PlanOptions {
+        refute_min_tuples: 0,
+        ..options
+    };
     let run = |o: PlanOptions| plan(&object, &gripper, &o, &mut ()).unwrap();
     let default = run(options.clone());
     // every refutation gives up before its first node: no pruning above the leaves
@@ -260,4 +281,49 @@ fn how_internal_bbnodes_are_checked_changes_the_work_not_the_optimum() {
     assert_eq!(no_nodes.refuted_internal, 0);
     assert!(no_nodes.unrefuted_at_limit > 0);
     assert!(full.refuted_internal > 0 && full.unrefuted_at_limit == 0);
+}
+
+#[test]
+fn exact_bounds_the_seed_and_fewer_refutations_change_the_work_not_the_optimum() {
+    let (object, gripper, options) = small_case();
+    let run = |o: PlanOptions| plan(&object, &gripper, &o, &mut ()).unwrap();
+    let default = run(options.clone());
+    // the seed paper's bound alone (no tuple list, so no seed either)
+    let monotone = run(PlanOptions {
+        tuple_limit: 0,
+        ..options.clone()
+    });
+    let unseeded = run(PlanOptions {
+        seed_tuples: 0,
+        ..options.clone()
+    });
+    // every internal BBNode on a chain refuted, as in Algorithm 2
+    let every = run(PlanOptions {
+        refute_min_tuples: 0,
+        ..options.clone()
+    });
+    // a list too long for the limit: the monotone bound
+    let over = run(PlanOptions {
+        tuple_limit: 219, // C(12, 3) = 220
+        ..options
+    });
+    for other in [&monotone, &unseeded, &every, &over] {
+        assert_eq!(other.status, PlanStatus::Optimal);
+        assert_eq!(
+            other.grasps[0].q1_search, default.grasps[0].q1_search,
+            "{:?} against {:?}",
+            other.grasps[0].samples, default.grasps[0].samples
+        );
+    }
+    assert!(default.seed_local_solves > 0 && unseeded.seed_local_solves == 0);
+    assert_eq!(monotone.seed_local_solves, 0);
+    assert_eq!(over.nodes, monotone.nodes);
+    // the exact bound never pops more BBNodes than the monotone one
+    assert!(
+        unseeded.nodes < monotone.nodes,
+        "{} BBNodes with exact bounds, {} without",
+        unseeded.nodes,
+        monotone.nodes
+    );
+    assert!(every.refuted_internal >= default.refuted_internal);
 }

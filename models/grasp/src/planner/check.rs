@@ -57,8 +57,29 @@ impl Search<'_> {
             .iter()
             .map(|&n| FingerTarget::of_node(&self.tree, &self.bounds, &self.samples, n))
             .collect();
+        let leaf = self.is_leaf(b).then(|| self.tuple_of(b));
+        self.check_targets(&targets, leaf.as_deref(), warm)
+    }
+
+    /// The samples of leaf BBNode `b`, finger order.
+    pub(super) fn tuple_of(&self, b: usize) -> Vec<usize> {
+        self.bb[b]
+            .nodes
+            .iter()
+            .map(|&n| self.tree.nodes[n].members[0])
+            .collect()
+    }
+
+    /// The check of `targets`: a leaf's (`tuple`: its samples) or an
+    /// internal BBNode's.
+    fn check_targets(
+        &self,
+        targets: &[FingerTarget],
+        tuple: Option<&[usize]>,
+        warm: Option<&IkAnswer>,
+    ) -> Result<IkOutcome, String> {
         let mut request = self.request.clone();
-        let leaf = targets.iter().all(|t| matches!(t, FingerTarget::Point(_)));
+        let leaf = tuple.is_some();
         // an internal BBNode's check only has to refute
         // (PlanOptions::internal_collisions, refute_node_limit)
         request.refute_only = !leaf && !self.internal_collisions;
@@ -68,6 +89,10 @@ impl Search<'_> {
             // branch-and-bound proves that faster; its node limit is
             // deterministic (see PlanOptions::algorithm)
             request.ik.algorithm = MicpAlgorithm::Bnb;
+        }
+        if tuple.is_some_and(|t| self.local_failed.contains(t)) {
+            // the seed ran this local solve already (seed.rs)
+            request.local = None;
         }
         if request.refute_only {
             request.ik.node_limit = self.refute_node_limit;
@@ -87,16 +112,15 @@ impl Search<'_> {
             }
             request.ik.time_limit = Some(request.ik.time_limit.map_or(left, |t| t.min(left)));
         }
-        solve_node_ik(self.gripper, Some(self.object), &targets, &request, warm)
+        solve_node_ik(self.gripper, Some(self.object), targets, &request, warm)
             .map_err(|e| e.to_string())
     }
 
-    /// Counts what a check did and reads what it proved.
-    fn record(&mut self, outcome: Result<IkOutcome, String>) -> Checked {
+    /// Counts what a check did.
+    fn tally(&mut self, outcome: &Result<IkOutcome, String>) {
         self.result_counts.checks += 1;
-        let outcome = match outcome {
-            Ok(o) => o,
-            Err(_) => return Checked::Unproven,
+        let Ok(outcome) = outcome else {
+            return;
         };
         self.result_counts.micp_solves += outcome.micp_solves as u64;
         if outcome.local_hit {
@@ -104,6 +128,14 @@ impl Search<'_> {
         }
         self.seconds.micp += outcome.micp_seconds;
         self.seconds.local += outcome.seconds - outcome.micp_seconds;
+    }
+
+    /// What a check proved.
+    fn verdict(outcome: Result<IkOutcome, String>) -> Checked {
+        let outcome = match outcome {
+            Ok(o) => o,
+            Err(_) => return Checked::Unproven,
+        };
         // only refutations get a node limit
         if outcome.node_limited {
             return Checked::NotRefuted;
@@ -127,9 +159,61 @@ impl Search<'_> {
         false
     }
 
+    /// Whether refuting internal BBNode `c` may pay: it holds at least
+    /// `refute_min_tuples` tuples above `floor` (the incumbent). Fewer
+    /// cost less to check one by one as leaves than one refutation, which
+    /// may fail.
+    fn worth_refuting(&self, c: usize, floor: f64) -> bool {
+        let Some(list) = &self.tuples else {
+            return true;
+        };
+        let most = self.refute_min_tuples;
+        most == 0
+            || list.count_above(&self.bb[c].nodes, self.bb[c].scan, self.cyclic, floor, most)
+                >= most
+    }
+
+    /// Up to `count` leaf tuples listed after leaf `b`'s, with Q1 above
+    /// `floor`, that the search is likely to reach next and whose check
+    /// does not depend on when it runs (no local solve left to warm-start),
+    /// for the spare threads of `b`'s check.
+    fn leaves_ahead(&self, b: usize, count: usize, floor: f64) -> Vec<Vec<usize>> {
+        let Some(list) = &self.tuples else {
+            return Vec::new();
+        };
+        let own = self.tuple_of(b);
+        let root = vec![0; own.len()];
+        let mut ahead = Vec::new();
+        let from = self.bb[b].scan;
+        for position in from..list.len().min(from + LOOK_AHEAD) {
+            if count == 0 || list.q1_at(position) <= floor {
+                break;
+            }
+            for tuple in list.assignments(position, &root, self.cyclic) {
+                let timeless = self.request.local.is_none() || self.local_failed.contains(&tuple);
+                let done =
+                    self.checked_ahead.contains_key(&tuple) || self.leaves_checked.contains(&tuple);
+                if tuple == own || !timeless || done {
+                    continue;
+                }
+                let leaves: Option<Vec<usize>> =
+                    tuple.iter().map(|&i| self.tree.leaf_of(i)).collect();
+                if leaves.is_some_and(|l| !self.out_of_reach(&l)) {
+                    ahead.push(tuple);
+                    if ahead.len() == count {
+                        return ahead;
+                    }
+                }
+            }
+        }
+        ahead
+    }
+
     /// Algorithm 2 from leaf `b`: `Some(true)` feasible, `Some(false)`
-    /// infeasible (the leaf or an ancestor), `None` unproven.
-    pub(super) fn bottom_up(&mut self, b: usize) -> Option<bool> {
+    /// infeasible (the leaf or an ancestor), `None` unproven. Internal
+    /// BBNodes holding fewer than `refute_min_tuples` tuples above `floor`
+    /// are passed over (they stay unknown).
+    pub(super) fn bottom_up(&mut self, b: usize, floor: f64) -> Option<bool> {
         if self.cut_above(b) {
             self.bb[b].feasible = Some(false);
             return Some(false);
@@ -144,7 +228,9 @@ impl Search<'_> {
                 top = Some(c);
                 break;
             }
-            chain.push(c);
+            if c == b || self.worth_refuting(c, floor) {
+                chain.push(c);
+            }
             at = self.bb[c].parent;
         }
         if chain.is_empty() {
@@ -155,19 +241,46 @@ impl Search<'_> {
         let mut i = 0;
         while i < chain.len() {
             let batch = &chain[i..chain.len().min(i + width)];
-            let outcomes: Vec<Result<IkOutcome, String>> = if batch.len() == 1 {
-                vec![self.run_check(batch[0], warm.as_ref())]
+            // the leaf's check may have run ahead already
+            let known = if i == 0 {
+                let own = self.tuple_of(b);
+                let known = self.checked_ahead.remove(&own);
+                self.leaves_checked.insert(own);
+                known
             } else {
-                let this = &*self;
-                batch
-                    .par_iter()
+                None
+            };
+            let run: &[usize] = if known.is_some() { &batch[1..] } else { batch };
+            let spare = if i == 0 { width - run.len() } else { 0 };
+            let ahead = self.leaves_ahead(b, spare, floor);
+            let this = &*self;
+            let jobs: Vec<Result<IkOutcome, String>> = if run.len() + ahead.len() <= 1 {
+                run.iter()
                     .map(|&c| this.run_check(c, warm.as_ref()))
                     .collect()
+            } else {
+                let nodes = run.par_iter().map(|&c| this.run_check(c, warm.as_ref()));
+                let leaves = ahead.par_iter().map(|t| {
+                    let targets: Vec<FingerTarget> = t
+                        .iter()
+                        .map(|&i| FingerTarget::Point(this.contact(i)))
+                        .collect();
+                    this.check_targets(&targets, Some(t), None)
+                });
+                nodes.chain(leaves).collect()
             };
-            let verdicts: Vec<Checked> = outcomes.into_iter().map(|o| self.record(o)).collect();
-            for (k, verdict) in verdicts.into_iter().enumerate() {
+            for job in &jobs {
+                self.tally(job);
+            }
+            let mut jobs = jobs.into_iter();
+            let mut outcomes: Vec<Result<IkOutcome, String>> = known.into_iter().collect();
+            outcomes.extend(jobs.by_ref().take(run.len()));
+            for (tuple, outcome) in ahead.into_iter().zip(jobs) {
+                self.checked_ahead.insert(tuple, outcome);
+            }
+            for (k, outcome) in outcomes.into_iter().enumerate() {
                 let c = i + k;
-                match verdict {
+                match Self::verdict(outcome) {
                     Checked::Feasible(a) => {
                         // Lemma 5.1: this BBNode and everything above it
                         for &d in &chain[c..] {
@@ -209,3 +322,6 @@ impl Search<'_> {
         self.bb[b].feasible
     }
 }
+
+/// Listed sets after a leaf's that [`Search::leaves_ahead`] looks at.
+const LOOK_AHEAD: usize = 64;

@@ -25,15 +25,17 @@
 //! status becomes `limit` unless the incumbent beats its bound.
 
 mod check;
+mod seed;
+mod tuples;
 
 use std::cmp::Ordering;
-use std::collections::BinaryHeap;
+use std::collections::{BinaryHeap, HashMap, HashSet};
 use std::time::Instant;
 
 use nalgebra::{Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::ik_solve::IkRequest;
+use crate::ik_solve::{IkOutcome, IkRequest};
 use crate::metric::search_directions;
 use crate::{
     sample_surface, Contact, GraspError, Gripper, IkAnswer, IkOptions, KdTree, LocalOptions,
@@ -98,6 +100,22 @@ pub struct PlanOptions {
     /// ancestors (0: one per core). The plan is the same for every value;
     /// only its speed changes.
     pub threads: usize,
+    /// Most sets of K distinct samples listed for exact BBNode bounds (0:
+    /// none). With C(P, K) at most this, every set's Q1 is computed before
+    /// the search, and a BBNode's bound is the Q1 of the best tuple it
+    /// holds instead of the monotone bound on its union, which is never
+    /// lower (`tuples.rs`); the optimum is the same, the search smaller.
+    pub tuple_limit: u64,
+    /// Leaf tuples tried by the local solve, best first, before the search
+    /// (with the tuple list; 0: none). The first that passes is the
+    /// incumbent from the start; the others go straight to the MICP when
+    /// the search reaches them (`seed.rs`). The optimum is the same.
+    pub seed_tuples: usize,
+    /// With the tuple list, an internal BBNode is refuted only when it
+    /// holds at least this many tuples with Q1 above the incumbent (0: every
+    /// one, as in the seed paper's Algorithm 2). A refutation costs several
+    /// leaf checks and may fail; fewer tuples are cheaper to check as leaves.
+    pub refute_min_tuples: usize,
 }
 
 impl Default for PlanOptions {
@@ -121,9 +139,22 @@ impl Default for PlanOptions {
             refute_node_limit: Some(DEFAULT_REFUTE_NODES),
             symmetry: true,
             threads: 0,
+            tuple_limit: DEFAULT_TUPLE_LIMIT,
+            seed_tuples: DEFAULT_SEED_TUPLES,
+            refute_min_tuples: DEFAULT_REFUTE_MIN_TUPLES,
         }
     }
 }
+
+/// The default of [`PlanOptions::tuple_limit`]: a million sets, which take
+/// about a second to list at P = 100, K = 3 (161,700 sets).
+pub const DEFAULT_TUPLE_LIMIT: u64 = 1_000_000;
+
+/// The default of [`PlanOptions::refute_min_tuples`].
+pub const DEFAULT_REFUTE_MIN_TUPLES: usize = 8;
+
+/// The default of [`PlanOptions::seed_tuples`].
+pub const DEFAULT_SEED_TUPLES: usize = 1000;
 
 /// The default of [`PlanOptions::refute_node_limit`]: about 9 s of
 /// branch-and-bound on the internal BBNodes of the prism at N = 8, where the
@@ -266,6 +297,8 @@ pub struct PlanResult {
     pub refuted_internal: u64,
     /// Internal BBNodes whose refutation gave up at `refute_node_limit`.
     pub unrefuted_at_limit: u64,
+    /// Local solves of the seed before the search ([`PlanOptions::seed_tuples`]).
+    pub seed_local_solves: u64,
     /// Seconds per phase.
     pub seconds: PhaseSeconds,
     /// Incumbent and bound over nodes and time.
@@ -281,6 +314,8 @@ struct BbNode {
     feasible: Option<bool>,
     /// The answer that proved it feasible, for warm starts.
     answer: Option<IkAnswer>,
+    /// Where its children's scans of the tuple list start.
+    scan: usize,
 }
 
 #[derive(PartialEq)]
@@ -316,7 +351,19 @@ struct Search<'a> {
     bounds: Vec<NodeBounds>,
     samples: SurfaceSamples,
     space: WrenchSpace,
-    dirs: Vec<crate::directions::Wrench>,
+    /// The supports of every sample over the metric's fixed directions.
+    table: tuples::SupportTable,
+    /// Every set of K samples by Q1, for exact bounds (`tuple_limit`).
+    tuples: Option<tuples::TupleList>,
+    /// Leaf tuples whose local solve failed in the seed.
+    local_failed: HashSet<Vec<usize>>,
+    /// Leaf checks run ahead on spare threads, by tuple, until the search
+    /// reaches their leaf (`check.rs`).
+    checked_ahead: HashMap<Vec<usize>, Result<IkOutcome, String>>,
+    /// Leaf tuples the search has checked (not to be run ahead again).
+    leaves_checked: HashSet<Vec<usize>>,
+    /// Internal BBNodes are refuted only when they hold this many tuples above the incumbent.
+    refute_min_tuples: usize,
     request: IkRequest,
     /// Per finger: how far its contact can be from the palm origin.
     reach: Vec<f64>,
@@ -345,6 +392,7 @@ struct Counts {
     micp_solves: u64,
     local_hits: u64,
     cut_by_kinematics: u64,
+    seed_local_solves: u64,
 }
 
 impl Search<'_> {
@@ -363,8 +411,28 @@ impl Search<'_> {
             .collect();
         members.sort_unstable();
         members.dedup();
-        let contacts: Vec<Contact> = members.iter().map(|&i| self.contact(i)).collect();
-        self.space.q1_on(&contacts, &self.dirs)
+        self.table.q1(&members)
+    }
+
+    /// A bound on every tuple BBNode `nodes` holds, with where its
+    /// children's scans start: the monotone bound, capped by `parent` and,
+    /// with the tuple list, the best tuple held (scanning from `from`; no
+    /// deeper than needed to see it is at most `floor`). `None`: it holds no
+    /// tuple of distinct (and, with symmetry, canonical) samples.
+    fn bound_of(
+        &self,
+        nodes: &[usize],
+        parent: f64,
+        from: usize,
+        floor: f64,
+    ) -> Option<(f64, usize)> {
+        let union = self.bound(nodes).min(parent);
+        match &self.tuples {
+            None => Some((union, from)),
+            Some(list) => list
+                .best_in(nodes, from, self.cyclic, floor)
+                .map(|scan| (union.min(scan.bound), scan.next)),
+        }
     }
 
     /// The reach test: two fingers whose nodes' bounding spheres lie further
@@ -442,6 +510,19 @@ pub fn plan(
     let bounds = NodeBounds::compute(&tree, &samples, options.eps)?;
     let space = WrenchSpace::new(object.centroid, object.r_max, options.mu)?;
     let k = gripper.fingertips.len();
+    let dirs = search_directions(options.metric_directions);
+    let contacts: Vec<Contact> = samples
+        .points
+        .iter()
+        .zip(&samples.outward_normals)
+        .map(|(p, n)| Contact {
+            point: *p,
+            inward_normal: -n,
+        })
+        .collect();
+    let table = tuples::SupportTable::new(&space, &contacts, &dirs);
+    let list =
+        tuples::TupleList::build(&table, &tree, samples.points.len(), k, options.tuple_limit);
     let mut s = Search {
         gripper,
         object,
@@ -449,7 +530,12 @@ pub fn plan(
         bounds,
         samples,
         space,
-        dirs: search_directions(options.metric_directions),
+        table,
+        tuples: list,
+        local_failed: HashSet::new(),
+        checked_ahead: HashMap::new(),
+        leaves_checked: HashSet::new(),
+        refute_min_tuples: options.refute_min_tuples,
         request: IkRequest {
             ik: IkOptions {
                 cells: options.cells,
@@ -483,17 +569,30 @@ pub fn plan(
     let search_clock = Instant::now();
     let root = 0; // the KD-tree's root is node 0
     let root_nodes = vec![root; k];
-    let root_bound = s.bound(&root_nodes);
+    let best = options.best.max(1);
+    let mut grasps: Vec<Grasp> = match s.tuples.take() {
+        Some(list) if options.seed_tuples > 0 => {
+            let seeded = s.seed(&list, options.seed_tuples, best);
+            s.tuples = Some(list);
+            seeded?
+        }
+        list => {
+            s.tuples = list;
+            Vec::new()
+        }
+    };
+    let root = s.bound_of(&root_nodes, f64::INFINITY, 0, f64::NEG_INFINITY);
     s.bb.push(BbNode {
         nodes: root_nodes,
         parent: None,
         feasible: None,
         answer: None,
+        scan: root.map_or(0, |r| r.1),
     });
     let mut queue = BinaryHeap::new();
-    queue.push(Open(root_bound, 0));
-    let mut grasps: Vec<Grasp> = Vec::new();
-    let best = options.best.max(1);
+    if let Some((root_bound, _)) = root {
+        queue.push(Open(root_bound, 0));
+    }
     let threshold = |g: &[Grasp]| g.len() >= best;
     let incumbent = |g: &[Grasp]| {
         if threshold(g) {
@@ -537,12 +636,20 @@ pub fn plan(
             let mut distinct = members.clone();
             distinct.sort_unstable();
             distinct.dedup();
-            if distinct.len() < members.len() {
+            if grasps.iter().any(|g| g.samples == members) {
+                // the seed's grasp, already counted
+                s.bb[b].feasible = Some(true);
+            } else if distinct.len() < members.len() {
                 // two fingertips on one sample: their links would overlap
                 s.bb[b].feasible = Some(false);
                 s.result_counts.cut_by_kinematics += 1;
             } else {
-                match s.bottom_up(b) {
+                let floor = if threshold(&grasps) {
+                    incumbent(&grasps)
+                } else {
+                    f64::NEG_INFINITY
+                };
+                match s.bottom_up(b, floor) {
                     Some(true) => {
                         let contacts: Vec<Contact> =
                             members.iter().map(|&i| s.contact(i)).collect();
@@ -578,18 +685,32 @@ pub fn plan(
             for child in [l, r] {
                 let mut nodes_i = s.bb[b].nodes.clone();
                 nodes_i[i] = child;
-                let child_bound = s.bound(&nodes_i).min(bound);
+                let floor = if threshold(&grasps) {
+                    incumbent(&grasps)
+                } else {
+                    f64::NEG_INFINITY
+                };
+                let canonical = s.may_be_canonical(&nodes_i);
+                let scanned = if canonical {
+                    s.bound_of(&nodes_i, bound, s.bb[b].scan, floor)
+                } else {
+                    None
+                };
+                let (child_bound, scan) = scanned.unwrap_or((0.0, 0));
                 let id = s.bb.len();
                 s.bb.push(BbNode {
                     nodes: nodes_i,
                     parent: Some(b),
                     feasible: None,
                     answer: None,
+                    scan,
                 });
-                if threshold(&grasps) && child_bound <= incumbent(&grasps) {
-                    cut_by_bound += 1;
-                } else if !s.may_be_canonical(&s.bb[id].nodes) {
+                if !canonical {
                     cut_by_symmetry += 1;
+                } else if scanned.is_none()
+                    || (threshold(&grasps) && child_bound <= incumbent(&grasps))
+                {
+                    cut_by_bound += 1;
                 } else if s.out_of_reach(&s.bb[id].nodes) {
                     s.bb[id].feasible = Some(false);
                     s.result_counts.cut_by_kinematics += 1;
@@ -649,6 +770,7 @@ pub fn plan(
         kinematics_checks: s.result_counts.checks,
         refuted_internal: s.result_counts.refuted_internal,
         unrefuted_at_limit: s.result_counts.unrefuted_at_limit,
+        seed_local_solves: s.result_counts.seed_local_solves,
         seconds: s.seconds,
         history,
         samples: s.samples,

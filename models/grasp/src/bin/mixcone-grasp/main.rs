@@ -135,6 +135,12 @@ struct SearchArgs {
     /// Kinematics checks run at once (0: one per core); the plan is the same for every value.
     #[arg(long, default_value_t = 0)]
     threads: usize,
+    /// Most sets of K samples listed for exact BBNode bounds (0: the monotone bound only).
+    #[arg(long, default_value_t = mixcone_grasp::planner::DEFAULT_TUPLE_LIMIT)]
+    tuple_limit: u64,
+    /// Leaf tuples the local solve tries, best first, before the search (0: none).
+    #[arg(long, default_value_t = mixcone_grasp::planner::DEFAULT_SEED_TUPLES)]
+    seed_tuples: usize,
 }
 
 impl SearchArgs {
@@ -145,6 +151,8 @@ impl SearchArgs {
             symmetry: !self.no_symmetry,
             internal_collisions: self.internal_collisions,
             refute_node_limit: (self.refute_node_limit > 0).then_some(self.refute_node_limit),
+            tuple_limit: self.tuple_limit,
+            seed_tuples: self.seed_tuples,
             ..options
         }
     }

@@ -86,6 +86,7 @@ pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
         "cut_by_symmetry": r.cut_by_symmetry,
         "refuted_internal": r.refuted_internal,
         "unrefuted_at_limit": r.unrefuted_at_limit,
+        "seed_local_solves": r.seed_local_solves,
         "seconds": {
             "precompute": r.seconds.precompute,
             "search": r.seconds.search,

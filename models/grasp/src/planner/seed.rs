@@ -1,0 +1,106 @@
+//! An incumbent before the search: the local exact solve on the best leaf
+//! tuples, in the order of the tuple list.
+//!
+//! A leaf's kinematics check starts with this same local solve and accepts
+//! the leaf when it succeeds (`check.rs`), so a tuple it accepts here is a
+//! grasp of the restricted space, and the first one found is the best such
+//! grasp among the tuples tried. The search is best-first on exact bounds
+//! (`tuples.rs`), so it would run the same local solves on these leaves
+//! before reaching any lower one; doing them first only brings the
+//! incumbent forward, which bounds the search from its start and gives a
+//! stopped plan its grasp. A tuple whose local solve failed here goes
+//! straight to the MICP when the search reaches it.
+//!
+//! Tuples are tried `threads` at a time; results are read in list order
+//! and stop at the `best`-th grasp, the rest of the batch unread, so the
+//! outcome is the same for every number of threads.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::ik::FingerTarget;
+use crate::local::solve_local;
+use crate::{Contact, GraspError, IkAnswer};
+
+use super::tuples::TupleList;
+use super::{Grasp, Search};
+
+impl Search<'_> {
+    /// Tries the local solve on up to `budget` leaf tuples, best first,
+    /// until `best` of them pass; returns the grasps found, best first.
+    pub(super) fn seed(
+        &mut self,
+        list: &TupleList,
+        budget: usize,
+        best: usize,
+    ) -> Result<Vec<Grasp>, GraspError> {
+        let Some(local) = self.request.local.clone() else {
+            return Ok(Vec::new());
+        };
+        let local = crate::LocalOptions {
+            eps: self.request.ik.eps,
+            ..local
+        };
+        let clock = Instant::now();
+        let k = self.gripper.fingertips.len();
+        let root = vec![0; k];
+        let mut tuples: Vec<(f64, Vec<usize>)> = Vec::new();
+        for position in 0..list.len() {
+            if tuples.len() >= budget {
+                break;
+            }
+            for tuple in list.assignments(position, &root, self.cyclic) {
+                let leaves: Option<Vec<usize>> =
+                    tuple.iter().map(|&i| self.tree.leaf_of(i)).collect();
+                if leaves.is_some_and(|l| !self.out_of_reach(&l)) {
+                    tuples.push((list.q1_at(position), tuple));
+                }
+            }
+        }
+        tuples.truncate(budget);
+        let width = self.threads.max(1);
+        let mut grasps = Vec::new();
+        'batches: for batch in tuples.chunks(width) {
+            if self.deadline.is_some_and(|d| Instant::now() >= d) {
+                break;
+            }
+            let this = &*self;
+            let answers: Vec<Result<Option<IkAnswer>, GraspError>> = batch
+                .par_iter()
+                .map(|(_, tuple)| {
+                    let targets: Vec<FingerTarget> = tuple
+                        .iter()
+                        .map(|&i| FingerTarget::Point(this.contact(i)))
+                        .collect();
+                    solve_local(this.gripper, &targets, Some(this.object), None, &local)
+                })
+                .collect();
+            for ((q1, tuple), answer) in batch.iter().zip(answers) {
+                self.result_counts.seed_local_solves += 1;
+                match answer? {
+                    None => {
+                        self.local_failed.insert(tuple.clone());
+                    }
+                    Some(ik) => {
+                        self.result_counts.local_hits += 1;
+                        let contacts: Vec<Contact> =
+                            tuple.iter().map(|&i| self.contact(i)).collect();
+                        grasps.push(Grasp {
+                            q1: self.space.q1_refined(&contacts),
+                            q1_search: *q1,
+                            samples: tuple.clone(),
+                            contacts,
+                            ik,
+                        });
+                        if grasps.len() >= best {
+                            break 'batches;
+                        }
+                    }
+                }
+            }
+        }
+        self.seconds.local += clock.elapsed().as_secs_f64();
+        Ok(grasps)
+    }
+}
