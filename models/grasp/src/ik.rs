@@ -49,11 +49,7 @@ impl FingerTarget {
     ) -> FingerTarget {
         let members = &tree.nodes[node].members;
         if members.len() == 1 {
-            let i = members[0];
-            return FingerTarget::Point(Contact {
-                point: samples.points[i],
-                inward_normal: -samples.outward_normals[i],
-            });
+            return FingerTarget::Point(samples.contact(members[0]));
         }
         let path = tree.path_to_root(node);
         FingerTarget::Region {

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::object::PartSource;
 use crate::rng::SplitMix64;
-use crate::{GraspError, Object};
+use crate::{Contact, GraspError, Object};
 
 /// Options of the surface sampling.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -51,6 +51,26 @@ impl SurfaceSamples {
     /// The inward normals (the negated outward ones), as the planner uses them.
     pub fn inward_normals(&self) -> Vec<Vector3<f64>> {
         self.outward_normals.iter().map(|n| -n).collect()
+    }
+
+    /// Sample `i` as a contact: its point and inward normal.
+    ///
+    /// ```
+    /// use mixcone_grasp::{sample_surface, SampleOptions};
+    /// let object = mixcone_grasp::objects::embedded(1.0).unwrap();
+    /// let s = sample_surface(&object, &SampleOptions { points: 8, ..Default::default() }).unwrap();
+    /// assert_eq!(s.contact(3).inward_normal, -s.outward_normals[3]);
+    /// ```
+    pub fn contact(&self, i: usize) -> Contact {
+        Contact {
+            point: self.points[i],
+            inward_normal: -self.outward_normals[i],
+        }
+    }
+
+    /// Every sample as a contact, in order.
+    pub fn contacts(&self) -> Vec<Contact> {
+        (0..self.points.len()).map(|i| self.contact(i)).collect()
     }
 }
 

@@ -193,10 +193,7 @@ impl Annealer<'_> {
     }
 
     fn contact(&self, i: usize) -> Contact {
-        Contact {
-            point: self.samples.points[i],
-            inward_normal: -self.samples.outward_normals[i],
-        }
+        self.samples.contact(i)
     }
 
     /// The energy of state `x`; `None` when the closed hand is illegal.

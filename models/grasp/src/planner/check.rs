@@ -15,6 +15,14 @@
 //! `PlanOptions::refute_node_limit` nodes. "Feasible" at an internal BBNode
 //! therefore means "not refuted": it stops walks and is not checked again.
 //!
+//! With the tuple list (`tuples.rs`), an internal BBNode holding fewer than
+//! `PlanOptions::refute_min_tuples` tuples above the incumbent is passed
+//! over and stays unknown: checking those tuples as leaves costs less than
+//! a refutation, which may fail. The walk goes on to its parent, which
+//! holds more. On the prism at P = 100, N = 8, refutations of the parents
+//! of leaves (two tuples each) took 2.9 s on average against 0.8 s per leaf
+//! check.
+//!
 //! A check that proves nothing ends the walk, except while the leaf itself
 //! is unproven: then an infeasible BBNode further up can still prove it
 //! infeasible, so the walk goes on.
@@ -23,7 +31,13 @@
 //! checked at once, speculatively. Their answers are applied in chain order
 //! as the walk one at a time would have, and a check above the first
 //! feasible one is dropped unread: the memo, and so the whole search, is the
-//! same for every number of threads. Every check starts its local solve from
+//! same for every number of threads. Threads the chain leaves idle check
+//! the leaves listed next after this one, the ones the best-first search
+//! reaches next, but only those whose check does not depend on when it runs
+//! (the seed already ran their local solve, the only part with a warm
+//! start); their outcomes wait for the search to reach their leaf, and the
+//! ones it never reaches (cut by an incumbent or an infeasible ancestor)
+//! are dropped. Every check starts its local solve from
 //! the answer of the nearest ancestor known feasible (the warm start of
 //! Fig. 4d).
 

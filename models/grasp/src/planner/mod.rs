@@ -3,14 +3,20 @@
 //! A BBNode is one KD-tree node `X^i` per finger. Its upper bound is the
 //! monotone metric on the union of the nodes' samples, `Q(X^1 u ... u X^K)`
 //! (Q1 over a fixed direction set: exactly monotone, so no grasp below a
-//! BBNode beats it). BBNodes are explored best-first on that bound; a
-//! non-leaf BBNode is split on its largest `X^i`. A leaf (one sample per
+//! BBNode beats it), and, when the sets of K samples are few enough to list,
+//! the Q1 of the best tuple the BBNode holds, which is exact and never
+//! higher (`tuples.rs`). BBNodes are explored best-first on that bound; a
+//! non-leaf BBNode is split on its largest `X^i`. With the list, the local
+//! solve first tries the best tuples, so the search starts with an
+//! incumbent (`seed.rs`). A leaf (one sample per
 //! finger) is accepted when the bottom-up kinematics check passes:
 //! memoised feasibility per BBNode (true, false, unknown), a leaf below an
 //! infeasible BBNode cut at once, ancestors marked feasible from a feasible
 //! descendant (Lemma 5.1), and an infeasible leaf sending the check to its
 //! parent BBNode (spheres and cones of Eqs. 6 and 8), each check warm-started
-//! from the nearest feasible ancestor's answer (`check.rs`). Before any of that, a BBNode two of whose
+//! from the nearest feasible ancestor's answer (`check.rs`); an ancestor
+//! holding few tuples above the incumbent is passed over, and spare threads
+//! check the next leaves. Before any of that, a BBNode two of whose
 //! fingers' bounding spheres lie further apart than those fingertips can
 //! ever be is cut (the triangle inequality over the finger chains, exact).
 //! With a cyclically symmetric gripper, a BBNode that holds no tuple whose
@@ -397,10 +403,7 @@ struct Counts {
 
 impl Search<'_> {
     fn contact(&self, i: usize) -> Contact {
-        Contact {
-            point: self.samples.points[i],
-            inward_normal: -self.samples.outward_normals[i],
-        }
+        self.samples.contact(i)
     }
 
     /// `Q(X^1 u ... u X^K)` over the fixed direction set.
@@ -511,16 +514,7 @@ pub fn plan(
     let space = WrenchSpace::new(object.centroid, object.r_max, options.mu)?;
     let k = gripper.fingertips.len();
     let dirs = search_directions(options.metric_directions);
-    let contacts: Vec<Contact> = samples
-        .points
-        .iter()
-        .zip(&samples.outward_normals)
-        .map(|(p, n)| Contact {
-            point: *p,
-            inward_normal: -n,
-        })
-        .collect();
-    let table = tuples::SupportTable::new(&space, &contacts, &dirs);
+    let table = tuples::SupportTable::new(&space, &samples.contacts(), &dirs);
     let list =
         tuples::TupleList::build(&table, &tree, samples.points.len(), k, options.tuple_limit);
     let mut s = Search {

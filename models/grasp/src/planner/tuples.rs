@@ -321,15 +321,7 @@ mod tests {
             },
         )
         .unwrap();
-        let contacts: Vec<Contact> = samples
-            .points
-            .iter()
-            .zip(&samples.outward_normals)
-            .map(|(p, n)| Contact {
-                point: *p,
-                inward_normal: -n,
-            })
-            .collect();
+        let contacts = samples.contacts();
         let space = WrenchSpace::new(object.centroid, object.r_max, 0.7).unwrap();
         let dirs = search_directions(64);
         let table = SupportTable::new(&space, &contacts, &dirs);

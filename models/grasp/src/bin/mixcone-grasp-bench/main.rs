@@ -5,7 +5,7 @@
 //! mixcone-grasp-bench ik-table2 [--trials 30] [--cells 2,4,8] [--time-limit 60] [--out docs/results/ik-table2.md]
 //! mixcone-grasp-bench table3 [--points 100 --cells 8 --time-limit 600] [--objects a.obj,...] [--grippers three-finger,barrett] [--size 0.06]
 //! mixcone-grasp-bench scale  [--points 100 --cells 8 --time-limit 600] [--object duck_vhacd.obj] [--factors 1,2,4,8]
-//! mixcone-grasp-bench anneal [--points 100 --cells 8 --time-limit 600] [--objects a.obj,...] [--grippers ...] [--factor 10]
+//! mixcone-grasp-bench anneal [--points 100 --cells 8 --time-limit 600] [--objects a.obj,...] [--grippers ...] [--factor 10] [--iterations 45000]
 //! ```
 //! `ik-table2` is the seed paper's Table II: random IK trials with the
 //! 3-finger gripper (targets by forward kinematics of a random collision-free
@@ -92,15 +92,18 @@ enum Command {
         #[arg(long, default_value = "docs/results/planner-scale.md")]
         out: String,
     },
-    /// Figs. 7-8: the planner's Q1 against the annealing baseline at equal time and at ten times it.
+    /// Figs. 7-8: the planner's Q1 against the annealing baseline at equal time, at ten times it and for 45,000 steps.
     Anneal {
         #[command(flatten)]
         plan: PlanArgs,
         #[command(flatten)]
         set: ObjectSet,
-        /// The longer annealing run's time as a multiple of the plan's.
+        /// The longer annealing run's time as a multiple of the plan's (at most 1: no longer run).
         #[arg(long, default_value_t = 10.0)]
         factor: f64,
+        /// Steps of a third run, the baseline as the paper ran it (0: none).
+        #[arg(long, default_value_t = 45_000)]
+        iterations: usize,
         /// Where the table goes.
         #[arg(long, default_value = "docs/results/planner-anneal.md")]
         out: String,
@@ -447,8 +450,9 @@ fn main() -> ExitCode {
             plan,
             set,
             factor,
+            iterations,
             out,
-        } => anneal_table::anneal_table(&plan, &set, factor, &out),
+        } => anneal_table::anneal_table(&plan, &set, factor, iterations, &out),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -141,6 +141,9 @@ struct SearchArgs {
     /// Leaf tuples the local solve tries, best first, before the search (0: none).
     #[arg(long, default_value_t = mixcone_grasp::planner::DEFAULT_SEED_TUPLES)]
     seed_tuples: usize,
+    /// Refutes an internal BBNode only when it holds this many tuples above the incumbent (0: always).
+    #[arg(long, default_value_t = mixcone_grasp::planner::DEFAULT_REFUTE_MIN_TUPLES)]
+    refute_min_tuples: usize,
 }
 
 impl SearchArgs {
@@ -153,6 +156,7 @@ impl SearchArgs {
             refute_node_limit: (self.refute_node_limit > 0).then_some(self.refute_node_limit),
             tuple_limit: self.tuple_limit,
             seed_tuples: self.seed_tuples,
+            refute_min_tuples: self.refute_min_tuples,
             ..options
         }
     }
