@@ -209,14 +209,35 @@ fn annealing_never_beats_the_proven_optimum() {
 #[test]
 fn a_plan_is_the_same_on_one_thread_and_on_two() {
     let (object, gripper, options) = small_case();
+    plans_agree_on_one_thread_and_on_two(&object, &gripper, &options);
+    // without the local solve every leaf's check is the same whenever it
+    // runs, so the spare thread checks the next leaves ahead
+    let two = plans_agree_on_one_thread_and_on_two(
+        &object,
+        &gripper,
+        &PlanOptions {
+            local: false,
+            ..options
+        },
+    );
+    assert!(two.checked_ahead > 0);
+}
+
+/// Plans on one thread and on two, checks they agree, and returns the second.
+fn plans_agree_on_one_thread_and_on_two(
+    object: &Object,
+    gripper: &Gripper,
+    options: &PlanOptions,
+) -> mixcone_grasp::PlanResult {
     let run = |threads| {
         let options = PlanOptions {
             threads,
             ..options.clone()
         };
-        plan(&object, &gripper, &options, &mut ()).unwrap()
+        plan(object, gripper, &options, &mut ()).unwrap()
     };
     let (one, two) = (run(1), run(2));
+    assert_eq!(one.checked_ahead, 0);
     assert_eq!(one.status, two.status);
     assert_eq!(
         (one.nodes, one.cut_by_bound, one.cut_by_kinematics),
@@ -246,6 +267,7 @@ fn a_plan_is_the_same_on_one_thread_and_on_two() {
         two.kinematics_checks,
         one.kinematics_checks
     );
+    two
 }
 
 #[test]

@@ -75,6 +75,16 @@ impl Search<'_> {
         self.check_targets(&targets, leaf.as_deref(), warm)
     }
 
+    /// The check of the leaf whose samples are `tuple` (finger order),
+    /// without a warm start.
+    fn check_tuple(&self, tuple: &[usize]) -> Result<IkOutcome, String> {
+        let targets: Vec<FingerTarget> = tuple
+            .iter()
+            .map(|&i| FingerTarget::Point(self.contact(i)))
+            .collect();
+        self.check_targets(&targets, Some(tuple), None)
+    }
+
     /// The samples of leaf BBNode `b`, finger order.
     pub(super) fn tuple_of(&self, b: usize) -> Vec<usize> {
         self.bb[b]
@@ -267,29 +277,29 @@ impl Search<'_> {
             let run: &[usize] = if known.is_some() { &batch[1..] } else { batch };
             let spare = if i == 0 { width - run.len() } else { 0 };
             let ahead = self.leaves_ahead(b, spare, floor);
+            let jobs: Vec<Job> = run
+                .iter()
+                .map(|&c| Job::BbNode(c))
+                .chain(ahead.iter().map(|t| Job::Leaf(t)))
+                .collect();
             let this = &*self;
-            let jobs: Vec<Result<IkOutcome, String>> = if run.len() + ahead.len() <= 1 {
-                run.iter()
-                    .map(|&c| this.run_check(c, warm.as_ref()))
-                    .collect()
-            } else {
-                let nodes = run.par_iter().map(|&c| this.run_check(c, warm.as_ref()));
-                let leaves = ahead.par_iter().map(|t| {
-                    let targets: Vec<FingerTarget> = t
-                        .iter()
-                        .map(|&i| FingerTarget::Point(this.contact(i)))
-                        .collect();
-                    this.check_targets(&targets, Some(t), None)
-                });
-                nodes.chain(leaves).collect()
+            let work = |job: &Job| match *job {
+                Job::BbNode(c) => this.run_check(c, warm.as_ref()),
+                Job::Leaf(tuple) => this.check_tuple(tuple),
             };
-            for job in &jobs {
-                self.tally(job);
+            let results: Vec<Result<IkOutcome, String>> = if jobs.len() <= 1 {
+                jobs.iter().map(work).collect()
+            } else {
+                jobs.par_iter().map(work).collect()
+            };
+            for result in &results {
+                self.tally(result);
             }
-            let mut jobs = jobs.into_iter();
+            let mut results = results.into_iter();
             let mut outcomes: Vec<Result<IkOutcome, String>> = known.into_iter().collect();
-            outcomes.extend(jobs.by_ref().take(run.len()));
-            for (tuple, outcome) in ahead.into_iter().zip(jobs) {
+            outcomes.extend(results.by_ref().take(run.len()));
+            for (tuple, outcome) in ahead.into_iter().zip(results) {
+                self.result_counts.checked_ahead += 1;
                 self.checked_ahead.insert(tuple, outcome);
             }
             for (k, outcome) in outcomes.into_iter().enumerate() {
@@ -335,6 +345,12 @@ impl Search<'_> {
         }
         self.bb[b].feasible
     }
+}
+
+/// One check of a batch: a BBNode of the chain, or a leaf ahead by its tuple.
+enum Job<'t> {
+    BbNode(usize),
+    Leaf(&'t [usize]),
 }
 
 /// Listed sets after a leaf's that [`Search::leaves_ahead`] looks at.

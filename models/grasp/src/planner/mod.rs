@@ -305,6 +305,8 @@ pub struct PlanResult {
     pub unrefuted_at_limit: u64,
     /// Local solves of the seed before the search ([`PlanOptions::seed_tuples`]).
     pub seed_local_solves: u64,
+    /// Leaf checks run ahead on spare threads (each also in `kinematics_checks`).
+    pub checked_ahead: u64,
     /// Seconds per phase.
     pub seconds: PhaseSeconds,
     /// Incumbent and bound over nodes and time.
@@ -399,6 +401,7 @@ struct Counts {
     local_hits: u64,
     cut_by_kinematics: u64,
     seed_local_solves: u64,
+    checked_ahead: u64,
 }
 
 impl Search<'_> {
@@ -765,6 +768,7 @@ pub fn plan(
         refuted_internal: s.result_counts.refuted_internal,
         unrefuted_at_limit: s.result_counts.unrefuted_at_limit,
         seed_local_solves: s.result_counts.seed_local_solves,
+        checked_ahead: s.result_counts.checked_ahead,
         seconds: s.seconds,
         history,
         samples: s.samples,

@@ -87,6 +87,7 @@ pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
         "refuted_internal": r.refuted_internal,
         "unrefuted_at_limit": r.unrefuted_at_limit,
         "seed_local_solves": r.seed_local_solves,
+        "checked_ahead": r.checked_ahead,
         "seconds": {
             "precompute": r.seconds.precompute,
             "search": r.seconds.search,
