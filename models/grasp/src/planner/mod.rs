@@ -152,8 +152,8 @@ impl Default for PlanOptions {
     }
 }
 
-/// The default of [`PlanOptions::tuple_limit`]: a million sets, which take
-/// about a second to list at P = 100, K = 3 (161,700 sets).
+/// The default of [`PlanOptions::tuple_limit`]: a million sets (P = 100,
+/// K = 3 has 161,700, listed with the rest of the precompute in 0.4 s).
 pub const DEFAULT_TUPLE_LIMIT: u64 = 1_000_000;
 
 /// The default of [`PlanOptions::refute_min_tuples`].
