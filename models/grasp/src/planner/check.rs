@@ -78,11 +78,7 @@ impl Search<'_> {
     /// The check of the leaf whose samples are `tuple` (finger order),
     /// without a warm start.
     fn check_tuple(&self, tuple: &[usize]) -> Result<IkOutcome, String> {
-        let targets: Vec<FingerTarget> = tuple
-            .iter()
-            .map(|&i| FingerTarget::Point(self.contact(i)))
-            .collect();
-        self.check_targets(&targets, Some(tuple), None)
+        self.check_targets(&self.point_targets(tuple), Some(tuple), None)
     }
 
     /// The samples of leaf BBNode `b`, finger order.
@@ -220,9 +216,7 @@ impl Search<'_> {
                 if tuple == own || !timeless || done {
                     continue;
                 }
-                let leaves: Option<Vec<usize>> =
-                    tuple.iter().map(|&i| self.tree.leaf_of(i)).collect();
-                if leaves.is_some_and(|l| !self.out_of_reach(&l)) {
+                if self.tuple_in_reach(&tuple) {
                     ahead.push(tuple);
                     if ahead.len() == count {
                         return ahead;

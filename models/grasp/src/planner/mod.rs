@@ -460,6 +460,20 @@ impl Search<'_> {
         false
     }
 
+    /// The targets of a leaf tuple (one sample per finger).
+    fn point_targets(&self, tuple: &[usize]) -> Vec<crate::ik::FingerTarget> {
+        tuple
+            .iter()
+            .map(|&i| crate::ik::FingerTarget::Point(self.contact(i)))
+            .collect()
+    }
+
+    /// The reach test of [`Search::out_of_reach`] at a leaf tuple: whether it may pass.
+    fn tuple_in_reach(&self, tuple: &[usize]) -> bool {
+        let leaves: Option<Vec<usize>> = tuple.iter().map(|&i| self.tree.leaf_of(i)).collect();
+        leaves.is_some_and(|l| !self.out_of_reach(&l))
+    }
+
     /// Whether a BBNode may hold a canonical tuple: one whose first finger's
     /// sample is below every other finger's (always true without symmetry).
     fn may_be_canonical(&self, nodes: &[usize]) -> bool {

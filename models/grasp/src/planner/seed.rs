@@ -19,7 +19,6 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::ik::FingerTarget;
 use crate::local::solve_local;
 use crate::{Contact, GraspError, IkAnswer};
 
@@ -51,9 +50,7 @@ impl Search<'_> {
                 break;
             }
             for tuple in list.assignments(position, &root, self.cyclic) {
-                let leaves: Option<Vec<usize>> =
-                    tuple.iter().map(|&i| self.tree.leaf_of(i)).collect();
-                if leaves.is_some_and(|l| !self.out_of_reach(&l)) {
+                if self.tuple_in_reach(&tuple) {
                     tuples.push((list.q1_at(position), tuple));
                 }
             }
@@ -69,10 +66,7 @@ impl Search<'_> {
             let answers: Vec<Result<Option<IkAnswer>, GraspError>> = batch
                 .par_iter()
                 .map(|(_, tuple)| {
-                    let targets: Vec<FingerTarget> = tuple
-                        .iter()
-                        .map(|&i| FingerTarget::Point(this.contact(i)))
-                        .collect();
+                    let targets = this.point_targets(tuple);
                     solve_local(this.gripper, &targets, Some(this.object), None, &local)
                 })
                 .collect();
