@@ -300,7 +300,7 @@ impl TupleList {
 mod tests {
     use super::*;
     use crate::metric::search_directions;
-    use crate::{sample_surface, Object, SampleOptions};
+    use crate::{sample_surface, SampleOptions};
 
     fn setup(
         points: usize,
@@ -325,7 +325,6 @@ mod tests {
         let space = WrenchSpace::new(object.centroid, object.r_max, 0.7).unwrap();
         let dirs = search_directions(64);
         let table = SupportTable::new(&space, &contacts, &dirs);
-        let _: &Object = &object;
         (table, KdTree::build(&samples.points), contacts, space, dirs)
     }
 
