@@ -139,19 +139,7 @@ pub fn solve_node_ik(
         ));
     }
     let clock = Instant::now();
-    let mut outcome = IkOutcome {
-        answer: None,
-        exact: false,
-        local_hit: false,
-        micp_solves: 0,
-        collisions_added: 0,
-        binaries: 0,
-        seconds: 0.0,
-        micp_seconds: 0.0,
-        unresolved: None,
-        node_limited: false,
-        collisions_unchecked: false,
-    };
+    let mut outcome = IkOutcome::nothing_run();
     let local = request.local.clone().map(|l| LocalOptions {
         eps: request.ik.eps,
         ..l
@@ -262,6 +250,26 @@ pub fn solve_node_ik(
         ));
     }
     Ok(outcome)
+}
+
+impl IkOutcome {
+    /// No answer and nothing solved: the outcome of a check that proves
+    /// infeasibility before any solve (e.g. [`crate::reach`]).
+    pub fn nothing_run() -> IkOutcome {
+        IkOutcome {
+            answer: None,
+            exact: false,
+            local_hit: false,
+            micp_solves: 0,
+            collisions_added: 0,
+            binaries: 0,
+            seconds: 0.0,
+            micp_seconds: 0.0,
+            unresolved: None,
+            node_limited: false,
+            collisions_unchecked: false,
+        }
+    }
 }
 
 /// An MICP answer as it is reconstructed from the grid (its residuals

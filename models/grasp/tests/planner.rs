@@ -349,3 +349,61 @@ fn exact_bounds_the_seed_and_fewer_refutations_change_the_work_not_the_optimum()
     );
     assert!(every.refuted_internal >= default.refuted_internal);
 }
+
+/// The Barrett hand's pairwise reach refuses tuples without an MICP and
+/// proves the same: on the prism at P = 8, N = 2 (every leaf checked, no
+/// refutations, no local solve, so that every tuple meets the MICP) both
+/// plans prove that no grasp exists, the one with the reach from fewer
+/// checks. The 3-finger gripper's pairs are not tabled: there it changes
+/// nothing at all.
+#[test]
+fn the_pair_reach_changes_the_checks_not_the_proof() {
+    let object = Object::load(mixcone_grasp::objects::path("prism.obj"), 1.0).unwrap();
+    let barrett = Gripper::builtin("barrett").unwrap();
+    let options = PlanOptions {
+        points: 8,
+        cells: 2,
+        local: false,
+        refute_min_tuples: usize::MAX,
+        reach_cells: 1 << 16,
+        threads: 1,
+        ..Default::default()
+    };
+    let with = plan(&object, &barrett, &options, &mut ()).unwrap();
+    let without = plan(
+        &object,
+        &barrett,
+        &PlanOptions {
+            pair_reach: false,
+            ..options.clone()
+        },
+        &mut (),
+    )
+    .unwrap();
+    assert_eq!(without.status, PlanStatus::Infeasible);
+    assert_eq!(with.status, PlanStatus::Infeasible);
+    assert!(with.reach_refused > 0 && without.reach_refused == 0);
+    assert!(
+        with.kinematics_checks < without.kinematics_checks,
+        "{} checks with the reach, {} without",
+        with.kinematics_checks,
+        without.kinematics_checks
+    );
+    let (object, three, small) = small_case();
+    let a = plan(&object, &three, &small, &mut ()).unwrap();
+    let b = plan(
+        &object,
+        &three,
+        &PlanOptions {
+            pair_reach: false,
+            ..small
+        },
+        &mut (),
+    )
+    .unwrap();
+    assert_eq!(a.reach_refused, 0);
+    assert_eq!(
+        (a.nodes, a.kinematics_checks, a.grasps[0].samples.clone()),
+        (b.nodes, b.kinematics_checks, b.grasps[0].samples.clone())
+    );
+}

@@ -49,7 +49,7 @@ use crate::metric::search_directions;
 use crate::rng::SplitMix64;
 use crate::{
     sample_surface, Contact, Grasp, GraspError, Gripper, IkAnswer, IkOptions, LocalOptions,
-    MicpAlgorithm, Object, PlanOptions, SampleOptions, SurfaceSamples, WrenchSpace,
+    MicpAlgorithm, Object, PairReach, PlanOptions, SampleOptions, SurfaceSamples, WrenchSpace,
 };
 use auto_grasp::{close, closing_motions, Closing};
 use schedule::{accept, neighbour, temperature, Variable};
@@ -94,6 +94,11 @@ pub struct AnnealOptions {
     /// starts after it, and a check under way stops when it is spent (that
     /// check is unresolved, never infeasible).
     pub check_time_limit: Option<f64>,
+    /// The check tests the gripper's pairwise reach first, as the planner's
+    /// does ([`PlanOptions::pair_reach`]).
+    pub pair_reach: bool,
+    /// Joint grid cells of the pairwise reach ([`PlanOptions::reach_cells`]).
+    pub reach_cells: usize,
 }
 
 impl Default for AnnealOptions {
@@ -122,6 +127,8 @@ impl AnnealOptions {
             algorithm: plan.algorithm,
             micp_time_limit: plan.micp_time_limit,
             check_time_limit: None,
+            pair_reach: plan.pair_reach,
+            reach_cells: plan.reach_cells,
         }
     }
 }
@@ -472,6 +479,15 @@ fn check_candidates(
         })
         .collect();
     scored.sort_by(|p, q| q.0.total_cmp(&p.0).then_with(|| p.1.cmp(&q.1)));
+    let reach = if options.pair_reach {
+        Some(PairReach::shared(
+            a.gripper,
+            options.eps,
+            options.reach_cells,
+        )?)
+    } else {
+        None
+    };
     let (mut checked, mut unresolved, mut micp_solves) = (0, 0, 0);
     for (q1_search, tuple, at) in scored {
         if let Some(budget) = options.check_time_limit {
@@ -482,6 +498,11 @@ fn check_candidates(
             request.time_budget = Some(left);
         }
         let contacts: Vec<Contact> = tuple.iter().map(|&i| a.contact(i)).collect();
+        if reach.as_ref().is_some_and(|r| !r.admits(&contacts)) {
+            // no exact configuration reaches them (crate::reach)
+            checked += 1;
+            continue;
+        }
         let targets: Vec<FingerTarget> = contacts.iter().map(|&c| FingerTarget::Point(c)).collect();
         let outcome = solve_node_ik(a.gripper, Some(a.object), &targets, &request, Some(&at))?;
         checked += 1;

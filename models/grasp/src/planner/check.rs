@@ -98,6 +98,12 @@ impl Search<'_> {
         tuple: Option<&[usize]>,
         warm: Option<&IkAnswer>,
     ) -> Result<IkOutcome, String> {
+        if let (Some(t), Some(reach)) = (tuple, &self.pair_reach) {
+            if !reach.admits(t) {
+                // no exact configuration reaches these samples (reach.rs)
+                return Ok(IkOutcome::nothing_run());
+            }
+        }
         let mut request = self.request.clone();
         let leaf = tuple.is_some();
         // an internal BBNode's check only has to refute
@@ -188,9 +194,17 @@ impl Search<'_> {
             return true;
         };
         let most = self.refute_min_tuples;
+        // at most one tuple per choice of a sample in each node
+        let capacity = self.bb[c]
+            .nodes
+            .iter()
+            .map(|&n| self.tree.nodes[n].members.len())
+            .try_fold(1usize, |p, m| p.checked_mul(m))
+            .unwrap_or(usize::MAX);
         most == 0
-            || list.count_above(&self.bb[c].nodes, self.bb[c].scan, self.cyclic, floor, most)
-                >= most
+            || capacity >= most
+                && list.count_above(&self.bb[c].nodes, self.bb[c].scan, self.cyclic, floor, most)
+                    >= most
     }
 
     /// Up to `count` leaf tuples listed after leaf `b`'s, with Q1 above

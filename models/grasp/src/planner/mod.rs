@@ -36,6 +36,7 @@ mod tuples;
 
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::sync::Arc;
 use std::time::Instant;
 
 use nalgebra::{Rotation3, Vector3};
@@ -45,7 +46,8 @@ use crate::ik_solve::{IkOutcome, IkRequest};
 use crate::metric::search_directions;
 use crate::{
     sample_surface, Contact, GraspError, Gripper, IkAnswer, IkOptions, KdTree, LocalOptions,
-    MicpAlgorithm, NodeBounds, Object, SampleOptions, SurfaceSamples, WrenchSpace,
+    MicpAlgorithm, NodeBounds, Object, PairReach, SampleOptions, SampleReach, SurfaceSamples,
+    WrenchSpace,
 };
 
 /// The planner's options; the defaults are the paper's (P = 100, N = 8, S = 8, eps = 0.05, Q1).
@@ -122,6 +124,18 @@ pub struct PlanOptions {
     /// one, as in the seed paper's Algorithm 2). A refutation costs several
     /// leaf checks and may fail; fewer tuples are cheaper to check as leaves.
     pub refute_min_tuples: usize,
+    /// Test every leaf tuple against the gripper's pairwise reach first
+    /// ([`crate::reach`]): a necessary condition of the exact kinematics on
+    /// each pair of contacts (their distance and the angles of their
+    /// normals), which refuses a tuple without an MICP. With the tuple list,
+    /// BBNode bounds count refused tuples out. It refuses no exact grasp,
+    /// only relaxation answers of the MICP that no configuration realises.
+    /// Pairs of fingers over more than four joints are not tabled (the
+    /// 3-finger gripper's), so there it changes nothing.
+    pub pair_reach: bool,
+    /// Joint grid cells per pair of fingers of the pairwise reach
+    /// ([`crate::ReachOptions::cells`]); fewer build faster and refuse less.
+    pub reach_cells: usize,
 }
 
 impl Default for PlanOptions {
@@ -148,6 +162,8 @@ impl Default for PlanOptions {
             tuple_limit: DEFAULT_TUPLE_LIMIT,
             seed_tuples: DEFAULT_SEED_TUPLES,
             refute_min_tuples: DEFAULT_REFUTE_MIN_TUPLES,
+            pair_reach: true,
+            reach_cells: crate::reach::DEFAULT_REACH_CELLS,
         }
     }
 }
@@ -307,6 +323,10 @@ pub struct PlanResult {
     pub seed_local_solves: u64,
     /// Leaf checks run ahead on spare threads (each also in `kinematics_checks`).
     pub checked_ahead: u64,
+    /// Sets of samples the pairwise reach ([`PlanOptions::pair_reach`])
+    /// left out of the tuple list: no ordering of them passes. (Without the
+    /// list, the leaves it refuses count in `cut_by_kinematics`.)
+    pub reach_refused: u64,
     /// Seconds per phase.
     pub seconds: PhaseSeconds,
     /// Incumbent and bound over nodes and time.
@@ -363,6 +383,10 @@ struct Search<'a> {
     table: tuples::SupportTable,
     /// Every set of K samples by Q1, for exact bounds (`tuple_limit`).
     tuples: Option<tuples::TupleList>,
+    /// The gripper's pairwise reach on the samples (`pair_reach`).
+    pair_reach: Option<Arc<SampleReach>>,
+    /// Sets the pairwise reach left out of the list.
+    reach_refused: u64,
     /// Leaf tuples whose local solve failed in the seed.
     local_failed: HashSet<Vec<usize>>,
     /// Leaf checks run ahead on spare threads, by tuple, until the search
@@ -532,8 +556,22 @@ pub fn plan(
     let k = gripper.fingertips.len();
     let dirs = search_directions(options.metric_directions);
     let table = tuples::SupportTable::new(&space, &samples.contacts(), &dirs);
-    let list =
-        tuples::TupleList::build(&table, &tree, samples.points.len(), k, options.tuple_limit);
+    let pair_reach = if options.pair_reach {
+        let reach = PairReach::shared(gripper, options.eps, options.reach_cells)?;
+        reach
+            .refuses_anything()
+            .then(|| Arc::new(reach.over(&samples.contacts())))
+    } else {
+        None
+    };
+    let list = tuples::TupleList::build(
+        &table,
+        &tree,
+        samples.points.len(),
+        k,
+        options.tuple_limit,
+        pair_reach.clone(),
+    );
     let mut s = Search {
         gripper,
         object,
@@ -542,7 +580,9 @@ pub fn plan(
         samples,
         space,
         table,
+        reach_refused: list.as_ref().map_or(0, |l| l.refused_sets()),
         tuples: list,
+        pair_reach,
         local_failed: HashSet::new(),
         checked_ahead: HashMap::new(),
         leaves_checked: HashSet::new(),
@@ -783,6 +823,7 @@ pub fn plan(
         unrefuted_at_limit: s.result_counts.unrefuted_at_limit,
         seed_local_solves: s.result_counts.seed_local_solves,
         checked_ahead: s.result_counts.checked_ahead,
+        reach_refused: s.reach_refused,
         seconds: s.seconds,
         history,
         samples: s.samples,

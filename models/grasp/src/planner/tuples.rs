@@ -18,9 +18,11 @@
 //! [`SCAN_BUDGET`] sets, and then bounds by the Q1 of the set it stopped at
 //! (every later set is no better).
 
+use std::sync::Arc;
+
 use rayon::prelude::*;
 
-use crate::{Contact, KdTree, WrenchSpace};
+use crate::{Contact, KdTree, SampleReach, WrenchSpace};
 
 /// Sets one scan looks at before it settles for the Q1 of the next one as bound.
 pub(super) const SCAN_BUDGET: usize = 4096;
@@ -70,6 +72,31 @@ pub(super) struct TupleList {
     members: Vec<u32>,
     /// Per KD-tree node, its samples as a bit set.
     in_node: Vec<Vec<u64>>,
+    /// Only orderings whose every pair of samples the gripper may reach
+    /// together count (`PlanOptions::pair_reach`).
+    reach: Option<Arc<SampleReach>>,
+    /// Sets left out because no ordering of them passes `reach`.
+    refused: u64,
+}
+
+/// Whether some ordering of `set` (one sample per finger) passes `reach`:
+/// depth-first over the fingers, each partial ordering checked.
+fn orderable(reach: &SampleReach, set: &[usize], tuple: &mut Vec<usize>) -> bool {
+    if tuple.len() == set.len() {
+        return true;
+    }
+    for &sample in set {
+        if tuple.contains(&sample) {
+            continue;
+        }
+        tuple.push(sample);
+        let done = reach.admits_partial(tuple) && orderable(reach, set, tuple);
+        tuple.pop();
+        if done {
+            return true;
+        }
+    }
+    false
 }
 
 /// What a scan found for a BBNode.
@@ -93,13 +120,15 @@ fn binomial(p: usize, k: usize) -> Option<u64> {
 
 impl TupleList {
     /// The list over `table`'s samples, or `None` when there are more than
-    /// `limit` sets (or fewer samples than fingers).
+    /// `limit` sets (or fewer samples than fingers). With `reach`, sets
+    /// without an ordering that passes it are left out.
     pub(super) fn build(
         table: &SupportTable,
         tree: &KdTree,
         points: usize,
         k: usize,
         limit: u64,
+        reach: Option<Arc<SampleReach>>,
     ) -> Option<TupleList> {
         if k == 0 || points < k || points > u32::MAX as usize {
             return None;
@@ -115,11 +144,17 @@ impl TupleList {
             if set[k - 1] >= points {
                 return out;
             }
+            let mut tuple = Vec::with_capacity(k);
             loop {
-                out.push((
-                    table.q1(&set),
-                    set.iter().map(|&i| i as u32).collect::<Vec<u32>>(),
-                ));
+                if reach
+                    .as_deref()
+                    .is_none_or(|r| orderable(r, &set, &mut tuple))
+                {
+                    out.push((
+                        table.q1(&set),
+                        set.iter().map(|&i| i as u32).collect::<Vec<u32>>(),
+                    ));
+                }
                 // the next combination with the same first sample
                 let mut j = k - 1;
                 while j > 0 && set[j] == points - k + j {
@@ -155,9 +190,16 @@ impl TupleList {
         Some(TupleList {
             k,
             q1: sets.iter().map(|s| s.0).collect(),
+            refused: count - sets.len() as u64,
             members: sets.into_iter().flat_map(|s| s.1).collect(),
             in_node,
+            reach,
         })
+    }
+
+    /// Sets left out by the pairwise reach.
+    pub(super) fn refused_sets(&self) -> u64 {
+        self.refused
     }
 
     /// How many sets are listed.
@@ -235,7 +277,9 @@ impl TupleList {
                 continue;
             }
             tuple.push(sample);
-            self.assign(set, nodes, cyclic, finger + 1, tuple, found, most);
+            if self.reach.as_ref().is_none_or(|r| r.admits_partial(tuple)) {
+                self.assign(set, nodes, cyclic, finger + 1, tuple, found, most);
+            }
             tuple.pop();
         }
     }
@@ -344,7 +388,7 @@ mod tests {
     #[test]
     fn the_list_holds_every_set_once_best_first() {
         let (table, tree, _, _, _) = setup(9);
-        let list = TupleList::build(&table, &tree, 9, 3, 1000).unwrap();
+        let list = TupleList::build(&table, &tree, 9, 3, 1000, None).unwrap();
         assert_eq!(list.len(), 84);
         let mut seen: Vec<Vec<usize>> = (0..list.len()).map(|p| list.set(p).collect()).collect();
         assert!((1..list.len()).all(|p| list.q1_at(p - 1) >= list.q1_at(p)));
@@ -355,13 +399,60 @@ mod tests {
         seen.sort();
         seen.dedup();
         assert_eq!(seen.len(), 84);
-        assert!(TupleList::build(&table, &tree, 9, 3, 83).is_none());
+        assert!(TupleList::build(&table, &tree, 9, 3, 83, None).is_none());
     }
 
     #[test]
     fn a_scan_finds_the_best_tuple_a_bbnode_holds() {
         let (table, tree, _, _, _) = setup(10);
-        let list = TupleList::build(&table, &tree, 10, 3, 1000).unwrap();
+        let list = TupleList::build(&table, &tree, 10, 3, 1000, None).unwrap();
+        scans_match_brute_force(&table, &tree, &list, None);
+    }
+
+    /// With the Barrett hand's pairwise reach, sets without an ordering it
+    /// admits leave the list, and scans count only admitted tuples.
+    #[test]
+    fn with_the_pair_reach_a_scan_finds_the_best_admitted_tuple() {
+        let (table, tree, contacts, _, _) = setup(10);
+        let hand = crate::Gripper::builtin("barrett").unwrap();
+        let options = crate::ReachOptions {
+            cells: 1 << 15,
+            ..Default::default()
+        };
+        let reach = Arc::new(
+            crate::PairReach::new(&hand, 0.05, &options)
+                .unwrap()
+                .over(&contacts),
+        );
+        let list = TupleList::build(&table, &tree, 10, 3, 1000, Some(reach.clone())).unwrap();
+        assert_eq!(list.len() as u64 + list.refused_sets(), 120);
+        let ordered = |admitted: bool| {
+            let all =
+                (0..10).flat_map(|i| (0..10).flat_map(move |j| (0..10).map(move |k| [i, j, k])));
+            all.filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+                .filter(|t| reach.admits(t) == admitted)
+                .count()
+        };
+        assert!(
+            ordered(true) > 0 && ordered(false) > 0,
+            "the reach refuses some tuples, not all"
+        );
+        for p in 0..list.len() {
+            let set: Vec<usize> = list.set(p).collect();
+            assert!(
+                !list.assignments(p, &[0, 0, 0], false).is_empty(),
+                "{set:?}"
+            );
+        }
+        scans_match_brute_force(&table, &tree, &list, Some(&reach));
+    }
+
+    fn scans_match_brute_force(
+        table: &SupportTable,
+        tree: &KdTree,
+        list: &TupleList,
+        reach: Option<&SampleReach>,
+    ) {
         // BBNodes of every combination of KD nodes of depth at most 2
         let shallow: Vec<usize> = (0..tree.nodes.len())
             .filter(|&n| tree.nodes[n].depth <= 2)
@@ -379,6 +470,9 @@ mod tests {
                             for &j in &tree.nodes[b].members {
                                 for &k in &tree.nodes[c].members {
                                     if i == j || j == k || i == k || (cyclic && (i > j || i > k)) {
+                                        continue;
+                                    }
+                                    if reach.is_some_and(|r| !r.admits(&[i, j, k])) {
                                         continue;
                                     }
                                     let q = table.q1(&[i, j, k]);
@@ -407,6 +501,7 @@ mod tests {
                             let held = list.assignments(s.next, &nodes, cyclic);
                             assert!(!held.is_empty());
                             for t in held {
+                                assert!(reach.is_none_or(|r| r.admits(&t)));
                                 assert!(t
                                     .iter()
                                     .zip(&nodes)

@@ -101,6 +101,13 @@ struct SpaceArgs {
     /// Skips the local exact solve before each MICP.
     #[arg(long)]
     no_local: bool,
+    /// Skips the pairwise reach test of leaf tuples (an exact necessary
+    /// condition that refuses a tuple without an MICP).
+    #[arg(long)]
+    no_pair_reach: bool,
+    /// Joint grid cells per pair of fingers of the pairwise reach (finer: slower to build, refuses more).
+    #[arg(long, default_value_t = mixcone_grasp::reach::DEFAULT_REACH_CELLS)]
+    reach_cells: usize,
 }
 
 impl SpaceArgs {
@@ -115,6 +122,8 @@ impl SpaceArgs {
             mu: self.mu,
             local: !self.no_local,
             algorithm: algorithm(self.backend),
+            pair_reach: !self.no_pair_reach,
+            reach_cells: self.reach_cells,
             ..Default::default()
         }
     }

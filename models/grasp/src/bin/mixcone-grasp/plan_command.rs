@@ -88,6 +88,7 @@ pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
         "unrefuted_at_limit": r.unrefuted_at_limit,
         "seed_local_solves": r.seed_local_solves,
         "checked_ahead": r.checked_ahead,
+        "reach_refused": r.reach_refused,
         "seconds": {
             "precompute": r.seconds.precompute,
             "search": r.seconds.search,
