@@ -97,9 +97,14 @@ proptest! {
         let x = m.continuous(-100.0, 100.0).unwrap();
         let y = m.add_piecewise_linear(x, &xs, ys).unwrap();
         m.add(x.equals(x0)).unwrap();
-        // f(x0) by hand
-        let seg = (0..n - 1).find(|&i| x0 <= xs[i + 1]).unwrap_or(n - 2);
-        let f = ys[seg] + (x0 - xs[seg]) / (xs[seg + 1] - xs[seg]) * (ys[seg + 1] - ys[seg]);
+        // the interpolant by hand
+        let f = |x: f64| {
+            let seg = (0..n - 1).find(|&i| x <= xs[i + 1]).unwrap_or(n - 2);
+            ys[seg] + (x - xs[seg]) / (xs[seg + 1] - xs[seg]) * (ys[seg + 1] - ys[seg])
+        };
+        // the solver meets rows to its feasibility tolerance (about 1e-7),
+        // which a slope or the sum over the weights can grow tenfold
+        let scale = 1.0 + ys.iter().fold(0.0f64, |a, y| a.max(y.abs()));
         for maximise in [false, true] {
             if maximise { m.maximize(y).unwrap() } else { m.minimize(y).unwrap() }
             let opts = EncodingOptions { sos: enc_kind, ..Default::default() };
@@ -107,7 +112,10 @@ proptest! {
                 .solve_with_encoding(&mixcone_highs::HighsBackend::default(), &Default::default(), &opts)
                 .unwrap();
             prop_assert_eq!(s.status, Status::Optimal);
-            prop_assert!((s.value(y).unwrap() - f).abs() < 1e-6, "y = {:?}, f = {}", s.value(y), f);
+            let xv = s.value(x).unwrap();
+            prop_assert!((xv - x0).abs() < 1e-6, "x = {xv}, x0 = {x0}");
+            let yv = s.value(y).unwrap();
+            prop_assert!((yv - f(xv)).abs() < 1e-6 * scale, "y = {yv}, f(x) = {}", f(xv));
             prop_assert!(s.check.is_feasible());
         }
     }
