@@ -79,6 +79,10 @@ pub struct IkOutcome {
     /// ([`IkRequest::refute_only`]): it proves only that the MICP without
     /// collision rows is feasible.
     pub collisions_unchecked: bool,
+    /// The joint reach ([`crate::joint_reach`]) proved the targets out of
+    /// reach before any solve (`answer` is `None`).
+    #[serde(default)]
+    pub joint_refused: bool,
 }
 
 impl IkOutcome {
@@ -268,6 +272,7 @@ impl IkOutcome {
             unresolved: None,
             node_limited: false,
             collisions_unchecked: false,
+            joint_refused: false,
         }
     }
 }

@@ -89,11 +89,11 @@ const MAX_SPLITS: usize = 16;
 /// The four rigid-motion invariants of two contacts: distance, angle
 /// between the normals, angle of each normal to the line towards the other.
 #[derive(Clone, Copy, Debug)]
-struct Invariants {
-    distance: f64,
-    normals: f64,
-    first: f64,
-    second: f64,
+pub(crate) struct Invariants {
+    pub(crate) distance: f64,
+    pub(crate) normals: f64,
+    pub(crate) first: f64,
+    pub(crate) second: f64,
 }
 
 fn angle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
@@ -105,7 +105,12 @@ fn angle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
 }
 
 impl Invariants {
-    fn of(pa: &Point3<f64>, na: &Vector3<f64>, pb: &Point3<f64>, nb: &Vector3<f64>) -> Self {
+    pub(crate) fn of(
+        pa: &Point3<f64>,
+        na: &Vector3<f64>,
+        pb: &Point3<f64>,
+        nb: &Vector3<f64>,
+    ) -> Self {
         let v = pb - pa;
         Invariants {
             distance: v.norm(),
@@ -407,7 +412,7 @@ impl SampleReach {
 
 /// Per dof, how far a finger's tip can move and its normal turn per radian
 /// of that dof (the Lipschitz bounds of the module doc).
-fn lipschitz(gripper: &Gripper, f: usize) -> (Vec<f64>, Vec<f64>) {
+pub(crate) fn lipschitz(gripper: &Gripper, f: usize) -> (Vec<f64>, Vec<f64>) {
     let dofs = gripper.dofs.len();
     let (mut position, mut normal) = (vec![0.0; dofs], vec![0.0; dofs]);
     let mut below = Vector3::from(gripper.fingertips[f].point).norm();

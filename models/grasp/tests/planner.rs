@@ -367,6 +367,7 @@ fn the_pair_reach_changes_the_checks_not_the_proof() {
         refute_min_tuples: usize::MAX,
         reach_cells: 1 << 16,
         threads: 1,
+        joint_reach: false,
         ..Default::default()
     };
     let with = plan(&object, &barrett, &options, &mut ()).unwrap();
@@ -402,6 +403,58 @@ fn the_pair_reach_changes_the_checks_not_the_proof() {
     )
     .unwrap();
     assert_eq!(a.reach_refused, 0);
+    assert_eq!(
+        (a.nodes, a.kinematics_checks, a.grasps[0].samples.clone()),
+        (b.nodes, b.kinematics_checks, b.grasps[0].samples.clone())
+    );
+}
+
+/// The joint reach of all fingertips refuses leaves without an MICP and
+/// proves the same: on the Barrett hand's small prism case above both
+/// plans prove that no grasp exists, the one with the joint reach from
+/// fewer MICP solves. The 3-finger gripper's fingertips move more dofs
+/// than the test bisects: there it changes nothing at all.
+#[test]
+fn the_joint_reach_changes_the_solves_not_the_proof() {
+    let barrett = Gripper::builtin("barrett").unwrap();
+    let options = PlanOptions {
+        points: 8,
+        cells: 2,
+        local: false,
+        refute_min_tuples: usize::MAX,
+        reach_cells: 1 << 16,
+        threads: 1,
+        ..Default::default()
+    };
+    let without_joint = PlanOptions {
+        joint_reach: false,
+        ..options.clone()
+    };
+    let small = Object::load(mixcone_grasp::objects::path("prism.obj"), 1.0).unwrap();
+    let with = plan(&small, &barrett, &options, &mut ()).unwrap();
+    let without = plan(&small, &barrett, &without_joint, &mut ()).unwrap();
+    assert_eq!(with.status, PlanStatus::Infeasible);
+    assert_eq!(without.status, PlanStatus::Infeasible);
+    assert!(with.joint_refused > 0 && without.joint_refused == 0);
+    assert!(
+        with.micp_solves < without.micp_solves,
+        "{} MICP solves with the joint reach, {} without",
+        with.micp_solves,
+        without.micp_solves
+    );
+    let (object, three, small) = small_case();
+    let a = plan(&object, &three, &small, &mut ()).unwrap();
+    let b = plan(
+        &object,
+        &three,
+        &PlanOptions {
+            joint_reach: false,
+            ..small
+        },
+        &mut (),
+    )
+    .unwrap();
+    assert_eq!(a.joint_refused, 0);
     assert_eq!(
         (a.nodes, a.kinematics_checks, a.grasps[0].samples.clone()),
         (b.nodes, b.kinematics_checks, b.grasps[0].samples.clone())

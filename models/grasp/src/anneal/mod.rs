@@ -48,8 +48,9 @@ use crate::ik_solve::{solve_node_ik, IkRequest};
 use crate::metric::search_directions;
 use crate::rng::SplitMix64;
 use crate::{
-    sample_surface, Contact, Grasp, GraspError, Gripper, IkAnswer, IkOptions, LocalOptions,
-    MicpAlgorithm, Object, PairReach, PlanOptions, SampleOptions, SurfaceSamples, WrenchSpace,
+    sample_surface, Contact, ContactRegion, Grasp, GraspError, Gripper, IkAnswer, IkOptions,
+    JointReach, JointReachOptions, LocalOptions, MicpAlgorithm, Object, PairReach, PlanOptions,
+    SampleOptions, SurfaceSamples, WrenchSpace,
 };
 use auto_grasp::{close, closing_motions, Closing};
 use schedule::{accept, neighbour, temperature, Variable};
@@ -99,6 +100,9 @@ pub struct AnnealOptions {
     pub pair_reach: bool,
     /// Joint grid cells of the pairwise reach ([`PlanOptions::reach_cells`]).
     pub reach_cells: usize,
+    /// The check tests the joint reach of all fingertips first, as the
+    /// planner's does ([`PlanOptions::joint_reach`]).
+    pub joint_reach: bool,
 }
 
 impl Default for AnnealOptions {
@@ -129,6 +133,7 @@ impl AnnealOptions {
             check_time_limit: None,
             pair_reach: plan.pair_reach,
             reach_cells: plan.reach_cells,
+            joint_reach: plan.joint_reach,
         }
     }
 }
@@ -488,6 +493,10 @@ fn check_candidates(
     } else {
         None
     };
+    let joint = options
+        .joint_reach
+        .then(|| JointReach::new(a.gripper, &JointReachOptions::default()))
+        .transpose()?;
     let (mut checked, mut unresolved, mut micp_solves) = (0, 0, 0);
     for (q1_search, tuple, at) in scored {
         if let Some(budget) = options.check_time_limit {
@@ -498,8 +507,14 @@ fn check_candidates(
             request.time_budget = Some(left);
         }
         let contacts: Vec<Contact> = tuple.iter().map(|&i| a.contact(i)).collect();
-        if reach.as_ref().is_some_and(|r| !r.admits(&contacts)) {
-            // no exact configuration reaches them (crate::reach)
+        let regions: Vec<ContactRegion> = contacts
+            .iter()
+            .map(|c| ContactRegion::point(c, options.eps))
+            .collect();
+        if reach.as_ref().is_some_and(|r| !r.admits(&contacts))
+            || joint.as_ref().is_some_and(|j| !j.admits(&regions))
+        {
+            // no exact configuration reaches them (crate::reach, crate::joint_reach)
             checked += 1;
             continue;
         }

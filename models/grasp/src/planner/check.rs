@@ -8,6 +8,11 @@
 //! ancestors are then feasible too; every infeasible BBNode on the way cuts
 //! its subtree.
 //!
+//! Every check first tests the reach tests, which prove infeasibility
+//! without a solve: a leaf's tuple against the pairwise reach
+//! (`crate::reach`), and any BBNode's targets against the joint reach of
+//! all fingertips (`joint.rs`, `crate::joint_reach`).
+//!
 //! A leaf gets the whole check (local solve, MICP, collision loop). An
 //! internal BBNode only serves to cut, so unless
 //! `PlanOptions::internal_collisions` it gets a refutation: the MICP without
@@ -16,12 +21,14 @@
 //! therefore means "not refuted": it stops walks and is not checked again.
 //!
 //! With the tuple list (`tuples.rs`), an internal BBNode holding fewer than
-//! `PlanOptions::refute_min_tuples` tuples above the incumbent is passed
-//! over and stays unknown: checking those tuples as leaves costs less than
-//! a refutation, which may fail. The walk goes on to its parent, which
-//! holds more. On the prism at P = 100, N = 8, refutations of the parents
-//! of leaves (two tuples each) took 2.9 s on average against 0.8 s per leaf
-//! check.
+//! `PlanOptions::refute_min_tuples` tuples above the incumbent, divided by
+//! the share of refutations that succeeded so far, is passed over and stays
+//! unknown: checking those tuples as leaves costs less than a refutation,
+//! which may fail. The walk goes on to its parent, which holds more. On the
+//! prism at P = 100, N = 8, refutations of the parents of leaves (two
+//! tuples each) took 2.9 s on average against 0.8 s per leaf check; on the
+//! torus with the Barrett hand, 2 of 48 refutations succeeded, at 1.3 to
+//! 3 s each against 0.1 to 0.4 s per leaf.
 //!
 //! A check that proves nothing ends the walk, except while the leaf itself
 //! is unproven: then an infeasible BBNode further up can still prove it
@@ -104,6 +111,14 @@ impl Search<'_> {
                 return Ok(IkOutcome::nothing_run());
             }
         }
+        if !self.joint_admits(targets, tuple) {
+            // nor do any joint values reach these targets together
+            // (joint.rs)
+            return Ok(IkOutcome {
+                joint_refused: true,
+                ..IkOutcome::nothing_run()
+            });
+        }
         let mut request = self.request.clone();
         let leaf = tuple.is_some();
         // an internal BBNode's check only has to refute
@@ -116,8 +131,9 @@ impl Search<'_> {
             // deterministic (see PlanOptions::algorithm)
             request.ik.algorithm = MicpAlgorithm::Bnb;
         }
-        if tuple.is_some_and(|t| self.local_failed.contains(t)) {
-            // the seed ran this local solve already (seed.rs)
+        if tuple.is_some_and(|t| !self.leaf_local || self.local_failed.contains(t)) {
+            // the seed ran this local solve already, or found the local
+            // solves of leaves hopeless (seed.rs)
             request.local = None;
         }
         if request.refute_only {
@@ -149,6 +165,9 @@ impl Search<'_> {
             return;
         };
         self.result_counts.micp_solves += outcome.micp_solves as u64;
+        if outcome.joint_refused {
+            self.result_counts.joint_refused += 1;
+        }
         if outcome.local_hit {
             self.result_counts.local_hits += 1;
         }
@@ -186,14 +205,22 @@ impl Search<'_> {
     }
 
     /// Whether refuting internal BBNode `c` may pay: it holds at least
-    /// `refute_min_tuples` tuples above `floor` (the incumbent). Fewer
-    /// cost less to check one by one as leaves than one refutation, which
-    /// may fail.
+    /// `refute_min_tuples / p` tuples above `floor` (the incumbent), with
+    /// `p` the share of refutations so far that succeeded (see
+    /// [`refutation_share`]). Fewer cost less to check one by one as leaves
+    /// than a refutation that succeeds that rarely.
     fn worth_refuting(&self, c: usize, floor: f64) -> bool {
         let Some(list) = &self.tuples else {
             return true;
         };
-        let most = self.refute_min_tuples;
+        if self.refute_min_tuples == 0 {
+            return true;
+        }
+        let share = refutation_share(
+            self.result_counts.refuted_internal,
+            self.result_counts.refutations,
+        );
+        let most = (self.refute_min_tuples as f64 / share).ceil() as usize;
         // at most one tuple per choice of a sample in each node
         let capacity = self.bb[c]
             .nodes
@@ -201,10 +228,9 @@ impl Search<'_> {
             .map(|&n| self.tree.nodes[n].members.len())
             .try_fold(1usize, |p, m| p.checked_mul(m))
             .unwrap_or(usize::MAX);
-        most == 0
-            || capacity >= most
-                && list.count_above(&self.bb[c].nodes, self.bb[c].scan, self.cyclic, floor, most)
-                    >= most
+        capacity >= most
+            && list.count_above(&self.bb[c].nodes, self.bb[c].scan, self.cyclic, floor, most)
+                >= most
     }
 
     /// Up to `count` leaf tuples listed after leaf `b`'s, with Q1 above
@@ -224,7 +250,13 @@ impl Search<'_> {
                 break;
             }
             for tuple in list.assignments(position, &root, self.cyclic) {
-                let timeless = self.request.local.is_none() || self.local_failed.contains(&tuple);
+                let timeless = self.request.local.is_none()
+                    || !self.leaf_local
+                    || self.local_failed.contains(&tuple);
+                if self.joint_refused(&tuple) {
+                    // settled without a solve when the search gets there
+                    continue;
+                }
                 let done =
                     self.checked_ahead.contains_key(&tuple) || self.leaves_checked.contains(&tuple);
                 if tuple == own || !timeless || done {
@@ -250,6 +282,7 @@ impl Search<'_> {
             self.bb[b].feasible = Some(false);
             return Some(false);
         }
+        self.test_joint_ahead(b, floor);
         // the BBNodes of unknown feasibility from the leaf up, below the
         // nearest ancestor known feasible (`top`)
         let mut chain = Vec::new();
@@ -312,6 +345,9 @@ impl Search<'_> {
             }
             for (k, outcome) in outcomes.into_iter().enumerate() {
                 let c = i + k;
+                if c > 0 {
+                    self.result_counts.refutations += 1;
+                }
                 match Self::verdict(outcome) {
                     Checked::Feasible(a) => {
                         // Lemma 5.1: this BBNode and everything above it
@@ -353,6 +389,14 @@ impl Search<'_> {
         }
         self.bb[b].feasible
     }
+}
+
+/// The share of internal BBNode checks that proved their BBNode
+/// infeasible, `refuted` of `tried`, as the rule of succession estimates
+/// it: `(refuted + 1) / (tried + 2)`, one half before any. It counts only
+/// checks the walk applied, so it is the same for every number of threads.
+fn refutation_share(refuted: u64, tried: u64) -> f64 {
+    (refuted as f64 + 1.0) / (tried as f64 + 2.0)
 }
 
 /// One check of a batch: a BBNode of the chain, or a leaf ahead by its tuple.

@@ -31,6 +31,7 @@
 //! status becomes `limit` unless the incumbent beats its bound.
 
 mod check;
+mod joint;
 mod seed;
 mod tuples;
 
@@ -45,9 +46,9 @@ use serde::{Deserialize, Serialize};
 use crate::ik_solve::{IkOutcome, IkRequest};
 use crate::metric::search_directions;
 use crate::{
-    sample_surface, Contact, GraspError, Gripper, IkAnswer, IkOptions, KdTree, LocalOptions,
-    MicpAlgorithm, NodeBounds, Object, PairReach, SampleOptions, SampleReach, SurfaceSamples,
-    WrenchSpace,
+    sample_surface, Contact, GraspError, Gripper, IkAnswer, IkOptions, JointReach,
+    JointReachOptions, KdTree, LocalOptions, MicpAlgorithm, NodeBounds, Object, PairReach,
+    SampleOptions, SampleReach, SurfaceSamples, WrenchSpace,
 };
 
 /// The planner's options; the defaults are the paper's (P = 100, N = 8, S = 8, eps = 0.05, Q1).
@@ -117,12 +118,19 @@ pub struct PlanOptions {
     /// Leaf tuples tried by the local solve, best first, before the search
     /// (with the tuple list; 0: none). The first that passes is the
     /// incumbent from the start; the others go straight to the MICP when
-    /// the search reaches them (`seed.rs`). The optimum is the same.
+    /// the search reaches them (`seed.rs`). When none of them passes, the
+    /// leaves' checks skip the local solve as well and go straight to the
+    /// MICP (whose answers are still polished by it): every leaf check is
+    /// then the same whenever it runs, so spare threads check leaves ahead.
+    /// The optimum is the same.
     pub seed_tuples: usize,
     /// With the tuple list, an internal BBNode is refuted only when it
-    /// holds at least this many tuples with Q1 above the incumbent (0: every
-    /// one, as in the seed paper's Algorithm 2). A refutation costs several
-    /// leaf checks and may fail; fewer tuples are cheaper to check as leaves.
+    /// holds at least this many tuples with Q1 above the incumbent, divided
+    /// by the share of the plan's refutations so far that succeeded (one
+    /// half before any; 0: every one, as in the seed paper's Algorithm 2).
+    /// A refutation costs several leaf checks and may fail; fewer tuples
+    /// are cheaper to check as leaves. The share is counted over the walk's
+    /// applied checks, so the plan is the same for every thread count.
     pub refute_min_tuples: usize,
     /// Test every leaf tuple against the gripper's pairwise reach first
     /// ([`crate::reach`]): a necessary condition of the exact kinematics on
@@ -136,6 +144,13 @@ pub struct PlanOptions {
     /// Joint grid cells per pair of fingers of the pairwise reach
     /// ([`crate::ReachOptions::cells`]); fewer build faster and refuse less.
     pub reach_cells: usize,
+    /// Test every BBNode's contact regions (points at leaves, bounding
+    /// spheres and normal cones above) against the joint reach of all
+    /// fingertips first ([`crate::joint_reach`]): every pair's distance and
+    /// normal angles at the same joint values, by bisection of the joint
+    /// box. A necessary condition of the exact kinematics; a BBNode it
+    /// refuses is infeasible without an MICP.
+    pub joint_reach: bool,
 }
 
 impl Default for PlanOptions {
@@ -164,6 +179,7 @@ impl Default for PlanOptions {
             refute_min_tuples: DEFAULT_REFUTE_MIN_TUPLES,
             pair_reach: true,
             reach_cells: crate::reach::DEFAULT_REACH_CELLS,
+            joint_reach: true,
         }
     }
 }
@@ -319,6 +335,12 @@ pub struct PlanResult {
     pub refuted_internal: u64,
     /// Internal BBNodes whose refutation gave up at `refute_node_limit`.
     pub unrefuted_at_limit: u64,
+    /// Internal BBNode checks (refutations tried; `refuted_internal` of
+    /// them succeeded).
+    pub refutations: u64,
+    /// Kinematics checks the joint reach ([`PlanOptions::joint_reach`])
+    /// proved infeasible without an MICP (each also in `kinematics_checks`).
+    pub joint_refused: u64,
     /// Local solves of the seed before the search ([`PlanOptions::seed_tuples`]).
     pub seed_local_solves: u64,
     /// Leaf checks run ahead on spare threads (each also in `kinematics_checks`).
@@ -387,8 +409,15 @@ struct Search<'a> {
     pair_reach: Option<Arc<SampleReach>>,
     /// Sets the pairwise reach left out of the list.
     reach_refused: u64,
+    /// The joint reach of all fingertips (`joint_reach`; `None` where it
+    /// refuses nothing), and its verdicts on leaf tuples (`joint.rs`).
+    joint_reach: Option<JointReach>,
+    joint_memo: HashMap<Vec<usize>, bool>,
     /// Leaf tuples whose local solve failed in the seed.
     local_failed: HashSet<Vec<usize>>,
+    /// Leaf checks start with the local solve (off once the seed spent
+    /// its whole budget without a hit: `seed.rs`).
+    leaf_local: bool,
     /// Leaf checks run ahead on spare threads, by tuple, until the search
     /// reaches their leaf (`check.rs`).
     checked_ahead: HashMap<Vec<usize>, Result<IkOutcome, String>>,
@@ -420,6 +449,10 @@ struct Search<'a> {
 struct Counts {
     checks: u64,
     refuted_internal: u64,
+    /// Internal BBNode checks applied by the walk (refuted or not).
+    refutations: u64,
+    /// BBNode checks the joint reach settled (infeasible, no MICP).
+    joint_refused: u64,
     unrefuted_at_limit: u64,
     micp_solves: u64,
     local_hits: u64,
@@ -584,6 +617,13 @@ pub fn plan(
         tuples: list,
         pair_reach,
         local_failed: HashSet::new(),
+        joint_reach: options
+            .joint_reach
+            .then(|| JointReach::new(gripper, &JointReachOptions::default()))
+            .transpose()?
+            .filter(JointReach::refuses_anything),
+        joint_memo: HashMap::new(),
+        leaf_local: options.local,
         checked_ahead: HashMap::new(),
         leaves_checked: HashSet::new(),
         refute_min_tuples: options.refute_min_tuples,
@@ -821,6 +861,8 @@ pub fn plan(
         kinematics_checks: s.result_counts.checks,
         refuted_internal: s.result_counts.refuted_internal,
         unrefuted_at_limit: s.result_counts.unrefuted_at_limit,
+        refutations: s.result_counts.refutations,
+        joint_refused: s.result_counts.joint_refused,
         seed_local_solves: s.result_counts.seed_local_solves,
         checked_ahead: s.result_counts.checked_ahead,
         reach_refused: s.reach_refused,

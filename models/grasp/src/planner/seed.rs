@@ -11,6 +11,11 @@
 //! stopped plan its grasp. A tuple whose local solve failed here goes
 //! straight to the MICP when the search reaches it.
 //!
+//! When the whole budget passes without a hit, the leaves' checks skip the
+//! local solve too: on such an object it would fail as often, and without
+//! it a leaf's check no longer depends on a warm start, so spare threads
+//! check leaves ahead (`check.rs`).
+//!
 //! Tuples are tried `threads` at a time; results are read in list order
 //! and stop at the `best`-th grasp, the rest of the batch unread, so the
 //! outcome is the same for every number of threads.
@@ -56,6 +61,11 @@ impl Search<'_> {
             }
         }
         tuples.truncate(budget);
+        let considered = tuples.len();
+        // the joint reach first: a tuple it refuses needs no local solve,
+        // and its verdict is kept for the search (joint.rs)
+        self.test_joint(tuples.iter().map(|(_, t)| t.clone()).collect());
+        tuples.retain(|(_, t)| !self.joint_refused(t));
         let width = self.threads.max(1);
         let mut grasps = Vec::new();
         'batches: for batch in tuples.chunks(width) {
@@ -95,6 +105,11 @@ impl Search<'_> {
             }
         }
         self.seconds.local += clock.elapsed().as_secs_f64();
+        if grasps.is_empty() && considered >= budget {
+            // not one hit in the whole budget: the leaves' local solves
+            // would fail as these did (PlanOptions::seed_tuples)
+            self.leaf_local = false;
+        }
         Ok(grasps)
     }
 }

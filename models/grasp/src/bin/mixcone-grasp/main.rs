@@ -108,6 +108,11 @@ struct SpaceArgs {
     /// Joint grid cells per pair of fingers of the pairwise reach (finer: slower to build, refuses more).
     #[arg(long, default_value_t = mixcone_grasp::reach::DEFAULT_REACH_CELLS)]
     reach_cells: usize,
+    /// Skips the joint reach test of every check (all fingertips' pairs at
+    /// the same joint values, by bisection: an exact necessary condition
+    /// that refuses a BBNode without an MICP).
+    #[arg(long)]
+    no_joint_reach: bool,
 }
 
 impl SpaceArgs {
@@ -124,6 +129,7 @@ impl SpaceArgs {
             algorithm: algorithm(self.backend),
             pair_reach: !self.no_pair_reach,
             reach_cells: self.reach_cells,
+            joint_reach: !self.no_joint_reach,
             ..Default::default()
         }
     }

@@ -85,6 +85,8 @@ pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
         "kinematics_checks": r.kinematics_checks,
         "cut_by_symmetry": r.cut_by_symmetry,
         "refuted_internal": r.refuted_internal,
+        "refutations": r.refutations,
+        "joint_refused": r.joint_refused,
         "unrefuted_at_limit": r.unrefuted_at_limit,
         "seed_local_solves": r.seed_local_solves,
         "checked_ahead": r.checked_ahead,

@@ -1,0 +1,134 @@
+//! The joint reach of all fingertips in the search ([`crate::joint_reach`]):
+//! a verdict per leaf tuple, memoised, computed ahead in parallel batches
+//! for the leaves the best-first search reaches next.
+//!
+//! The test is a pure function of the tuple, so running it ahead or in any
+//! order changes nothing but the time: the plan is the same for every
+//! number of threads.
+
+use rayon::prelude::*;
+
+use crate::ik::FingerTarget;
+use crate::ContactRegion;
+
+use super::Search;
+
+/// Leaf tuples tested at once per thread when the search reaches one not
+/// yet tested.
+const BATCH_PER_THREAD: usize = 8;
+
+/// Most boxes of an internal BBNode's test: its regions are balls and
+/// cones, which refute less often than points, so it gets a sixteenth of a
+/// leaf's budget.
+const INTERNAL_BOX_SHARE: usize = 16;
+
+impl Search<'_> {
+    /// The regions of point contacts `tuple` (finger order).
+    fn point_regions(&self, tuple: &[usize]) -> Vec<ContactRegion> {
+        let eps = self.request.ik.eps;
+        tuple
+            .iter()
+            .map(|&i| ContactRegion::point(&self.contact(i), eps))
+            .collect()
+    }
+
+    /// Whether the joint reach admits the targets of a check: a leaf's
+    /// `tuple` (memoised) or an internal BBNode's regions.
+    pub(super) fn joint_admits(&self, targets: &[FingerTarget], tuple: Option<&[usize]>) -> bool {
+        let Some(reach) = &self.joint_reach else {
+            return true;
+        };
+        match tuple {
+            Some(t) => match self.joint_memo.get(t) {
+                Some(&verdict) => verdict,
+                None => reach.admits(&self.point_regions(t)),
+            },
+            None => {
+                let eps = self.request.ik.eps;
+                let regions: Vec<ContactRegion> =
+                    targets.iter().map(|t| region_of(t, eps)).collect();
+                reach.admits_within(&regions, reach.max_boxes() / INTERNAL_BOX_SHARE)
+            }
+        }
+    }
+
+    /// Tests `tuples` not tested yet, in parallel, and memoises the verdicts.
+    pub(super) fn test_joint(&mut self, tuples: Vec<Vec<usize>>) {
+        let Some(reach) = &self.joint_reach else {
+            return;
+        };
+        let mut todo = tuples;
+        todo.retain(|t| !self.joint_memo.contains_key(t));
+        todo.sort_unstable();
+        todo.dedup();
+        let this = &*self;
+        let verdicts: Vec<bool> = todo
+            .par_iter()
+            .map(|t| reach.admits(&this.point_regions(t)))
+            .collect();
+        self.joint_memo.extend(todo.into_iter().zip(verdicts));
+    }
+
+    /// Before leaf `b`'s check: when its tuple has no verdict yet, tests it
+    /// with the next listed tuples above `floor` (the ones the search
+    /// reaches next), `BATCH_PER_THREAD` per thread.
+    pub(super) fn test_joint_ahead(&mut self, b: usize, floor: f64) {
+        if self.joint_reach.is_none() {
+            return;
+        }
+        let own = self.tuple_of(b);
+        // a tuple checked ahead has its verdict in its outcome (check.rs)
+        let known = |s: &Self, t: &Vec<usize>| {
+            s.joint_memo.contains_key(t) || s.checked_ahead.contains_key(t)
+        };
+        if known(self, &own) {
+            return;
+        }
+        let mut batch = vec![own.clone()];
+        if let Some(list) = &self.tuples {
+            let want = BATCH_PER_THREAD * self.threads.max(1);
+            let root = vec![0; own.len()];
+            let from = self.bb[b].scan;
+            'positions: for position in from..list.len() {
+                if list.q1_at(position) <= floor {
+                    break;
+                }
+                for tuple in list.assignments(position, &root, self.cyclic) {
+                    if !known(self, &tuple) && self.tuple_in_reach(&tuple) {
+                        batch.push(tuple);
+                        if batch.len() >= want {
+                            break 'positions;
+                        }
+                    }
+                }
+            }
+        }
+        self.test_joint(batch);
+    }
+
+    /// Whether the joint reach has refused leaf `tuple` already.
+    pub(super) fn joint_refused(&self, tuple: &[usize]) -> bool {
+        self.joint_memo.get(tuple) == Some(&false)
+    }
+}
+
+/// Where a target lets its finger's contact be, for the joint reach: the
+/// point, or the smallest of a region's spheres with its narrowest cone.
+fn region_of(target: &FingerTarget, eps: f64) -> ContactRegion {
+    match target {
+        FingerTarget::Point(c) => ContactRegion::point(c, eps),
+        FingerTarget::Region { spheres, cones } => {
+            let (centre, radius2) = spheres
+                .iter()
+                .copied()
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .unwrap_or((nalgebra::Point3::origin(), f64::INFINITY));
+            let (axis, eps_prime) = cones
+                .iter()
+                .copied()
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .unwrap_or((nalgebra::Vector3::z(), 4.0));
+            ContactRegion::ball(centre, radius2, axis, eps_prime)
+        }
+    }
+}
