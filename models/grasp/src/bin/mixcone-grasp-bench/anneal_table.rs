@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use mixcone_grasp::{anneal, plan, AnnealOptions, Gripper};
+use mixcone_grasp::{anneal, plan, AnnealOptions};
 
 use crate::{object_at, write_table, ObjectSet, PlanArgs};
 
@@ -18,7 +18,8 @@ pub fn anneal_table(
     iterations: usize,
     out: &str,
 ) -> Result<(), String> {
-    let size = set.size;
+    let grippers = set.load_grippers()?;
+    let (flag, scaled) = set.describe(&grippers);
     let longer = factor > 1.0;
     let mut header = String::from(
         "| object | gripper | plan status | plan Q1 | plan Q1 (search) | plan s | anneal Q1 (search), equal time | steps | s |",
@@ -38,8 +39,8 @@ pub fn anneal_table(
     }
     let mut t = format!(
         "# The planner against the annealing baseline (the seed paper's Figs. 7-8)\n\n\
-         Written by `mixcone-grasp-bench anneal {} --size {size} --factor {factor} --iterations {iterations}` (release build). \
-         Each object scaled to r_max = {size} m. The baseline (GraspIt's simulated annealing with \
+         Written by `mixcone-grasp-bench anneal {} {flag} --factor {factor} --iterations {iterations}` (release build). \
+         {scaled} The baseline (GraspIt's simulated annealing with \
          auto-grasp, `mixcone_grasp::anneal`) searches the planner's restricted space: its contacts \
          snap to the same samples and its candidates pass the same kinematics check. It runs for the \
          plan's total time (equal time){}, then checks its candidates for at most as long again; its \
@@ -66,11 +67,10 @@ pub fn anneal_table(
         })
     };
     for o in &set.objects {
-        let object = object_at(o, size)?;
-        for g in &set.grippers {
-            let gripper = Gripper::named_or_file(g).map_err(|e| e.to_string())?;
+        for (g, gripper) in set.grippers.iter().zip(&grippers) {
+            let object = object_at(o, set.size_for(gripper))?;
             let options = plan_args.options();
-            let p = plan(&object, &gripper, &options, &mut ()).map_err(|e| e.to_string())?;
+            let p = plan(&object, gripper, &options, &mut ()).map_err(|e| e.to_string())?;
             let best = p.grasps.first();
             let mut row = format!(
                 "| {o} | {g} | {} | {} | {} | {:.1} |",
@@ -98,7 +98,7 @@ pub fn anneal_table(
                 });
             }
             for run in runs {
-                let a = anneal(&object, &gripper, &run).map_err(|e| e.to_string())?;
+                let a = anneal(&object, gripper, &run).map_err(|e| e.to_string())?;
                 write!(
                     row,
                     " {} | {} | {:.1} |",

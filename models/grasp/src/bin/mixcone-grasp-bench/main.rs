@@ -126,6 +126,61 @@ struct ObjectSet {
     /// Each object is scaled so that its r_max is this (metres).
     #[arg(long, default_value_t = 0.06)]
     size: f64,
+    /// Instead of `--size`: each object is scaled, per gripper, so that its
+    /// r_max is this times the gripper's mean fingertip reach (0.368 gives
+    /// the 3-finger gripper 0.06 m and the Barrett hand 0.076 m).
+    #[arg(long)]
+    size_per_reach: Option<f64>,
+}
+
+impl ObjectSet {
+    /// The objects' r_max with `gripper` (metres).
+    fn size_for(&self, gripper: &Gripper) -> f64 {
+        match self.size_per_reach {
+            None => self.size,
+            Some(f) => f * mean_tip_reach(gripper),
+        }
+    }
+
+    /// The scale's flag and what it means, for a table's header.
+    fn describe(&self, grippers: &[Gripper]) -> (String, String) {
+        match self.size_per_reach {
+            None => (
+                format!("--size {}", self.size),
+                format!("Each object scaled to r_max = {} m.", self.size),
+            ),
+            Some(f) => {
+                let each: Vec<String> = grippers
+                    .iter()
+                    .map(|g| format!("{} {:.4} m", g.name, self.size_for(g)))
+                    .collect();
+                (
+                    format!("--size-per-reach {f}"),
+                    format!(
+                        "Each object scaled to r_max = {f} times the gripper's mean fingertip reach ({}).",
+                        each.join(", ")
+                    ),
+                )
+            }
+        }
+    }
+
+    /// The grippers by name.
+    fn load_grippers(&self) -> Result<Vec<Gripper>, String> {
+        self.grippers
+            .iter()
+            .map(|g| Gripper::named_or_file(g).map_err(|e| e.to_string()))
+            .collect()
+    }
+}
+
+/// The mean over a gripper's fingers of [`Gripper::tip_reach`].
+fn mean_tip_reach(gripper: &Gripper) -> f64 {
+    let k = gripper.fingertips.len().max(1);
+    (0..gripper.fingertips.len())
+        .map(|f| gripper.tip_reach(f))
+        .sum::<f64>()
+        / k as f64
 }
 
 /// The planner's settings shared by the planner benches.
@@ -204,16 +259,16 @@ fn write_table(out: &str, table: &str) -> Result<(), String> {
 }
 
 fn table3(plan_args: &PlanArgs, set: &ObjectSet, out: &str) -> Result<(), String> {
-    let size = set.size;
+    let grippers = set.load_grippers()?;
+    let (flag, scaled) = set.describe(&grippers);
     let mut t = format!(
-        "# The planner per object (the seed paper's Table III)\n\nWritten by `mixcone-grasp-bench table3 {} --size {size}` (release build). Each object scaled to r_max = {size} m. Status `limit`: stopped by the time limit (Q1 is then the best found, not proven).\n\n| object | gripper | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "# The planner per object (the seed paper's Table III)\n\nWritten by `mixcone-grasp-bench table3 {} {flag}` (release build). {scaled} Status `limit`: stopped by the time limit (Q1 is then the best found, not proven).\n\n| object | gripper | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|\n",
         plan_args.describe()
     );
     for o in &set.objects {
-        let object = object_at(o, size)?;
-        for g in &set.grippers {
-            let gripper = Gripper::named_or_file(g).map_err(|e| e.to_string())?;
-            let row = plan_row(&object, &gripper, &plan_args.options())?;
+        for (g, gripper) in set.grippers.iter().zip(&grippers) {
+            let object = object_at(o, set.size_for(gripper))?;
+            let row = plan_row(&object, gripper, &plan_args.options())?;
             eprintln!("{o} {g}: {row}");
             writeln!(t, "| {o} | {g} | {row}").unwrap();
         }
