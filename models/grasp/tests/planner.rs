@@ -390,23 +390,11 @@ fn the_pair_reach_changes_the_checks_not_the_proof() {
         with.kinematics_checks,
         without.kinematics_checks
     );
-    let (object, three, small) = small_case();
-    let a = plan(&object, &three, &small, &mut ()).unwrap();
-    let b = plan(
-        &object,
-        &three,
-        &PlanOptions {
-            pair_reach: false,
-            ..small
-        },
-        &mut (),
-    )
-    .unwrap();
-    assert_eq!(a.reach_refused, 0);
-    assert_eq!(
-        (a.nodes, a.kinematics_checks, a.grasps[0].samples.clone()),
-        (b.nodes, b.kinematics_checks, b.grasps[0].samples.clone())
-    );
+    let three = three_finger_small_case_unchanged_by(|o| PlanOptions {
+        pair_reach: false,
+        ..o
+    });
+    assert_eq!(three.reach_refused, 0);
 }
 
 /// The joint reach of all fingertips refuses leaves without an MICP and
@@ -442,21 +430,25 @@ fn the_joint_reach_changes_the_solves_not_the_proof() {
         with.micp_solves,
         without.micp_solves
     );
+    let three = three_finger_small_case_unchanged_by(|o| PlanOptions {
+        joint_reach: false,
+        ..o
+    });
+    assert_eq!(three.joint_refused, 0);
+}
+
+/// Plans the 3-finger small case with its options and with `change` made
+/// to them, asserts that both plans are the same (BBNodes, checks, the
+/// optimum's tuple), and returns the first.
+fn three_finger_small_case_unchanged_by(
+    change: impl FnOnce(PlanOptions) -> PlanOptions,
+) -> mixcone_grasp::PlanResult {
     let (object, three, small) = small_case();
     let a = plan(&object, &three, &small, &mut ()).unwrap();
-    let b = plan(
-        &object,
-        &three,
-        &PlanOptions {
-            joint_reach: false,
-            ..small
-        },
-        &mut (),
-    )
-    .unwrap();
-    assert_eq!(a.joint_refused, 0);
+    let b = plan(&object, &three, &change(small), &mut ()).unwrap();
     assert_eq!(
         (a.nodes, a.kinematics_checks, a.grasps[0].samples.clone()),
         (b.nodes, b.kinematics_checks, b.grasps[0].samples.clone())
     );
+    a
 }
