@@ -400,7 +400,7 @@ fn the_pair_reach_changes_the_checks_not_the_proof() {
 /// The joint reach of all fingertips refuses leaves without an MICP and
 /// proves the same: on the Barrett hand's small prism case above both
 /// plans prove that no grasp exists, the one with the joint reach from
-/// fewer MICP solves. The 3-finger gripper's fingertips move more dofs
+/// fewer MICP solves, and the same on one thread and on two. The 3-finger gripper's fingertips move more dofs
 /// than the test bisects: there it changes nothing at all.
 #[test]
 fn the_joint_reach_changes_the_solves_not_the_proof() {
@@ -430,6 +430,9 @@ fn the_joint_reach_changes_the_solves_not_the_proof() {
         with.micp_solves,
         without.micp_solves
     );
+    // its verdicts, memoised and computed in parallel batches, leave the
+    // search the same on any number of threads
+    plans_agree_on_one_thread_and_on_two(&small, &barrett, &options);
     let three = three_finger_small_case_unchanged_by(|o| PlanOptions {
         joint_reach: false,
         ..o
