@@ -31,10 +31,15 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Isometry3, Point3, Unit, UnitQuaternion, Vector3};
 
-use crate::reach::{lipschitz, Invariants};
+use crate::reach::{angle, lipschitz, Invariants};
 use crate::{Contact, GraspError, Gripper};
+
+/// Most dofs and fingers the bisection works with (its boxes are arrays of
+/// this size, so the test allocates nothing per box).
+const MOST_DOFS: usize = 8;
+const MOST_FINGERS: usize = 8;
 
 /// How far [`JointReach`] bisects.
 #[derive(Clone, Debug, PartialEq)]
@@ -48,8 +53,9 @@ pub struct JointReachOptions {
     /// [`crate::ReachOptions::position_slack`]).
     pub position_slack: f64,
     /// Most dofs the fingertips may depend on for the test to run (default
-    /// 4, the Barrett hand's); with more (the 3-finger gripper's nine) the
-    /// bisection would rarely end within the budget, so everything passes.
+    /// 4, the Barrett hand's; at most 8); with more (the 3-finger gripper's
+    /// nine) the bisection would rarely end within the budget, so
+    /// everything passes.
     pub max_dofs: usize,
 }
 
@@ -156,13 +162,102 @@ struct RegionPair {
 /// ```
 #[derive(Clone, Debug)]
 pub struct JointReach {
-    gripper: Gripper,
     options: JointReachOptions,
-    /// The dofs that move some fingertip, ascending.
-    dofs: Vec<usize>,
-    /// Per finger, per dof: how far its tip moves and its normal turns per radian.
+    /// The limits of the dofs that move some fingertip, ascending by dof:
+    /// the root box.
+    root: Vec<(f64, f64)>,
+    /// Per finger: its chain of transforms from the palm to the tip.
+    chains: Vec<TipChain>,
+    /// Per finger, per box dof: how far its tip moves and its normal turns
+    /// per radian.
     position: Vec<Vec<f64>>,
     normal: Vec<Vec<f64>>,
+    /// Per box dof: the fingers it moves, as a bit set.
+    moves_fingers: Vec<u32>,
+    /// Per box dof: how far it moves all the tips per radian.
+    tips_per_radian: Vec<f64>,
+}
+
+/// One joint of a finger's chain: a turn about `axis` by
+/// `offset + multiplier * q[dof]` (`dof` indexes the box), between fixed
+/// transforms.
+#[derive(Clone, Debug)]
+struct Turn {
+    axis: Unit<Vector3<f64>>,
+    dof: usize,
+    multiplier: f64,
+    offset: f64,
+}
+
+/// A fingertip's pose as `fixed[0] * R_0 * fixed[1] * ... * R_n-1 * fixed[n]`,
+/// the fixed parts (joint origins, transforms after the joints, fixed
+/// joints) multiplied out once: the forward kinematics of
+/// [`Gripper::forward`] for one tip, with no allocation.
+#[derive(Clone, Debug)]
+struct TipChain {
+    fixed: Vec<Isometry3<f64>>,
+    turns: Vec<Turn>,
+    point: Point3<f64>,
+    normal: Vector3<f64>,
+}
+
+impl TipChain {
+    /// Finger `f`'s chain, its dofs indexed into `dofs`.
+    fn new(gripper: &Gripper, f: usize, dofs: &[usize]) -> TipChain {
+        let mut fixed = vec![Isometry3::identity()];
+        let mut turns = Vec::new();
+        let axes = gripper.axes();
+        for &l in gripper.finger_chain(f).iter().rev() {
+            let joint = &gripper.links[l].joint;
+            let last = fixed.last_mut().expect("one fixed part");
+            *last *= joint.origin.isometry();
+            match gripper.link_dofs()[l] {
+                Some(d) => {
+                    turns.push(Turn {
+                        axis: axes[l],
+                        dof: dofs.binary_search(&d).expect("a finger's dof"),
+                        multiplier: joint.multiplier,
+                        offset: joint.offset,
+                    });
+                    fixed.push(joint.after.isometry());
+                }
+                None => {
+                    let turn = UnitQuaternion::from_axis_angle(&axes[l], joint.offset);
+                    *last *= Isometry3::from_parts(nalgebra::Translation3::identity(), turn);
+                    *last *= joint.after.isometry();
+                }
+            }
+        }
+        let tip = &gripper.fingertips[f];
+        TipChain {
+            fixed,
+            turns,
+            point: Point3::from(tip.point),
+            normal: Vector3::from(tip.normal),
+        }
+    }
+
+    /// The tip's point and unit normal at box dof values `q`.
+    fn tip(&self, q: &[f64]) -> (Point3<f64>, Vector3<f64>) {
+        let mut pose = self.fixed[0];
+        for (turn, after) in self.turns.iter().zip(&self.fixed[1..]) {
+            let angle = turn.offset + turn.multiplier * q[turn.dof];
+            pose *= UnitQuaternion::from_axis_angle(&turn.axis, angle);
+            pose *= after;
+        }
+        (pose * self.point, (pose * self.normal).normalize())
+    }
+}
+
+/// A box of the bisection, with the tips at its parent's centre and which
+/// of them its own centre moves.
+#[derive(Clone, Copy)]
+struct JointBox {
+    bounds: [(f64, f64); MOST_DOFS],
+    points: [Point3<f64>; MOST_FINGERS],
+    normals: [Vector3<f64>; MOST_FINGERS],
+    /// Fingers whose tip is not yet at this box's centre (a bit set).
+    stale: u32,
 }
 
 impl JointReach {
@@ -185,13 +280,33 @@ impl JointReach {
         let mut dofs: Vec<usize> = (0..k).flat_map(|f| gripper.finger_dofs(f)).collect();
         dofs.sort_unstable();
         dofs.dedup();
-        let (position, normal) = (0..k).map(|f| lipschitz(gripper, f)).unzip();
+        let limits = gripper.limits();
+        let per_box =
+            |per_dof: Vec<f64>| -> Vec<f64> { dofs.iter().map(|&d| per_dof[d]).collect() };
+        let (position, normal): (Vec<Vec<f64>>, Vec<Vec<f64>>) = (0..k)
+            .map(|f| {
+                let (p, n) = lipschitz(gripper, f);
+                (per_box(p), per_box(n))
+            })
+            .unzip();
+        let moves_fingers = (0..dofs.len())
+            .map(|u| {
+                (0..k.min(MOST_FINGERS))
+                    .filter(|&f| gripper.finger_dofs(f).contains(&dofs[u]))
+                    .fold(0u32, |bits, f| bits | 1 << f)
+            })
+            .collect();
+        let tips_per_radian = (0..dofs.len())
+            .map(|u| position.iter().map(|p| p[u]).sum())
+            .collect();
         Ok(JointReach {
-            gripper: gripper.clone(),
             options: options.clone(),
-            dofs,
+            root: dofs.iter().map(|&d| limits[d]).collect(),
+            chains: (0..k).map(|f| TipChain::new(gripper, f, &dofs)).collect(),
             position,
             normal,
+            moves_fingers,
+            tips_per_radian,
         })
     }
 
@@ -203,7 +318,7 @@ impl JointReach {
     /// Whether the test can refuse anything: the fingertips depend on at
     /// most [`JointReachOptions::max_dofs`] dofs (otherwise everything passes).
     pub fn refuses_anything(&self) -> bool {
-        self.dofs.len() <= self.options.max_dofs
+        self.root.len() <= self.options.max_dofs.min(MOST_DOFS) && self.chains.len() <= MOST_FINGERS
     }
 
     /// Whether some joint values put every finger's tip in its region
@@ -214,7 +329,7 @@ impl JointReach {
 
     /// [`JointReach::admits`] within at most `max_boxes` boxes.
     pub fn admits_within(&self, regions: &[ContactRegion], max_boxes: usize) -> bool {
-        let k = self.gripper.fingertips.len();
+        let k = self.chains.len();
         if regions.len() != k {
             return false;
         }
@@ -225,68 +340,90 @@ impl JointReach {
         if pairs.is_empty() {
             return true;
         }
-        let limits = self.gripper.limits();
-        let root: Vec<(f64, f64)> = self.dofs.iter().map(|&d| limits[d]).collect();
+        let m = self.root.len();
+        let mut root = JointBox {
+            bounds: [(0.0, 0.0); MOST_DOFS],
+            points: [Point3::origin(); MOST_FINGERS],
+            normals: [Vector3::zeros(); MOST_FINGERS],
+            stale: (1u32 << k) - 1,
+        };
+        root.bounds[..m].copy_from_slice(&self.root);
         let mut stack = vec![root];
-        let mut q = self.gripper.mid();
+        let mut centre = [0.0; MOST_DOFS];
         let mut boxes = 0usize;
-        while let Some(b) = stack.pop() {
+        while let Some(mut b) = stack.pop() {
             boxes += 1;
             if boxes > max_boxes {
                 return true;
             }
-            for (&d, &(lo, hi)) in self.dofs.iter().zip(&b) {
-                q[d] = 0.5 * (lo + hi);
+            for (c, &(lo, hi)) in centre.iter_mut().zip(&b.bounds[..m]) {
+                *c = 0.5 * (lo + hi);
             }
-            let Ok(kin) = self.gripper.forward(&q) else {
-                return true;
-            };
-            let (moves, turns) = self.widening(&b);
+            for (f, chain) in self.chains.iter().enumerate() {
+                if b.stale >> f & 1 == 1 {
+                    (b.points[f], b.normals[f]) = chain.tip(&centre[..m]);
+                }
+            }
+            b.stale = 0;
+            let (moves, turns) = self.widening(&b.bounds[..m]);
             let slack = self.options.position_slack;
-            if !pairs
-                .iter()
-                .all(|p| p.holds(&kin.tip_points, &kin.tip_normals, &moves, &turns, slack))
-            {
+            let tips = Tips {
+                points: &b.points[..k],
+                normals: &b.normals[..k],
+                moves: &moves[..k],
+                turns: &turns[..k],
+                slack,
+            };
+            if !pairs.iter().all(|p| p.holds(&tips)) {
                 continue;
             }
-            if moves.iter().all(|&m| m <= self.options.resolution) {
+            if moves[..k].iter().all(|&d| d <= self.options.resolution) {
                 return true;
             }
-            let split = self.widest(&b);
-            let (lo, hi) = b[split];
+            let split = self.widest(&b.bounds[..m]);
+            let (lo, hi) = b.bounds[split];
             let middle = 0.5 * (lo + hi);
-            let mut upper = b.clone();
-            upper[split].0 = middle;
-            let mut lower = b;
-            lower[split].1 = middle;
+            b.stale = self.moves_fingers[split];
+            let mut upper = b;
+            upper.bounds[split].0 = middle;
+            b.bounds[split].1 = middle;
             stack.push(upper);
-            stack.push(lower);
+            stack.push(b);
         }
         false
     }
 
     /// Per finger, how far its tip moves and its normal turns within box `b`.
-    fn widening(&self, b: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>) {
-        let half: Vec<f64> = b.iter().map(|&(lo, hi)| 0.5 * (hi - lo)).collect();
-        let sum =
-            |per: &[f64]| -> f64 { self.dofs.iter().zip(&half).map(|(&d, h)| per[d] * h).sum() };
-        (
-            self.position.iter().map(|p| sum(p)).collect(),
-            self.normal.iter().map(|n| sum(n)).collect(),
-        )
+    fn widening(&self, b: &[(f64, f64)]) -> ([f64; MOST_FINGERS], [f64; MOST_FINGERS]) {
+        let mut moves = [0.0; MOST_FINGERS];
+        let mut turns = [0.0; MOST_FINGERS];
+        for (f, (p, n)) in self.position.iter().zip(&self.normal).enumerate() {
+            for (u, &(lo, hi)) in b.iter().enumerate() {
+                let half = 0.5 * (hi - lo);
+                moves[f] += p[u] * half;
+                turns[f] += n[u] * half;
+            }
+        }
+        (moves, turns)
     }
 
     /// The dof of box `b` that moves the fingertips most.
     fn widest(&self, b: &[(f64, f64)]) -> usize {
-        let effect = |u: usize| {
-            let d = self.dofs[u];
-            let tips: f64 = self.position.iter().map(|p| p[d]).sum();
-            tips * (b[u].1 - b[u].0)
-        };
+        let effect = |u: usize| self.tips_per_radian[u] * (b[u].1 - b[u].0);
         (0..b.len())
             .max_by(|&u, &v| effect(u).total_cmp(&effect(v)))
             .expect("a dof")
     }
+}
+
+/// The tips at a box's centre, with how far each may move and turn within it.
+struct Tips<'a> {
+    points: &'a [Point3<f64>],
+    normals: &'a [Vector3<f64>],
+    moves: &'a [f64],
+    turns: &'a [f64],
+    /// Position slack of an exact answer.
+    slack: f64,
 }
 
 fn region_is_finite(r: &ContactRegion) -> bool {
@@ -322,29 +459,26 @@ fn region_pairs(regions: &[ContactRegion]) -> Vec<RegionPair> {
 }
 
 impl RegionPair {
-    /// Whether the tips at a box's centre, moving by up to `moves` and
-    /// turning by up to `turns` within it, may match this pair.
-    fn holds(
-        &self,
-        points: &[Point3<f64>],
-        normals: &[Vector3<f64>],
-        moves: &[f64],
-        turns: &[f64],
-        slack: f64,
-    ) -> bool {
+    /// Whether the tips at a box's centre, moving and turning within it,
+    /// may match this pair; the invariants are computed one at a time, the
+    /// cheapest first, so a box fails at the first that does not match.
+    fn holds(&self, tips: &Tips) -> bool {
         let (i, j) = (self.i, self.j);
-        let y = Invariants::of(&points[i], &normals[i], &points[j], &normals[j]);
-        let spread = moves[i] + moves[j] + 2.0 * slack;
         let tol = 1e-9;
-        if (y.distance - self.x.distance).abs() > spread + self.distance + tol {
+        let v = tips.points[j] - tips.points[i];
+        let distance = v.norm();
+        let spread = tips.moves[i] + tips.moves[j] + 2.0 * tips.slack;
+        if (distance - self.x.distance).abs() > spread + self.distance + tol {
             return false;
         }
-        if (y.normals - self.x.normals).abs() > turns[i] + turns[j] + self.normals + tol {
+        let (ni, nj) = (&tips.normals[i], &tips.normals[j]);
+        let normals = angle(ni, nj);
+        if (normals - self.x.normals).abs() > tips.turns[i] + tips.turns[j] + self.normals + tol {
             return false;
         }
-        let line = turn_of_line(spread, y.distance);
-        (y.first - self.x.first).abs() <= turns[i] + line + self.first + tol
-            && (y.second - self.x.second).abs() <= turns[j] + line + self.second + tol
+        let line = turn_of_line(spread, distance);
+        (angle(ni, &v) - self.x.first).abs() <= tips.turns[i] + line + self.first + tol
+            && (angle(nj, &(-v)) - self.x.second).abs() <= tips.turns[j] + line + self.second + tol
     }
 }
 
@@ -425,6 +559,36 @@ mod tests {
                 })
                 .collect();
             assert!(reach.admits(&regions), "trial {trial}: {q:?}");
+        }
+    }
+
+    /// The precomputed chains give [`Gripper::forward`]'s tips.
+    #[test]
+    fn the_chains_give_the_forward_kinematics_tips() {
+        for name in ["barrett", "three-finger"] {
+            let g = Gripper::builtin(name).unwrap();
+            let reach = JointReach::new(&g, &JointReachOptions::default()).unwrap();
+            let dofs: Vec<usize> = {
+                let mut d: Vec<usize> = (0..g.fingertips.len())
+                    .flat_map(|f| g.finger_dofs(f))
+                    .collect();
+                d.sort_unstable();
+                d.dedup();
+                d
+            };
+            for trial in 0..50 {
+                let q = g.random(trial);
+                let kin = g.forward(&q).unwrap();
+                let box_q: Vec<f64> = dofs.iter().map(|&d| q[d]).collect();
+                for (f, chain) in reach.chains.iter().enumerate() {
+                    let (p, n) = chain.tip(&box_q);
+                    assert!((p - kin.tip_points[f]).norm() < 1e-12, "{name} {trial} {f}");
+                    assert!(
+                        (n - kin.tip_normals[f]).norm() < 1e-12,
+                        "{name} {trial} {f}"
+                    );
+                }
+            }
         }
     }
 

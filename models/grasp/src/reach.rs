@@ -96,7 +96,8 @@ pub(crate) struct Invariants {
     pub(crate) second: f64,
 }
 
-fn angle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+/// The angle between two vectors (0 when one is zero).
+pub(crate) fn angle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
     let n = a.norm() * b.norm();
     if n <= 0.0 {
         return 0.0;

@@ -81,7 +81,9 @@ impl Search<'_> {
         let known = |s: &Self, t: &Vec<usize>| {
             s.joint_memo.contains_key(t) || s.checked_ahead.contains_key(t)
         };
-        if known(self, &own) {
+        let pair_refused = self.pair_reach.as_ref().is_some_and(|r| !r.admits(&own));
+        if pair_refused || known(self, &own) {
+            // the pairwise reach settles this leaf first (check.rs)
             return;
         }
         let mut batch = vec![own.clone()];
