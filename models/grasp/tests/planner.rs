@@ -156,6 +156,29 @@ fn an_object_far_larger_than_the_gripper_is_infeasible() {
     assert!(result.cut_by_kinematics > 0);
 }
 
+/// Without friction three contacts are never in force closure (each
+/// wrench set is a ray, and three rays cannot span the wrench space), so
+/// every tuple's Q1 is 0: no grasp, proven without a kinematics check.
+/// Without the force-closure cut the search would check every tuple and
+/// report one of Q1 0 as optimal.
+#[test]
+fn without_force_closure_there_is_no_grasp() {
+    let object = mixcone_grasp::objects::embedded(1.0).unwrap();
+    let gripper = Gripper::builtin("three-finger").unwrap();
+    let options = PlanOptions {
+        points: 12,
+        cells: 2,
+        mu: 0.0,
+        ..Default::default()
+    };
+    let result = plan(&object, &gripper, &options, &mut ()).unwrap();
+    assert_eq!(result.status, PlanStatus::Infeasible);
+    assert!(result.grasps.is_empty());
+    assert_eq!(result.kinematics_checks, 0);
+    assert_eq!(result.micp_solves, 0);
+    assert_eq!(result.bound, 0.0);
+}
+
 #[test]
 fn annealing_never_beats_the_proven_optimum() {
     let (object, gripper, options) = small_case();

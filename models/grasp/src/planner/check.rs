@@ -205,10 +205,12 @@ impl Search<'_> {
     }
 
     /// Whether refuting internal BBNode `c` may pay: it holds at least
-    /// `refute_min_tuples / p` tuples above `floor` (the incumbent), with
-    /// `p` the share of refutations so far that succeeded (see
-    /// [`refutation_share`]). Fewer cost less to check one by one as leaves
-    /// than a refutation that succeeds that rarely.
+    /// `refute_min_tuples / (p * s)` tuples above `floor` (the incumbent),
+    /// with `p` the share of refutations so far that succeeded (see
+    /// [`refutation_share`]) and `s` the share of leaf checks that needed
+    /// a solve (see [`leaf_solve_share`]). Fewer cost less to check one by
+    /// one as leaves than a refutation that succeeds that rarely, the more
+    /// so where the reach tests settle most leaves without a solve.
     fn worth_refuting(&self, c: usize, floor: f64) -> bool {
         let Some(list) = &self.tuples else {
             return true;
@@ -219,8 +221,13 @@ impl Search<'_> {
         let share = refutation_share(
             self.result_counts.refuted_internal,
             self.result_counts.refutations,
+        ) * leaf_solve_share(
+            self.result_counts.leaf_solves,
+            self.result_counts.leaf_checks,
         );
-        let most = (self.refute_min_tuples as f64 / share).ceil() as usize;
+        let most = (self.refute_min_tuples as f64 / share)
+            .ceil()
+            .min(usize::MAX as f64) as usize;
         // at most one tuple per choice of a sample in each node
         let capacity = self.bb[c]
             .nodes
@@ -347,6 +354,12 @@ impl Search<'_> {
                 let c = i + k;
                 if c > 0 {
                     self.result_counts.refutations += 1;
+                } else {
+                    self.result_counts.leaf_checks += 1;
+                    let solved = outcome.as_ref().map_or(true, |o| {
+                        o.micp_solves > 0 || o.local_hit || o.unresolved.is_some()
+                    });
+                    self.result_counts.leaf_solves += u64::from(solved);
                 }
                 match Self::verdict(outcome) {
                     Checked::Feasible(a) => {
@@ -399,6 +412,15 @@ fn refutation_share(refuted: u64, tried: u64) -> f64 {
     (refuted as f64 + 1.0) / (tried as f64 + 2.0)
 }
 
+/// The share of leaf checks that cost a solve, `solved` of `checked`, the
+/// others settled by the reach tests in milliseconds: `(solved + 1) /
+/// (checked + 1)`, so one (every leaf costs a solve, as a refutation does)
+/// until a leaf is settled without one. Like [`refutation_share`] it counts
+/// only applied checks.
+fn leaf_solve_share(solved: u64, checked: u64) -> f64 {
+    (solved as f64 + 1.0) / (checked as f64 + 1.0)
+}
+
 /// One check of a batch: a BBNode of the chain, or a leaf ahead by its tuple.
 enum Job<'t> {
     BbNode(usize),
@@ -407,3 +429,22 @@ enum Job<'t> {
 
 /// Listed sets after a leaf's that [`Search::leaves_ahead`] looks at.
 const LOOK_AHEAD: usize = 64;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// While every leaf costs a solve the refutation rule is the one of
+    /// the refutation share alone (the 3-finger gripper, with no reach
+    /// table, always); leaves the reach tests settle make refutations rarer.
+    #[test]
+    fn leaves_settled_without_a_solve_make_refutations_rarer() {
+        for n in [0, 1, 10, 1000] {
+            assert_eq!(leaf_solve_share(n, n), 1.0);
+        }
+        assert!(leaf_solve_share(1, 100) < leaf_solve_share(10, 100));
+        assert!(leaf_solve_share(10, 1000) < 0.02);
+        assert_eq!(refutation_share(0, 0), 0.5);
+        assert!(refutation_share(1, 50) < refutation_share(10, 50));
+    }
+}

@@ -238,7 +238,8 @@ pub(crate) fn check_space(
 pub enum PlanStatus {
     /// The best grasp in the restricted space is proven.
     Optimal,
-    /// No grasp in the restricted space is kinematically feasible.
+    /// No grasp in the restricted space is kinematically feasible: no
+    /// tuple in force closure (Q1 above 0) passes the kinematics check.
     Infeasible,
     /// A limit (time, nodes, Q threshold) or an unproven check stopped the proof.
     Limit,
@@ -451,6 +452,10 @@ struct Counts {
     refuted_internal: u64,
     /// Internal BBNode checks applied by the walk (refuted or not).
     refutations: u64,
+    /// Leaf checks applied by the walk, and how many of them ran a solve
+    /// (local or MICP) rather than being settled by a reach test.
+    leaf_checks: u64,
+    leaf_solves: u64,
     /// BBNode checks the joint reach settled (infeasible, no MICP).
     joint_refused: u64,
     unrefuted_at_limit: u64,
@@ -550,6 +555,15 @@ impl Search<'_> {
             .iter()
             .all(|&n| self.tree.nodes[n].members.len() == 1)
     }
+}
+
+/// Whether a BBNode of bound `bound` may hold a grasp: one in force
+/// closure, of positive Q1. The search's Q1 is an upper bound on the exact
+/// one ([`WrenchSpace::q1_on`]), so a tuple it puts at 0 has wrenches in a
+/// half-space and no force closure: it is no grasp, whatever the
+/// kinematics.
+fn holds_force_closure(bound: f64) -> bool {
+    bound > 0.0
 }
 
 /// Plans the best grasp of `object` with `gripper`.
@@ -681,7 +695,7 @@ pub fn plan(
         scan: root.map_or(0, |r| r.1),
     });
     let mut queue = BinaryHeap::new();
-    if let Some((root_bound, _)) = root {
+    if let Some((root_bound, _)) = root.filter(|r| holds_force_closure(r.0)) {
         queue.push(Open(root_bound, 0));
     }
     let threshold = |g: &[Grasp]| g.len() >= best;
@@ -700,7 +714,7 @@ pub fn plan(
     let mut stopped = false;
     while let Some(Open(bound, b)) = queue.pop() {
         let inc = incumbent(&grasps);
-        if threshold(&grasps) && bound <= inc {
+        if (threshold(&grasps) && bound <= inc) || !holds_force_closure(bound) {
             cut_by_bound += 1 + queue.len() as u64;
             queue.clear();
             break;
@@ -800,6 +814,7 @@ pub fn plan(
                     cut_by_symmetry += 1;
                 } else if scanned.is_none()
                     || (threshold(&grasps) && child_bound <= incumbent(&grasps))
+                    || !holds_force_closure(child_bound)
                 {
                     cut_by_bound += 1;
                 } else if s.out_of_reach(&s.bb[id].nodes) {

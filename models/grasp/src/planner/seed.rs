@@ -51,7 +51,8 @@ impl Search<'_> {
         let root = vec![0; k];
         let mut tuples: Vec<(f64, Vec<usize>)> = Vec::new();
         for position in 0..list.len() {
-            if tuples.len() >= budget {
+            // a set of Q1 0 is in no force closure: no grasp (mod.rs)
+            if tuples.len() >= budget || list.q1_at(position) <= 0.0 {
                 break;
             }
             for tuple in list.assignments(position, &root, self.cyclic) {
