@@ -197,12 +197,19 @@ impl PairReach {
                 format!("must be at least 0, got {eps}"),
             ));
         }
-        let positive = |x: f64| x.is_finite() && x > 0.0;
-        if !positive(options.distance_bin) || options.angle_bins == 0 || options.cells == 0 {
+        if !(options.distance_bin.is_finite() && options.distance_bin > 0.0) {
             return Err(GraspError::input(
-                "reach",
-                "needs a positive distance bin, angle bins and cells",
+                "reach.distance_bin",
+                format!("must be positive, got {}", options.distance_bin),
             ));
+        }
+        for (what, count) in [
+            ("reach.angle_bins", options.angle_bins),
+            ("reach.cells", options.cells),
+        ] {
+            if count == 0 {
+                return Err(GraspError::input(what, "must be at least 1, got 0"));
+            }
         }
         if !(options.position_slack.is_finite() && options.position_slack >= 0.0) {
             return Err(GraspError::input(
@@ -755,5 +762,37 @@ mod tests {
         assert!(!table.admits(&[0, 3, 2]));
         assert!(!table.admits(&[0, 1]));
         assert!(PairReach::new(&g, f64::NAN, &options).is_err());
+    }
+
+    /// Each bad option is named in its error (`--reach-cells 0` names the cells).
+    #[test]
+    fn bad_options_name_themselves() {
+        let g = Gripper::builtin("barrett").unwrap();
+        let named = |options: ReachOptions| match PairReach::new(&g, 0.05, &options) {
+            Err(GraspError::Input { what, .. }) => what,
+            other => panic!("expected an input error, got {:?}", other.map(|_| ())),
+        };
+        let base = ReachOptions::default();
+        assert_eq!(
+            named(ReachOptions {
+                cells: 0,
+                ..base.clone()
+            }),
+            "reach.cells"
+        );
+        assert_eq!(
+            named(ReachOptions {
+                angle_bins: 0,
+                ..base.clone()
+            }),
+            "reach.angle_bins"
+        );
+        assert_eq!(
+            named(ReachOptions {
+                distance_bin: f64::INFINITY,
+                ..base
+            }),
+            "reach.distance_bin"
+        );
     }
 }
