@@ -4,7 +4,7 @@
 #   RUNS     inputs per target (default 100000)
 #   TARGET   read_cbf, read_mps, read_json (default: all three)
 # Needs the nightly toolchain (rustup) and cargo-fuzz (installed when missing).
-# The corpus starts from fuzz/seeds/ and, when present, ../shared/instances.
+# The corpus starts from fuzz/seeds/ and tests/data/instances.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/setup.sh
@@ -24,8 +24,8 @@ for t in "${targets[@]}"; do
         read_mps) ext=mps ;;
         *) ext="" ;;
     esac
-    if [ -n "$ext" ] && [ -d ../shared/instances ]; then
-        find ../shared/instances -name "*.$ext" -size -200k -exec cp -n {} "$corpus"/ \;
+    if [ -n "$ext" ] && [ -d tests/data/instances ]; then
+        find tests/data/instances -name "*.$ext" -size -200k -exec cp -n {} "$corpus"/ \;
     fi
     echo "== fuzz $t: $runs runs"
     cargo +nightly fuzz run "$t" "$corpus" -- -runs="$runs" -max_len=65536

@@ -19,7 +19,7 @@ fn mixcone(args: &[&str]) -> (i32, String, String) {
 
 fn instance(path: &str) -> String {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/instances")
+        .join("tests/data/instances")
         .join(path)
         .display()
         .to_string()

@@ -1,4 +1,4 @@
-//! The external instances in ../shared/instances: every file reads unchanged,
+//! The external instances in tests/data/instances: every file reads unchanged,
 //! and the SOS instances solve to their reference optima with both encodings.
 
 use std::path::PathBuf;
@@ -9,7 +9,7 @@ use mixcone_highs::HighsBackend;
 
 fn instances(sub: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/instances")
+        .join("tests/data/instances")
         .join(sub)
 }
 

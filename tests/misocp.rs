@@ -1,5 +1,5 @@
 //! Mixed-integer conic models: small ones with hand-derived answers, and the
-//! CBLIB instances of ../shared/instances/cblib against their reference optima.
+//! CBLIB instances of tests/data/instances/cblib against their reference optima.
 
 mod common;
 

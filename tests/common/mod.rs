@@ -78,7 +78,7 @@ pub fn lp_max(model: &Model, var: Var) -> Option<f64> {
     }
 }
 
-/// Reference optima of ../shared/instances/cblib (from its README).
+/// Reference optima of tests/data/instances/cblib (from its README).
 pub const CBLIB_OPTIMA: &[(&str, f64)] = &[
     ("classical_20_0.cbf", -0.0822951533),
     ("classical_30_0.cbf", -0.0798144957),
@@ -93,10 +93,10 @@ pub const CBLIB_OPTIMA: &[(&str, f64)] = &[
     ("tls2.cbf", 5.3),
 ];
 
-/// A file of ../shared/instances/`sub`.
+/// A file of tests/data/instances/`sub`.
 pub fn shared_instance(sub: &str, file: &str) -> std::path::PathBuf {
     std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/instances")
+        .join("tests/data/instances")
         .join(sub)
         .join(file)
 }

@@ -1,6 +1,7 @@
 //! Forward kinematics of the built-in grippers against poses computed by
 //! hand: the 3-finger gripper from its geometry, the Barrett Hand from the
-//! DH parameters of GraspIt's Barrett.xml (../shared/REFERENCES.md).
+//! DH parameters of GraspIt's `models/robots/Barrett/Barrett.xml` (Miller and
+//! Allen 2004), written out in the tests below.
 
 use std::f64::consts::PI;
 

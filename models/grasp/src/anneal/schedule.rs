@@ -1,5 +1,5 @@
 //! GraspIt's annealing schedule, neighbour function and acceptance rule
-//! (`simAnn.cpp`, facts in ../shared/REFERENCES.md): `T(k) = T0 exp(-c
+//! (GraspIt's `simAnn.cpp`; Miller and Allen 2004): `T(k) = T0 exp(-c
 //! k^(1/D))` with `T0 = 1e6`, `c = 7`, `D = 8` and `k` counted from 30000;
 //! the neighbour `v + J sign(u - 1/2) T ((1 + 1/T)^|2u - 1| - 1)`, redrawn
 //! until in range (circular variables wrap); a worse state accepted with
