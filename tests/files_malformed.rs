@@ -226,3 +226,39 @@ fn file_errors_name_the_file_and_line() {
     assert!(e.to_string().contains("missing.cbf"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A second VAR or CON section with fewer entries, after entries that refer
+/// to the first, is refused at its line (it once indexed past the end).
+#[test]
+fn repeated_cbf_sections_are_refused_at_their_line() {
+    let one_per_line = |s: &str| s.split(" / ").collect::<Vec<_>>().join("\n") + "\n";
+    let var_again = one_per_line("VER / 3 / VAR / 2 1 / F 2 / INT / 1 / 1 / VAR / 1 1 / F 1");
+    assert_eq!(cbf_err(&var_again), (K::Syntax, 9));
+    for entries in [
+        "OBJACOORD / 1 / 1 2.0",
+        "ACOORD / 1 / 1 1 2.0",
+        "BCOORD / 1 / 1 2.0",
+    ] {
+        let text = one_per_line(&format!(
+            "VER / 3 / VAR / 2 1 / F 2 / CON / 2 1 / L+ 2 / {entries} / CON / 1 1 / L+ 1"
+        ));
+        let (kind, _) = cbf_err(&text);
+        assert_eq!(kind, K::Syntax, "{entries}");
+    }
+}
+
+/// A header may not declare more than a file of its length can describe:
+/// a 32-byte file asking for 2^24 variables or rows fails at once, with
+/// its line, instead of allocating gigabytes.
+#[test]
+fn a_tiny_cbf_file_cannot_declare_millions_of_entries() {
+    for section in ["VAR", "CON"] {
+        let text = format!("VER\n3\n{section}\n16777216 1\nF 16777216\n");
+        let clock = std::time::Instant::now();
+        assert_eq!(cbf_err(&text), (K::Count, 4), "{section}");
+        assert!(clock.elapsed().as_secs_f64() < 1.0);
+    }
+    // more domains than entries, and domains past the declared size
+    assert_eq!(cbf_err("VER\n3\nVAR\n1 3\nF 1\nF 1\nF 1\n"), (K::Count, 4));
+    assert_eq!(cbf_err("VER\n3\nVAR\n2 2\nF 2\nF 1\n"), (K::Count, 6));
+}

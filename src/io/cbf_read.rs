@@ -86,6 +86,14 @@ pub fn read_cbf(text: &str) -> Result<Model, ParseError> {
         b: Vec::new(),
     };
     let mut seen_ver = false;
+    let (mut seen_var, mut seen_con) = (false, false);
+    // what a header may declare: no more than the reader's limit, nor
+    // more than a file of this length can plausibly describe
+    let most = MAX_CBF_SIZE.min(
+        SIZE_PER_BYTE
+            .saturating_mul(text.len())
+            .saturating_add(SIZE_FLOOR),
+    );
     while cur.at < cur.lines.len() {
         let line = cur.next("a section")?;
         let line = &line;
@@ -125,19 +133,38 @@ pub fn read_cbf(text: &str) -> Result<Model, ParseError> {
                 };
             }
             "VAR" | "CON" => {
+                let seen = if keyword == "VAR" {
+                    &mut seen_var
+                } else {
+                    &mut seen_con
+                };
+                if std::mem::replace(seen, true) {
+                    return Err(ParseError::new(
+                        number,
+                        K::Syntax,
+                        format!("a second {keyword} section (a CBF file has at most one)"),
+                    ));
+                }
                 let l = &cur.next(keyword)?;
                 let h = fields(l, 2, keyword)?;
                 let (total, blocks) = (
-                    size(h[0], l.number, "size")?,
+                    size(h[0], l.number, "size", most)?,
                     count(h[1], l.number, "block count")?,
                 );
+                if blocks > total {
+                    return Err(ParseError::new(
+                        l.number,
+                        K::Count,
+                        format!("{keyword} declares {blocks} domains for {total} entries"),
+                    ));
+                }
                 let mut list = Vec::new();
                 let mut covered = 0;
                 for _ in 0..blocks {
                     let l = &cur.next(keyword)?;
                     let d = fields(l, 2, "a domain line")?;
                     let dom = Domain::parse(l, d[0])?;
-                    let dim = size(d[1], l.number, "domain size")?;
+                    let dim = size(d[1], l.number, "domain size", most)?;
                     let min = match dom {
                         Domain::RotatedSoc => 2,
                         _ => 1,
@@ -150,6 +177,15 @@ pub fn read_cbf(text: &str) -> Result<Model, ParseError> {
                         ));
                     }
                     covered += dim;
+                    if covered > total {
+                        return Err(ParseError::new(
+                            l.number,
+                            K::Count,
+                            format!(
+                                "{keyword} domains cover more than the {total} entries declared"
+                            ),
+                        ));
+                    }
                     list.push((dom, dim));
                 }
                 if covered != total {
@@ -363,14 +399,25 @@ fn build(f: Cbf) -> Result<Model, crate::ModelError> {
 /// memory instead of failing with a line number.
 pub(crate) const MAX_CBF_SIZE: usize = 1 << 24;
 
-/// A declared size: a count no larger than [`MAX_CBF_SIZE`].
-fn size(field: &str, line: usize, what: &str) -> Result<usize, ParseError> {
+/// Entries a header may declare per byte of the file, beyond
+/// [`SIZE_FLOOR`]: a variable or row that no entry mentions costs the file
+/// nothing, but real instances mention nearly all of theirs.
+const SIZE_PER_BYTE: usize = 64;
+
+/// Entries any header may declare, however short the file.
+const SIZE_FLOOR: usize = 4096;
+
+/// A declared size: a count no larger than `most` (at most [`MAX_CBF_SIZE`]).
+fn size(field: &str, line: usize, what: &str, most: usize) -> Result<usize, ParseError> {
     let n = count(field, line, what)?;
-    if n > MAX_CBF_SIZE {
+    if n > most {
         return Err(ParseError::new(
             line,
             K::Count,
-            format!("{what} {n} exceeds the reader's limit of {MAX_CBF_SIZE}"),
+            format!(
+                "{what} {n} exceeds what the reader takes from a file of this length ({most}; \
+                 at most {MAX_CBF_SIZE})"
+            ),
         ));
     }
     Ok(n)

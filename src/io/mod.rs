@@ -128,9 +128,17 @@ fn format_of(path: &Path) -> Result<Format, FileError> {
 pub fn read_model(path: impl AsRef<Path>) -> Result<Model, FileError> {
     let path = path.as_ref();
     let format = format_of(path)?;
-    let text = std::fs::read_to_string(path).map_err(|source| FileError::Io {
+    let bytes = std::fs::read(path).map_err(|source| FileError::Io {
         path: path.display().to_string(),
         source,
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = 1 + valid.iter().filter(|&&b| b == b'\n').count();
+        FileError::Parse {
+            path: path.display().to_string(),
+            error: ParseError::new(line, ParseErrorKind::Syntax, "the text is not UTF-8"),
+        }
     })?;
     match format {
         Format::Json => Model::from_json(&text).map_err(|error| FileError::Json {
