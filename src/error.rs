@@ -83,6 +83,17 @@ pub enum ModelError {
         /// The expected length.
         expected: usize,
     },
+    /// A grid with more points than a model can hold (the product of its
+    /// axis lengths overflows or passes 2^24).
+    #[error("{place}: a grid of {axes} axes has too many points (more than {limit})")]
+    GridTooLarge {
+        /// Where.
+        place: String,
+        /// Its number of axes.
+        axes: usize,
+        /// The most points a grid may have.
+        limit: usize,
+    },
     /// A cone, grid or piecewise-linear function with no arguments where some are needed.
     #[error("{place}: {what} must not be empty")]
     Empty {

@@ -292,7 +292,7 @@ impl Model {
         let index = self.constraints.len();
         let place = constraint_place(index, None);
         crate::validate::check_axes(&place, &axes)?;
-        let count: usize = axes.iter().map(Vec::len).product();
+        let count = crate::validate::grid_points(&place, &axes)?;
         let weights = self.add_vars(count, VarDef::continuous().bounds(0.0, 1.0))?;
         let sos = GridSos2 { axes, weights };
         let id = self.add(Constraint::Grid(sos.clone()))?;

@@ -43,7 +43,7 @@ impl Model {
             }
             Constraint::Grid(g) => {
                 check_axes(place, &g.axes)?;
-                let count: usize = g.axes.iter().map(Vec::len).product();
+                let count = grid_points(place, &g.axes)?;
                 if g.weights.len() != count {
                     return Err(ModelError::DimensionMismatch {
                         place: place.to_string(),
@@ -142,12 +142,28 @@ fn check_distinct(model: &Model, vars: &[Var], place: &str) -> Result<(), ModelE
     Ok(())
 }
 
+/// The most points a grid may have (each is a weight variable).
+pub(crate) const MAX_GRID_POINTS: usize = 1 << 24;
+
 pub(crate) fn check_axes(place: &str, axes: &[Vec<f64>]) -> Result<(), ModelError> {
     non_empty(place, "the list of grid axes", axes.len())?;
     for axis in axes {
         increasing(place, axis)?;
     }
-    Ok(())
+    grid_points(place, axes).map(|_| ())
+}
+
+/// The number of points of a grid: the product of its axis lengths,
+/// checked against overflow and `MAX_GRID_POINTS`.
+pub(crate) fn grid_points(place: &str, axes: &[Vec<f64>]) -> Result<usize, ModelError> {
+    axes.iter()
+        .try_fold(1usize, |n, a| n.checked_mul(a.len()))
+        .filter(|&n| n <= MAX_GRID_POINTS)
+        .ok_or_else(|| ModelError::GridTooLarge {
+            place: place.to_string(),
+            axes: axes.len(),
+            limit: MAX_GRID_POINTS,
+        })
 }
 
 pub(crate) fn check_breakpoints(place: &str, xs: &[f64], ys: &[f64]) -> Result<(), ModelError> {

@@ -288,3 +288,25 @@ fn json_with_bad_content_gets_the_api_errors() {
         ModelError::DuplicateName("x".into())
     );
 }
+
+/// A grid whose axis lengths multiply past what a model can hold (64 axes
+/// of 2 points: 2^64, which wraps to 0 in unchecked arithmetic) is refused
+/// with its place, from the DSL and from a JSON file alike.
+#[test]
+fn a_grid_with_too_many_points_is_refused() {
+    let mut m = mixcone::Model::new();
+    let axes = vec![vec![0.0, 1.0]; 64];
+    let e = m.add_grid(axes.clone()).unwrap_err();
+    assert!(
+        matches!(e, mixcone::ModelError::GridTooLarge { axes: 64, .. }),
+        "{e}"
+    );
+    let mut small = mixcone::Model::new();
+    small.add_grid(vec![vec![0.0, 1.0]; 3]).unwrap();
+    let json = small.to_json();
+    let three = serde_json::to_string(&vec![vec![0.0, 1.0]; 3]).unwrap();
+    let sixty_four = serde_json::to_string(&axes).unwrap();
+    assert!(json.contains(&three), "{json}");
+    let e = mixcone::Model::from_json(&json.replace(&three, &sixty_four)).unwrap_err();
+    assert!(e.to_string().contains("too many points"), "{e}");
+}
