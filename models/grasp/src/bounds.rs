@@ -243,18 +243,26 @@ fn tangent_basis(m: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     (u, m.cross(&u))
 }
 
-/// eps'(X) of Appendix A: the cone's half-angle plus the half-angle of the
-/// user's threshold `eps`, capped at pi, as a squared chord:
-/// `theta = 2 asin(sqrt(eps_X) / 2) + 2 asin(sqrt(eps) / 2)`,
-/// `eps' = (2 sin(min(theta, pi) / 2))^2`.
+/// eps'(X): the threshold of an internal KD-tree node's normal row
+/// `||n_tip - R m||^2 <= eps'`, with `m` its cone's axis, that every leaf's
+/// row `||n_tip - R n||^2 <= eps` below it implies:
+/// `eps' = min(4, (sqrt(eps_X) + sqrt(eps))^2)`, with `eps_X` the cone's
+/// squared chord (`||n - m||^2 <= eps_X` for every member's normal `n`).
+///
+/// Appendix A of Liu et al. adds the two half-angles, which is exact for
+/// unit normals and a true rotation. In the MICP both are interpolated
+/// (convex combinations over grids): `||R|| <= 1` and `||n_tip|| <= 1`, but
+/// not equal. The triangle inequality `||n_tip - R m|| <= ||n_tip - R n|| +
+/// ||R|| ||n - m||` still holds, so this eps' keeps the node's row a
+/// relaxation of its leaves'. The cap 4 is `(||n_tip|| + ||R m||)^2`.
 ///
 /// ```
 /// use mixcone_grasp::eps_prime;
 /// assert!((eps_prime(0.0, 0.05) - 0.05).abs() < 1e-12);
+/// assert!((eps_prime(0.05, 0.05) - 0.2).abs() < 1e-12);
 /// assert_eq!(eps_prime(4.0, 0.05), 4.0);
 /// ```
 pub fn eps_prime(cone_eps: f64, eps: f64) -> f64 {
-    let half = |e: f64| 2.0 * (e.clamp(0.0, 4.0).sqrt() / 2.0).asin();
-    let theta = (half(cone_eps) + half(eps)).min(std::f64::consts::PI);
-    (2.0 * (theta / 2.0).sin()).powi(2)
+    let chord = |e: f64| e.clamp(0.0, 4.0).sqrt();
+    (chord(cone_eps) + chord(eps)).powi(2).min(4.0)
 }

@@ -101,6 +101,10 @@ fn metric_reads_contacts_and_prints_q1_and_qvew() {
     let (q1, qvew) = (v["q1"].as_f64().unwrap(), v["qvew"].as_f64().unwrap());
     assert!(q1 > 0.0 && qvew > 0.0, "{v}");
     assert!(v["q1_search"].as_f64().unwrap() >= q1 - 1e-12);
+    // the certified bracket: q1 is its lower bound
+    let upper = v["q1_upper"].as_f64().unwrap();
+    assert!(q1 <= upper && v["gap"].as_f64().unwrap() <= 1e-3, "{v}");
+    assert_eq!(v["force_closure"], serde_json::json!(true));
     let frictionless = json(&[
         "metric",
         "--object",
@@ -360,6 +364,8 @@ fn plan_prints_the_contract_keys_and_writes_its_files() {
     for key in [
         "status",
         "q1",
+        "q1_upper",
+        "gap",
         "q1_search",
         "joints",
         "gripper_pose",

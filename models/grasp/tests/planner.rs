@@ -5,10 +5,10 @@
 //! annealing baseline in the same restricted space never reports a grasp
 //! better than the proven optimum.
 
-use mixcone_grasp::metric::search_directions;
 use mixcone_grasp::{
-    anneal, plan, sample_surface, solve_grasp_ik, AnnealOptions, Contact, Gripper, IkOptions,
-    IkRequest, Object, PlanOptions, PlanStatus, SampleOptions, WrenchSpace,
+    anneal, plan, sample_surface, solve_grasp_ik, Acceptance, AnnealOptions, Contact, GraspCheck,
+    Gripper, IkOptions, IkRequest, Object, PlanOptions, PlanStatus, Q1Options, SampleOptions,
+    WrenchSpace,
 };
 
 fn small_case() -> (Object, Gripper, PlanOptions) {
@@ -43,7 +43,19 @@ fn optimum_equals_brute_force(symmetry: bool) {
     };
     assert!(gripper.is_cyclic());
     let result = plan(&object, &gripper, &options, &mut ()).unwrap();
-    assert_eq!(result.status, PlanStatus::Optimal);
+    assert_eq!(
+        result.status,
+        PlanStatus::Optimal,
+        "unresolved {}, unverified {}, bound {}, grasps {:?}",
+        result.unresolved_checks,
+        result.unverified,
+        result.bound,
+        result
+            .grasps
+            .iter()
+            .map(|g| (g.q1, &g.samples))
+            .collect::<Vec<_>>()
+    );
     // on the seed paper's bound alone the search is longer and meets
     // BBNodes without canonical tuples (with exact bounds, so few BBNodes
     // are popped here that it may meet none)
@@ -59,10 +71,12 @@ fn optimum_equals_brute_force(symmetry: bool) {
     .unwrap();
     assert_eq!(monotone.cut_by_symmetry > 0, symmetry);
     assert!(symmetry || result.cut_by_symmetry == 0);
-    assert_eq!(monotone.grasps[0].q1_search, result.grasps[0].q1_search);
+    assert_eq!(monotone.grasps[0].q1, result.grasps[0].q1);
+    assert_eq!(monotone.grasps[0].samples, result.grasps[0].samples);
     let best = &result.grasps[0];
-    // brute force: every tuple of distinct samples by the same monotone
-    // metric, best first; the first that passes the kinematics check is the optimum
+    // brute force: every tuple of distinct samples by its certified Q1,
+    // best first; the first whose kinematics check gives a configuration
+    // that passes the exact acceptance is the optimum
     let samples = sample_surface(
         &object,
         &SampleOptions {
@@ -73,7 +87,6 @@ fn optimum_equals_brute_force(symmetry: bool) {
     )
     .unwrap();
     let space = WrenchSpace::new(object.centroid, object.r_max, options.mu).unwrap();
-    let dirs = search_directions(options.metric_directions);
     let contact = |i: usize| Contact {
         point: samples.points[i],
         inward_normal: -samples.outward_normals[i],
@@ -85,13 +98,16 @@ fn optimum_equals_brute_force(symmetry: bool) {
             for c in 0..p {
                 let canonical = a < b && a < c;
                 if a != b && b != c && a != c && (canonical || !symmetry) {
-                    let q = space.q1_on(&[contact(a), contact(b), contact(c)], &dirs);
-                    tuples.push((q, [a, b, c]));
+                    let q = space
+                        .q1_certified(&[contact(a), contact(b), contact(c)], &Q1Options::default());
+                    if q.in_force_closure() {
+                        tuples.push((q.lower, [a, b, c]));
+                    }
                 }
             }
         }
     }
-    tuples.sort_by(|x, y| y.0.total_cmp(&x.0));
+    tuples.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
     let request = IkRequest {
         ik: IkOptions {
             cells: options.cells,
@@ -101,22 +117,31 @@ fn optimum_equals_brute_force(symmetry: bool) {
         directions: options.directions,
         ..Default::default()
     };
+    let acceptance = Acceptance {
+        eps: options.eps,
+        ..Acceptance::default()
+    };
     let mut brute = None;
     for (q, t) in &tuples {
-        if q + 1e-12 < best.q1_search {
+        if q + 1e-12 < best.q1 {
             break; // below the planner's optimum: it would have to be found above
         }
         let contacts: Vec<Contact> = t.iter().map(|&i| contact(i)).collect();
         let o = solve_grasp_ik(&gripper, Some(&object), &contacts, &request).unwrap();
-        match o.feasible() {
-            Some(true) => {
+        let accepted = o.answer.as_ref().map(|a| {
+            GraspCheck::of(&gripper, Some(&object), &contacts, a, &acceptance)
+                .unwrap()
+                .accepted
+        });
+        match (o.feasible(), accepted) {
+            (Some(true), Some(true)) => {
                 brute = Some((*q, *t));
                 break;
             }
-            Some(false) => {}
+            (Some(false), _) => {}
             // an unresolved check above the optimum would make the planner's proof void
-            None => assert!(
-                *q <= best.q1_search + 1e-12 || result.unresolved_checks > 0,
+            _ => assert!(
+                *q <= best.q1 + 1e-12 || result.unresolved_checks + result.unverified > 0,
                 "unresolved {t:?} at {q}: {:?}",
                 o.unresolved
             ),
@@ -124,16 +149,21 @@ fn optimum_equals_brute_force(symmetry: bool) {
     }
     let (q, t) = brute.expect("brute force finds a grasp at least as good");
     assert!(
-        (q - best.q1_search).abs() < 1e-12,
+        (q - best.q1).abs() < 1e-12,
         "planner {} at {:?}, brute force {q} at {t:?}",
-        best.q1_search,
+        best.q1,
         best.samples
     );
-    // the answer reaches its contacts and the accounting adds up
+    // the answer reaches its contacts, verified, and the accounting adds up
     assert_eq!(best.contacts.len(), 3);
-    assert!(best.q1 <= best.q1_search + 1e-12 && best.q1 > 0.0);
+    assert!(best.check.accepted);
+    assert!(best.check.position_residual <= acceptance.tolerance);
+    assert!(best.check.normal_residual <= options.eps);
+    assert!(best.q1 > 0.0 && best.q1 <= best.q1_upper && best.q1_upper <= best.q1_search + 1e-12);
     assert!(result.nodes > 0 && result.cut_by_bound > 0);
-    assert!(result.bound >= best.q1_search - 1e-12);
+    assert!(result.bound >= best.q1_upper - 1e-12);
+    let gap = result.gap.expect("a gap with a grasp");
+    assert!(gap <= 2.0 * options.q1_tolerance, "gap {gap}");
 }
 
 #[test]
@@ -184,7 +214,7 @@ fn annealing_never_beats_the_proven_optimum() {
     let (object, gripper, options) = small_case();
     let result = plan(&object, &gripper, &options, &mut ()).unwrap();
     assert_eq!(result.status, PlanStatus::Optimal);
-    let optimum = result.grasps[0].q1_search;
+    let optimum = result.grasps[0].q1;
     let mut found = 0;
     for walk_seed in 0..3 {
         let a = anneal(
@@ -202,13 +232,13 @@ fn annealing_never_beats_the_proven_optimum() {
         let Some(g) = a.grasp else { continue };
         found += 1;
         assert!(
-            g.q1_search <= optimum + 1e-12,
+            g.q1 <= optimum + 1e-12,
             "walk {walk_seed}: annealing {} at {:?} above the proven optimum {optimum} at {:?}",
-            g.q1_search,
+            g.q1,
             g.samples,
             result.grasps[0].samples
         );
-        assert!(g.q1 <= g.q1_search + 1e-12);
+        assert!(g.check.accepted && g.q1 > 0.0 && g.q1 <= g.q1_upper);
         // the reported configuration's residuals are those of its fingertips
         let kin = gripper.forward(&g.ik.joints).unwrap();
         let worst = g
@@ -275,7 +305,7 @@ fn plans_agree_on_one_thread_and_on_two(
     assert_eq!(path(&one), path(&two));
     assert_eq!(one.grasps.len(), two.grasps.len());
     for (a, b) in one.grasps.iter().zip(&two.grasps) {
-        assert_eq!((&a.samples, a.q1_search), (&b.samples, b.q1_search));
+        assert_eq!((&a.samples, a.q1), (&b.samples, b.q1));
         // (an MICP answer's residuals are NaN, so the fields one by one)
         assert_eq!(
             (&a.ik.joints, a.ik.rotation, a.ik.translation),
@@ -317,7 +347,7 @@ fn how_internal_bbnodes_are_checked_changes_the_work_not_the_optimum() {
     for other in [&no_nodes, &full] {
         assert_eq!(other.status, PlanStatus::Optimal);
         assert_eq!(
-            other.grasps[0].q1_search, default.grasps[0].q1_search,
+            other.grasps[0].q1, default.grasps[0].q1,
             "{:?} against {:?}",
             other.grasps[0].samples, default.grasps[0].samples
         );
@@ -355,7 +385,7 @@ fn exact_bounds_the_seed_and_fewer_refutations_change_the_work_not_the_optimum()
     for other in [&monotone, &unseeded, &every, &over] {
         assert_eq!(other.status, PlanStatus::Optimal);
         assert_eq!(
-            other.grasps[0].q1_search, default.grasps[0].q1_search,
+            other.grasps[0].q1, default.grasps[0].q1,
             "{:?} against {:?}",
             other.grasps[0].samples, default.grasps[0].samples
         );
@@ -429,7 +459,7 @@ fn the_pair_reach_changes_the_checks_not_the_proof() {
 fn the_joint_reach_changes_the_solves_not_the_proof() {
     let barrett = Gripper::builtin("barrett").unwrap();
     let options = PlanOptions {
-        points: 8,
+        points: 10,
         cells: 2,
         local: false,
         refute_min_tuples: usize::MAX,
@@ -446,7 +476,13 @@ fn the_joint_reach_changes_the_solves_not_the_proof() {
     let without = plan(&small, &barrett, &without_joint, &mut ()).unwrap();
     assert_eq!(with.status, PlanStatus::Infeasible);
     assert_eq!(without.status, PlanStatus::Infeasible);
-    assert!(with.joint_refused > 0 && without.joint_refused == 0);
+    assert!(
+        with.joint_refused > 0 && without.joint_refused == 0,
+        "{} refused with, {} without; {} sets not in force closure",
+        with.joint_refused,
+        without.joint_refused,
+        with.not_force_closure
+    );
     assert!(
         with.micp_solves < without.micp_solves,
         "{} MICP solves with the joint reach, {} without",
@@ -477,4 +513,87 @@ fn three_finger_small_case_unchanged_by(
         (b.nodes, b.kinematics_checks, b.grasps[0].samples.clone())
     );
     a
+}
+
+/// The optimum owes nothing to the heuristics: on one thread and on two
+/// (two run leaf checks ahead), with every internal BBNode refuted or none,
+/// and with and without the seed, the plan is optimal at the same certified
+/// Q1 and the same grasp.
+#[test]
+fn the_optimum_does_not_depend_on_the_heuristics() {
+    let (object, gripper, options) = small_case();
+    let mut answers = Vec::new();
+    for threads in [1, 2] {
+        for refute_min_tuples in [0, usize::MAX] {
+            for seed_tuples in [0, mixcone_grasp::planner::DEFAULT_SEED_TUPLES] {
+                let o = PlanOptions {
+                    threads,
+                    refute_min_tuples,
+                    seed_tuples,
+                    ..options.clone()
+                };
+                let r = plan(&object, &gripper, &o, &mut ()).unwrap();
+                assert_eq!(
+                    r.status,
+                    PlanStatus::Optimal,
+                    "{threads} {refute_min_tuples} {seed_tuples}"
+                );
+                let g = &r.grasps[0];
+                assert!(g.check.accepted);
+                answers.push((
+                    (threads, refute_min_tuples, seed_tuples),
+                    g.q1,
+                    g.samples.clone(),
+                ));
+            }
+        }
+    }
+    let (_, q1, samples) = answers[0].clone();
+    for (setting, q, s) in &answers {
+        assert_eq!((*q, s), (q1, &samples), "{setting:?}");
+    }
+}
+
+/// GraspIt's own setting: the contacts stay where the fingers close, off
+/// the samples. A reported grasp is a real configuration (it passes the
+/// exact acceptance at its contacts, which lie on the surface) with a
+/// certified Q1, and the walk's counts add up.
+#[test]
+fn annealing_on_the_surface_reports_real_grasps() {
+    let (object, gripper, options) = small_case();
+    let surface = mixcone_grasp::surface::Surface::new(&object.mesh).unwrap();
+    let mut found = 0;
+    for walk_seed in 0..3 {
+        let a = anneal(
+            &object,
+            &gripper,
+            &AnnealOptions {
+                iterations: 2000,
+                walk_seed,
+                contacts: mixcone_grasp::AnnealContacts::Surface,
+                ..AnnealOptions::matching(&options)
+            },
+        )
+        .unwrap();
+        assert_eq!(a.iterations, 2000);
+        assert!(a.checked <= a.candidates && a.candidates <= a.grasping_steps);
+        let Some(g) = a.grasp else { continue };
+        found += 1;
+        assert!(g.samples.is_empty());
+        assert!(
+            g.check.accepted && g.q1 > 0.0 && g.q1 <= g.q1_upper,
+            "{:?}",
+            g.check
+        );
+        for c in &g.contacts {
+            assert!(surface.closest(&c.point).distance < 1e-9);
+        }
+        let q = WrenchSpace::new(object.centroid, object.r_max, options.mu)
+            .unwrap()
+            .q1_certified(&g.contacts, &Q1Options::default());
+        assert_eq!(q.lower, g.q1);
+    }
+    // (on this small case the walks rarely close all three pads facing the
+    // surface within eps; `found` is reported, not required)
+    eprintln!("{found} of 3 walks found a surface grasp");
 }

@@ -196,14 +196,82 @@ fn cones_contain_every_member_normal_and_are_near_minimal() {
 }
 
 #[test]
-fn eps_prime_adds_half_angles() {
-    // the half-angle of eps is 2 asin(sqrt(eps)/2)
+fn eps_prime_adds_chords_and_is_at_least_the_sum_of_half_angles() {
     let angle = |e: f64| 2.0 * (e.sqrt() / 2.0).asin();
     let chord = |a: f64| (2.0 * (a / 2.0).sin()).powi(2);
-    for (x, e) in [(0.0, 0.05), (0.3, 0.05), (1.0, 0.2), (2.0, 0.05)] {
-        let expected = chord(angle(x) + angle(e));
+    for (x, e) in [(0.0f64, 0.05f64), (0.3, 0.05), (1.0, 0.2), (2.0, 0.05)] {
+        let expected = (x.sqrt() + e.sqrt()).powi(2).min(4.0);
         assert!((eps_prime(x, e) - expected).abs() < 1e-12);
+        // never below Appendix A's threshold for exact rotations
+        assert!(eps_prime(x, e) >= chord((angle(x) + angle(e)).min(std::f64::consts::PI)) - 1e-12);
     }
     assert_eq!(eps_prime(3.9, 0.5), 4.0);
     assert!(NodeBounds::compute(&KdTree::build(&[]), &samples("prism.obj", 1.0, 4), -1.0).is_err());
+}
+
+/// The MICP's rotation and tip normal are convex combinations, so they can
+/// shrink: `R = diag(1, 0.85, 0.85)` is the mean of two turns about x. With
+/// the cone's axis and a member's normal 0.3 rad either side of y about z,
+/// and the tip normal `R n - sqrt(eps) e_x`, the leaf's row holds with
+/// equality. The parent's row then needs `(sqrt(eps_X) + sqrt(eps))^2`,
+/// above what adding the half-angles gives; eps' must cover it.
+#[test]
+fn eps_prime_stays_a_relaxation_under_shrunk_rotations_and_normals() {
+    use mixcone_grasp::eps_prime;
+    use nalgebra::{Matrix3, Rotation3, Vector3};
+    let eps: f64 = 0.05;
+    let about_z = |a: f64| Rotation3::from_axis_angle(&Vector3::z_axis(), a) * Vector3::y();
+    let (axis, normal) = (about_z(-0.3), about_z(0.3));
+    let half_turn = Rotation3::from_axis_angle(&Vector3::x_axis(), 0.85f64.acos());
+    let r: Matrix3<f64> = (half_turn.matrix() + half_turn.inverse().matrix()) / 2.0;
+    assert!((r - Matrix3::from_diagonal(&Vector3::new(1.0, 0.85, 0.85))).norm() < 1e-12);
+    let tip = r * normal - eps.sqrt() * Vector3::x();
+    assert!(
+        tip.norm() <= 1.0,
+        "an interpolated unit normal is no longer than 1"
+    );
+    let leaf_row = (tip - r * normal).norm_squared();
+    assert!(leaf_row <= eps + 1e-12);
+    let cone_eps = (normal - axis).norm_squared();
+    let parent_row = (tip - r * axis).norm_squared();
+    let half = |e: f64| 2.0 * (e.sqrt() / 2.0).asin();
+    let added_angles = (2.0 * ((half(cone_eps) + half(eps)) / 2.0).sin()).powi(2);
+    assert!(
+        parent_row > added_angles + 0.02,
+        "the example needs more than the angles give"
+    );
+    assert!(parent_row <= eps_prime(cone_eps, eps) * (1.0 + 1e-12));
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+    /// For any contraction `R` (a convex combination of rotations), unit
+    /// normals `n`, `m` and a tip normal of length at most 1 on the leaf's
+    /// row, the parent's row holds with eps'.
+    #[test]
+    fn eps_prime_covers_every_contraction(
+        turns in proptest::collection::vec((proptest::array::uniform3(-3.0..3.0f64), 0.0..1.0f64), 1..4),
+        n in proptest::array::uniform3(-1.0..1.0f64),
+        m in proptest::array::uniform3(-1.0..1.0f64),
+        off in proptest::array::uniform3(-1.0..1.0f64),
+        eps in 0.001..0.5f64,
+    ) {
+        use nalgebra::{Matrix3, Rotation3, Vector3};
+        let total: f64 = turns.iter().map(|t| t.1).sum::<f64>().max(1e-9);
+        let r: Matrix3<f64> = turns.iter().fold(Matrix3::zeros(), |s, (w, a)| {
+            s + Rotation3::new(Vector3::from(*w)).matrix() * (*a / total)
+        });
+        let (n, m) = (Vector3::from(n), Vector3::from(m));
+        proptest::prop_assume!(n.norm() > 0.1 && m.norm() > 0.1);
+        let (n, m) = (n.normalize(), m.normalize());
+        let mut tip = r * n + Vector3::from(off).normalize() * eps.sqrt() * 0.999;
+        if tip.norm() > 1.0 {
+            tip /= tip.norm();
+        }
+        proptest::prop_assume!((tip - r * n).norm_squared() <= eps);
+        let cone_eps = (n - m).norm_squared();
+        proptest::prop_assert!(
+            (tip - r * m).norm_squared() <= mixcone_grasp::eps_prime(cone_eps, eps) * (1.0 + 1e-12) + 1e-15
+        );
+    }
 }

@@ -1,7 +1,7 @@
-//! The sampling baseline the seed paper compares with: GraspIt's simulated
+//! The sampling baseline Liu et al. compare with: GraspIt's simulated
 //! annealing over the hand's pose and posture with auto-grasp and the
 //! AUTO_GRASP_QUALITY_ENERGY (Miller and Allen 2004; schedule, neighbour and
-//! energy as in GraspIt's `simAnn.cpp`, facts in ../shared/REFERENCES.md).
+//! energy as in GraspIt's `simAnn.cpp`, see [`schedule`]).
 //!
 //! - **State**: the 6 extrinsic parameters in an approach space
 //!   ([`space`]) and one variable per degree of freedom (jump: half its range).
@@ -30,6 +30,13 @@
 //!   rows, the same options as the planner). Only a tuple that passes is
 //!   reported, so the baseline never claims a grasp the planner's
 //!   restricted space does not contain.
+//! - **GraspIt's own setting** ([`AnnealContacts::Surface`]): the contacts
+//!   stay where the fingers close (the surface point nearest each
+//!   fingertip, its triangle's normal), not snapped to samples; the
+//!   candidates are settled onto their contacts by the local exact solve.
+//! - Both settings, like the planner, rank and report by the certified Q1
+//!   ([`crate::WrenchSpace::q1_certified`]) and report only configurations
+//!   that pass [`GraspCheck::of`].
 
 pub mod auto_grasp;
 pub mod schedule;
@@ -43,14 +50,16 @@ use serde::{Deserialize, Serialize};
 
 use crate::collision::LinkShapes;
 use crate::directions::Wrench;
-use crate::ik::{answer_at, FingerTarget};
+use crate::ik::FingerTarget;
 use crate::ik_solve::{solve_node_ik, IkRequest};
+use crate::local::{solve_local, LocalStart};
 use crate::metric::search_directions;
 use crate::rng::SplitMix64;
+use crate::surface::Surface;
 use crate::{
-    sample_surface, Contact, ContactRegion, Grasp, GraspError, Gripper, IkAnswer, IkOptions,
-    JointReach, JointReachOptions, LocalOptions, MicpAlgorithm, Object, PairReach, PlanOptions,
-    SampleOptions, SurfaceSamples, WrenchSpace,
+    sample_surface, Acceptance, Contact, ContactRegion, Grasp, GraspCheck, GraspError, Gripper,
+    IkAnswer, IkOptions, JointReach, JointReachOptions, LocalOptions, MicpAlgorithm, Object,
+    PairReach, PlanOptions, Q1Bracket, Q1Options, SampleOptions, SurfaceSamples, WrenchSpace,
 };
 use auto_grasp::{close, closing_motions, Closing};
 use schedule::{accept, neighbour, temperature, Variable};
@@ -103,6 +112,9 @@ pub struct AnnealOptions {
     /// The check tests the joint reach of all fingertips first, as the
     /// planner's does ([`PlanOptions::joint_reach`]).
     pub joint_reach: bool,
+    /// Where the contacts are: on the samples (the restricted space) or
+    /// where the fingers close (GraspIt's setting).
+    pub contacts: AnnealContacts,
 }
 
 impl Default for AnnealOptions {
@@ -134,6 +146,7 @@ impl AnnealOptions {
             pair_reach: plan.pair_reach,
             reach_cells: plan.reach_cells,
             joint_reach: plan.joint_reach,
+            contacts: AnnealContacts::Samples,
         }
     }
 }
@@ -165,13 +178,40 @@ pub struct AnnealResult {
     pub check_seconds: f64,
     /// The samples the contacts snap to.
     pub samples: SurfaceSamples,
+    /// Where the contacts were.
+    pub contacts: AnnealContacts,
+}
+
+/// Where the contacts of the baseline are.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AnnealContacts {
+    /// Snapped to the nearest surface sample: the planner's restricted
+    /// space, checked with the planner's kinematics check.
+    #[default]
+    Samples,
+    /// Where the fingertips close on the surface (GraspIt's own setting):
+    /// the surface point nearest each fingertip with its triangle's normal,
+    /// settled by the local exact solve from the closed hand.
+    Surface,
+}
+
+/// A state with every fingertip in contact.
+struct Touch {
+    /// Identifies the contacts: the sample tuple, or the contacts' points
+    /// in units of a millionth of `r_max`.
+    key: Vec<i64>,
+    /// The sample per finger (empty for surface contacts).
+    samples: Vec<usize>,
+    /// The contacts, finger order.
+    contacts: Vec<Contact>,
 }
 
 /// A state's evaluation.
 struct Evaluation {
     energy: f64,
-    /// The snapped sample per finger, when every fingertip touches.
-    tuple: Option<Vec<usize>>,
+    /// The contacts, when every fingertip touches (at distinct samples).
+    touch: Option<Touch>,
     /// The closed hand's configuration (a warm start for the check).
     at: IkAnswer,
 }
@@ -181,6 +221,9 @@ struct Evaluation {
 /// is at most `3 (d + 4 MISALIGNMENT)` with `d` the distance to the samples
 /// in mm.
 const INCOMPLETE: f64 = 1000.0;
+/// Candidates by energy certified per candidate checked.
+const CERTIFIED_PER_CANDIDATE: usize = 10;
+
 /// The weight of a pad normal's misalignment beyond eps.
 const MISALIGNMENT: f64 = 50.0;
 
@@ -194,6 +237,8 @@ struct Annealer<'a> {
     vars: Vec<Variable>,
     motions: Vec<Closing>,
     eps: f64,
+    /// The object's surface, for contacts off the samples.
+    surface: Option<Surface>,
 }
 
 impl Annealer<'_> {
@@ -239,15 +284,15 @@ impl Annealer<'_> {
         let tips: Vec<Point3<f64>> = kin.tip_points.iter().map(to_object).collect();
         if closed.contacts.iter().any(Option::is_none) {
             let missing = closed.contacts.iter().filter(|c| c.is_none()).count() as f64;
-            let distance: f64 = tips
-                .iter()
-                .map(|p| (self.samples.points[self.nearest_sample(p)] - p).norm())
-                .sum();
+            let distance: f64 = tips.iter().map(|p| self.distance_to_contacts(p)).sum();
             return Ok(Some(Evaluation {
                 energy: INCOMPLETE + 200.0 * missing + 1000.0 * distance,
-                tuple: None,
+                touch: None,
                 at,
             }));
+        }
+        if let Some(surface) = &self.surface {
+            return Ok(Some(self.surface_touch(surface, &tips, &kin, &r, at)));
         }
         let tuple: Vec<usize> = closed
             .contacts
@@ -268,28 +313,119 @@ impl Annealer<'_> {
         let contacts: Vec<Contact> = distinct.iter().map(|&i| self.contact(i)).collect();
         let q1 = self.space.q1_on(&contacts, &self.dirs).max(0.0);
         let volume = self.space.qvew(&contacts);
+        let touch = (distinct.len() == tuple.len()).then(|| Touch {
+            key: tuple.iter().map(|&i| i as i64).collect(),
+            contacts: tuple.iter().map(|&i| self.contact(i)).collect(),
+            samples: tuple,
+        });
         Ok(Some(Evaluation {
             energy: -(30.0 * volume) - 100.0 * q1 + off,
-            tuple: (distinct.len() == tuple.len()).then_some(tuple),
+            touch,
             at,
         }))
     }
+
+    /// How far `p` is from where a contact can be: the nearest sample, or
+    /// the surface.
+    fn distance_to_contacts(&self, p: &Point3<f64>) -> f64 {
+        match &self.surface {
+            Some(surface) => surface.closest(p).distance,
+            None => (self.samples.points[self.nearest_sample(p)] - p).norm(),
+        }
+    }
+
+    /// The evaluation of a closed hand whose fingertips all touch, with
+    /// the contacts where they touch (GraspIt's setting): the same energy
+    /// as on the samples, the quality of the surface contacts.
+    fn surface_touch(
+        &self,
+        surface: &Surface,
+        tips: &[Point3<f64>],
+        kin: &crate::Kinematics,
+        r: &nalgebra::Rotation3<f64>,
+        at: IkAnswer,
+    ) -> Evaluation {
+        let mut off = 0.0;
+        let mut contacts = Vec::with_capacity(tips.len());
+        let mut facing = true;
+        for (f, tip) in tips.iter().enumerate() {
+            let near = surface.closest(tip);
+            off += 1000.0 * near.distance;
+            let pad = r.inverse() * kin.tip_normals[f];
+            let misaligned = (pad + near.outward_normal).norm_squared() - self.eps;
+            off += MISALIGNMENT * misaligned.max(0.0);
+            // a pad that does not face the surface within eps makes no
+            // contact of the planner's model
+            facing &= misaligned <= 0.0;
+            contacts.push(near.contact());
+        }
+        let q1 = self.space.q1_on(&contacts, &self.dirs).max(0.0);
+        let volume = self.space.qvew(&contacts);
+        let unit = 1e-6 * self.object.r_max;
+        let key = contacts
+            .iter()
+            .flat_map(|c| {
+                c.point
+                    .iter()
+                    .map(|x| (x / unit).round() as i64)
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        Evaluation {
+            energy: -(30.0 * volume) - 100.0 * q1 + off,
+            touch: facing.then_some(Touch {
+                key,
+                samples: Vec::new(),
+                contacts,
+            }),
+            at,
+        }
+    }
 }
 
-/// Every distinct sample tuple the walk put all fingertips on, with the
+/// Every distinct set of contacts the walk put all fingertips on, with the
 /// lowest energy it had and the configuration there.
 #[derive(Default)]
 struct Candidates {
-    seen: HashMap<Vec<usize>, (f64, IkAnswer)>,
+    seen: HashMap<Vec<i64>, Candidate>,
+}
+
+/// A set of contacts the walk reached: its lowest energy, the sample per
+/// finger (empty for surface contacts), the contacts and the configuration.
+struct Candidate {
+    energy: f64,
+    samples: Vec<usize>,
+    contacts: Vec<Contact>,
+    at: IkAnswer,
+}
+
+/// A candidate with its certified Q1 and its key.
+struct Scored {
+    bracket: Q1Bracket,
+    key: Vec<i64>,
+    samples: Vec<usize>,
+    contacts: Vec<Contact>,
+    at: IkAnswer,
 }
 
 impl Candidates {
-    fn offer(&mut self, energy: f64, tuple: &[usize], at: &IkAnswer) {
-        match self.seen.get_mut(tuple) {
-            Some(known) if energy < known.0 => *known = (energy, at.clone()),
+    fn offer(&mut self, energy: f64, touch: &Touch, at: &IkAnswer) {
+        match self.seen.get_mut(&touch.key) {
+            Some(known) if energy < known.energy => {
+                known.energy = energy;
+                known.at = at.clone();
+            }
             Some(_) => {}
             None => {
-                self.seen.insert(tuple.to_vec(), (energy, at.clone()));
+                self.seen.insert(
+                    touch.key.clone(),
+                    Candidate {
+                        energy,
+                        samples: touch.samples.clone(),
+                        contacts: touch.contacts.clone(),
+                        at: at.clone(),
+                    },
+                );
             }
         }
     }
@@ -371,6 +507,10 @@ pub fn anneal(
         vars,
         motions: closing_motions(gripper)?,
         eps: options.eps,
+        surface: match options.contacts {
+            AnnealContacts::Samples => None,
+            AnnealContacts::Surface => Some(Surface::new(&object.mesh)?),
+        },
     };
     let mut rng = SplitMix64::new(options.walk_seed ^ 0xA22E_A1ED);
     let mut candidates = Candidates::default();
@@ -393,11 +533,11 @@ pub fn anneal(
     let (mut steps, mut accepted, mut grasping_steps) = (0, 0, 0);
     if let Some(Evaluation {
         energy,
-        tuple: Some(tuple),
+        touch: Some(touch),
         at,
     }) = &current
     {
-        candidates.offer(*energy, tuple, at);
+        candidates.offer(*energy, touch, at);
     }
     for k in 0..options.iterations {
         if options
@@ -421,9 +561,9 @@ pub fn anneal(
             }
         }
         let Some((y, e)) = next else { continue };
-        if let Some(tuple) = &e.tuple {
+        if let Some(touch) = &e.touch {
             grasping_steps += 1;
-            candidates.offer(e.energy, tuple, &e.at);
+            candidates.offer(e.energy, touch, &e.at);
         }
         if accept(energy, e.energy, t, rng.uniform()) {
             x = y;
@@ -448,6 +588,7 @@ pub fn anneal(
         anneal_seconds,
         check_seconds: clock.elapsed().as_secs_f64() - anneal_seconds,
         samples,
+        contacts: options.contacts,
     })
 }
 
@@ -473,17 +614,38 @@ fn check_candidates(
         directions: options.directions,
         ..Default::default()
     };
-    let mut best: Vec<(Vec<usize>, (f64, IkAnswer))> = candidates.seen.into_iter().collect();
-    best.sort_by(|p, q| p.1 .0.total_cmp(&q.1 .0).then_with(|| p.0.cmp(&q.0)));
-    best.truncate(options.candidates);
-    let mut scored: Vec<(f64, Vec<usize>, IkAnswer)> = best
+    let mut best: Vec<_> = candidates.seen.into_iter().collect();
+    best.sort_by(|p, q| {
+        p.1.energy
+            .total_cmp(&q.1.energy)
+            .then_with(|| p.0.cmp(&q.0))
+    });
+    // the walk's energy uses the monotone Q1 over fixed directions, which
+    // can be positive without force closure: ten times the candidates by
+    // energy are certified, and the best of them by certified Q1 are
+    // checked (a set not certified in force closure is no grasp)
+    best.truncate(CERTIFIED_PER_CANDIDATE * options.candidates);
+    let mut scored: Vec<Scored> = best
         .into_iter()
-        .map(|(tuple, (_, at))| {
-            let contacts: Vec<Contact> = tuple.iter().map(|&i| a.contact(i)).collect();
-            (a.space.q1_on(&contacts, &a.dirs), tuple, at)
+        .map(|(key, c)| Scored {
+            bracket: a.space.q1_certified(&c.contacts, &Q1Options::default()),
+            key,
+            samples: c.samples,
+            contacts: c.contacts,
+            at: c.at,
         })
+        .filter(|c| c.bracket.in_force_closure())
         .collect();
-    scored.sort_by(|p, q| q.0.total_cmp(&p.0).then_with(|| p.1.cmp(&q.1)));
+    scored.sort_by(|p, q| {
+        q.bracket
+            .lower
+            .total_cmp(&p.bracket.lower)
+            .then_with(|| p.key.cmp(&q.key))
+    });
+    scored.truncate(options.candidates);
+    if a.surface.is_some() {
+        return settle_surface_candidates(a, options, scored);
+    }
     let reach = if options.pair_reach {
         Some(PairReach::shared(
             a.gripper,
@@ -498,7 +660,13 @@ fn check_candidates(
         .then(|| JointReach::new(a.gripper, &JointReachOptions::default()))
         .transpose()?;
     let (mut checked, mut unresolved, mut micp_solves) = (0, 0, 0);
-    for (q1_search, tuple, at) in scored {
+    for Scored {
+        bracket,
+        samples: tuple,
+        at,
+        ..
+    } in scored
+    {
         if let Some(budget) = options.check_time_limit {
             let left = budget - clock.elapsed().as_secs_f64();
             if left <= 0.0 {
@@ -524,17 +692,34 @@ fn check_candidates(
         micp_solves += outcome.micp_solves;
         match outcome.feasible() {
             Some(true) => {
-                let mut ik = outcome.answer.expect("a feasible outcome has an answer");
-                if !outcome.exact {
-                    // the MICP's reconstruction: residuals with the best-fit translation
-                    ik = answer_at(a.gripper, &contacts, ik.joints, ik.rotation)?;
+                let ik = outcome.answer.expect("a feasible outcome has an answer");
+                let check = GraspCheck::of(
+                    a.gripper,
+                    Some(a.object),
+                    &contacts,
+                    &ik,
+                    &Acceptance {
+                        eps: options.eps,
+                        ..Acceptance::default()
+                    },
+                )?;
+                if !check.accepted {
+                    // not an exact configuration: no grasp, and no proof
+                    unresolved += 1;
+                    continue;
                 }
                 let grasp = Grasp {
-                    q1: a.space.q1_refined(&contacts),
-                    q1_search,
+                    q1: bracket.lower,
+                    q1_upper: bracket.upper.min(a.space.q1_on(&contacts, &a.dirs)),
+                    q1_search: a.space.q1_on(&contacts, &a.dirs),
                     samples: tuple,
                     contacts,
-                    ik,
+                    ik: IkAnswer {
+                        position_residual: check.position_residual,
+                        normal_residual: check.normal_residual,
+                        ..ik
+                    },
+                    check,
                 };
                 return Ok((Some(grasp), checked, unresolved, micp_solves));
             }
@@ -543,4 +728,67 @@ fn check_candidates(
         }
     }
     Ok((None, checked, unresolved, micp_solves))
+}
+
+/// GraspIt's report with surface contacts: the candidates, best certified
+/// Q1 first, each settled by the local exact solve from the closed hand
+/// onto its contacts (auto-grasp stops within its bisection's resolution);
+/// the first whose configuration passes [`GraspCheck::of`] is the grasp.
+fn settle_surface_candidates(
+    a: &Annealer,
+    options: &AnnealOptions,
+    scored: Vec<Scored>,
+) -> Result<(Option<Grasp>, usize, usize, usize), GraspError> {
+    let clock = Instant::now();
+    let local = LocalOptions {
+        eps: options.eps,
+        ..LocalOptions::default()
+    };
+    let acceptance = Acceptance {
+        eps: options.eps,
+        ..Acceptance::default()
+    };
+    let mut checked = 0;
+    for Scored {
+        bracket,
+        contacts,
+        at,
+        ..
+    } in scored
+    {
+        if options
+            .check_time_limit
+            .is_some_and(|budget| clock.elapsed().as_secs_f64() >= budget)
+        {
+            break;
+        }
+        checked += 1;
+        let targets: Vec<FingerTarget> = contacts.iter().map(|&c| FingerTarget::Point(c)).collect();
+        let start = LocalStart {
+            joints: at.joints.clone(),
+            rotation: at.rotation,
+            translation: at.translation,
+        };
+        let settled = solve_local(a.gripper, &targets, Some(a.object), Some(&start), &local)?;
+        let ik = settled.unwrap_or(at);
+        let check = GraspCheck::of(a.gripper, Some(a.object), &contacts, &ik, &acceptance)?;
+        if !check.accepted {
+            continue;
+        }
+        let grasp = Grasp {
+            samples: Vec::new(),
+            q1: bracket.lower,
+            q1_upper: bracket.upper.min(a.space.q1_on(&contacts, &a.dirs)),
+            q1_search: a.space.q1_on(&contacts, &a.dirs),
+            contacts,
+            ik: IkAnswer {
+                position_residual: check.position_residual,
+                normal_residual: check.normal_residual,
+                ..ik
+            },
+            check,
+        };
+        return Ok((Some(grasp), checked, 0, 0));
+    }
+    Ok((None, checked, 0, 0))
 }

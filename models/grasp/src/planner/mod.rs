@@ -26,9 +26,11 @@
 //! optimal in the restricted space (the samples); with no incumbent, no
 //! feasible grasp exists there.
 //!
-//! A check that ends without proof (time limit, numerical trouble) is never
-//! taken for infeasible: the BBNode counts as unproven and the plan's
-//! status becomes `limit` unless the incumbent beats its bound.
+//! A check that ends without proof (time limit, numerical trouble), or a
+//! leaf whose answer fails the exact acceptance, is never taken for
+//! infeasible: the BBNode counts as unproven and the plan's status becomes
+//! `limit` unless its bound is at most the incumbent's certified Q1 or
+//! within the certified Q1's tolerance of it (`gap` then covers it).
 
 mod check;
 mod joint;
@@ -46,9 +48,9 @@ use serde::{Deserialize, Serialize};
 use crate::ik_solve::{IkOutcome, IkRequest};
 use crate::metric::search_directions;
 use crate::{
-    sample_surface, Contact, GraspError, Gripper, IkAnswer, IkOptions, JointReach,
-    JointReachOptions, KdTree, LocalOptions, MicpAlgorithm, NodeBounds, Object, PairReach,
-    SampleOptions, SampleReach, SurfaceSamples, WrenchSpace,
+    sample_surface, Acceptance, Contact, GraspCheck, GraspError, Gripper, IkAnswer, IkOptions,
+    JointReach, JointReachOptions, KdTree, LocalOptions, MicpAlgorithm, NodeBounds, Object,
+    PairReach, Q1Bracket, Q1Options, SampleOptions, SampleReach, SurfaceSamples, WrenchSpace,
 };
 
 /// The planner's options; the defaults are the paper's (P = 100, N = 8, S = 8, eps = 0.05, Q1).
@@ -73,8 +75,11 @@ pub struct PlanOptions {
     pub time_limit: Option<f64>,
     /// Most BBNodes popped.
     pub node_limit: Option<u64>,
-    /// Stop at the first grasp whose Q1 reaches this.
+    /// Stop at the first grasp whose certified Q1 reaches this.
     pub q_threshold: Option<f64>,
+    /// Relative gap of the certified Q1 of each leaf tuple
+    /// ([`Q1Options::tolerance`]).
+    pub q1_tolerance: f64,
     /// How many best distinct grasps to return (at least 1).
     pub best: usize,
     /// Try the local exact solve before every MICP (Section V).
@@ -166,6 +171,7 @@ impl Default for PlanOptions {
             time_limit: None,
             node_limit: None,
             q_threshold: None,
+            q1_tolerance: crate::metric::DEFAULT_Q1_TOLERANCE,
             best: 1,
             local: true,
             algorithm: MicpAlgorithm::Auto,
@@ -263,12 +269,19 @@ pub struct Grasp {
     pub samples: Vec<usize>,
     /// The contacts in object coordinates, finger order.
     pub contacts: Vec<Contact>,
-    /// Q1 over the fixed direction set (what the search maximises).
+    /// Q1 over the fixed direction set: the monotone upper bound the
+    /// search's BBNodes are bounded by.
     pub q1_search: f64,
-    /// Q1 refined by a local search over directions.
+    /// The certified lower bound of Q1 ([`WrenchSpace::q1_certified`]):
+    /// what the search maximises and ranks grasps by.
     pub q1: f64,
+    /// The certified upper bound of Q1.
+    pub q1_upper: f64,
     /// The gripper's configuration and the object's pose in the palm frame.
     pub ik: IkAnswer,
+    /// Its residuals by exact forward kinematics and collision queries
+    /// (accepted: every reported grasp passes [`GraspCheck::of`]).
+    pub check: GraspCheck,
 }
 
 impl Grasp {
@@ -286,7 +299,7 @@ pub struct Progress {
     pub nodes: u64,
     /// Seconds since the search began.
     pub seconds: f64,
-    /// Best Q1 found (0 without one).
+    /// Best certified Q1 found (0 without one).
     pub incumbent: f64,
     /// Best bound of the open BBNodes.
     pub bound: f64,
@@ -303,6 +316,8 @@ pub struct PhaseSeconds {
     pub micp: f64,
     /// Local solves.
     pub local: f64,
+    /// Certified Q1 of leaf tuples ([`WrenchSpace::q1_certified`]).
+    pub certify: f64,
     /// Everything.
     pub total: f64,
 }
@@ -314,8 +329,22 @@ pub struct PlanResult {
     pub status: PlanStatus,
     /// The best distinct grasps, best first (empty when none was found).
     pub grasps: Vec<Grasp>,
-    /// Best bound over the BBNodes not explored (the optimum is at most this).
+    /// An upper bound on the certified Q1 of every grasp in the restricted
+    /// space: the best bound of the BBNodes not explored, and the certified
+    /// upper bounds of the grasps found (the optimum is at most this).
     pub bound: f64,
+    /// `(bound - q1) / q1` of the best grasp (`None` without one): no grasp
+    /// in the restricted space beats it by more.
+    pub gap: Option<f64>,
+    /// Leaf tuples whose certified Q1 is 0: in no force closure, never a
+    /// grasp (of them, `uncertified` were not proved either way).
+    pub not_force_closure: u64,
+    /// Leaf tuples left out as not in force closure whose Q1 bracket still
+    /// had a positive upper bound at the cap on its work.
+    pub uncertified: u64,
+    /// Leaves whose check found a configuration that failed the exact
+    /// acceptance ([`GraspCheck`]): not grasps, counted as unresolved.
+    pub unverified: u64,
     /// BBNodes popped.
     pub nodes: u64,
     /// BBNodes cut because their bound could not beat the incumbent.
@@ -367,6 +396,8 @@ struct BbNode {
     answer: Option<IkAnswer>,
     /// Where its children's scans of the tuple list start.
     scan: usize,
+    /// A leaf's certified Q1, once it has been popped.
+    bracket: Option<Q1Bracket>,
 }
 
 #[derive(PartialEq)]
@@ -442,6 +473,12 @@ struct Search<'a> {
     bb: Vec<BbNode>,
     /// Kinematics checks that ended without proof.
     unresolved: u64,
+    /// Certified Q1 of the sets of samples met so far (sorted sample indices).
+    certified: HashMap<Vec<usize>, Q1Bracket>,
+    /// How the certified Q1 is refined.
+    q1_options: Q1Options,
+    /// The acceptance of a reported grasp.
+    acceptance: Acceptance,
     result_counts: Counts,
     seconds: PhaseSeconds,
 }
@@ -522,6 +559,106 @@ impl Search<'_> {
         false
     }
 
+    /// The certified Q1 of a set of samples (memoised over orderings).
+    pub(super) fn certify(&mut self, tuple: &[usize]) -> Q1Bracket {
+        let mut key = tuple.to_vec();
+        key.sort_unstable();
+        if let Some(q) = self.certified.get(&key) {
+            return *q;
+        }
+        let contacts: Vec<Contact> = key.iter().map(|&i| self.contact(i)).collect();
+        let clock = Instant::now();
+        let q = self.space.q1_certified(&contacts, &self.q1_options);
+        self.seconds.certify += clock.elapsed().as_secs_f64();
+        self.certified.insert(key, q);
+        q
+    }
+
+    /// The grasp of a leaf tuple at `answer`, when the exact acceptance
+    /// passes ([`GraspCheck::of`]).
+    pub(super) fn grasp_at(
+        &mut self,
+        tuple: &[usize],
+        q1_search: f64,
+        answer: IkAnswer,
+    ) -> Result<Option<Grasp>, GraspError> {
+        let bracket = self.certify(tuple);
+        if !bracket.in_force_closure() {
+            return Ok(None);
+        }
+        let contacts: Vec<Contact> = tuple.iter().map(|&i| self.contact(i)).collect();
+        let check = GraspCheck::of(
+            self.gripper,
+            Some(self.object),
+            &contacts,
+            &answer,
+            &self.acceptance,
+        )?;
+        let (answer, check) = if check.accepted {
+            (answer, check)
+        } else {
+            // an answer within the grid's resolution (the MICP's): one more
+            // local solve from it, with every start of the default options
+            match self.polish(&contacts, &answer)? {
+                Some(found) => found,
+                None => return Ok(None),
+            }
+        };
+        Ok(Some(Grasp {
+            samples: tuple.to_vec(),
+            contacts,
+            q1_search,
+            q1: bracket.lower,
+            q1_upper: bracket.upper.min(q1_search),
+            ik: IkAnswer {
+                position_residual: check.position_residual,
+                normal_residual: check.normal_residual,
+                ..answer
+            },
+            check,
+        }))
+    }
+
+    /// The local exact solve at `contacts` from `answer`, with the default
+    /// starts; the configuration and its check when one passes.
+    fn polish(
+        &self,
+        contacts: &[Contact],
+        answer: &IkAnswer,
+    ) -> Result<Option<(IkAnswer, GraspCheck)>, GraspError> {
+        let targets: Vec<crate::ik::FingerTarget> = contacts
+            .iter()
+            .map(|&c| crate::ik::FingerTarget::Point(c))
+            .collect();
+        let start = crate::LocalStart {
+            joints: answer.joints.clone(),
+            rotation: answer.rotation,
+            translation: answer.translation,
+        };
+        let options = LocalOptions {
+            eps: self.acceptance.eps,
+            ..LocalOptions::default()
+        };
+        let Some(found) = crate::solve_local(
+            self.gripper,
+            &targets,
+            Some(self.object),
+            Some(&start),
+            &options,
+        )?
+        else {
+            return Ok(None);
+        };
+        let check = GraspCheck::of(
+            self.gripper,
+            Some(self.object),
+            contacts,
+            &found,
+            &self.acceptance,
+        )?;
+        Ok(check.accepted.then_some((found, check)))
+    }
+
     /// The targets of a leaf tuple (one sample per finger).
     fn point_targets(&self, tuple: &[usize]) -> Vec<crate::ik::FingerTarget> {
         tuple
@@ -589,6 +726,12 @@ pub fn plan(
         options.metric_directions,
         options.directions,
     )?;
+    if !(options.q1_tolerance.is_finite() && options.q1_tolerance >= 0.0) {
+        return Err(GraspError::input(
+            "q1_tolerance",
+            format!("must be at least 0, got {}", options.q1_tolerance),
+        ));
+    }
     let samples = sample_surface(
         object,
         &SampleOptions {
@@ -667,6 +810,15 @@ pub fn plan(
         refute_node_limit: options.refute_node_limit,
         bb: Vec::new(),
         unresolved: 0,
+        certified: HashMap::new(),
+        q1_options: Q1Options {
+            tolerance: options.q1_tolerance,
+            ..Q1Options::default()
+        },
+        acceptance: Acceptance {
+            eps: options.eps,
+            tolerance: LocalOptions::default().tolerance,
+        },
         result_counts: Counts::default(),
         seconds: PhaseSeconds::default(),
     };
@@ -693,22 +845,31 @@ pub fn plan(
         feasible: None,
         answer: None,
         scan: root.map_or(0, |r| r.1),
+        bracket: None,
     });
     let mut queue = BinaryHeap::new();
     if let Some((root_bound, _)) = root.filter(|r| holds_force_closure(r.0)) {
         queue.push(Open(root_bound, 0));
     }
     let threshold = |g: &[Grasp]| g.len() >= best;
+    // the certified Q1 of the best-th grasp: a BBNode whose bound is at
+    // most this holds nothing better
     let incumbent = |g: &[Grasp]| {
         if threshold(g) {
-            g[best - 1].q1_search
+            g[best - 1].q1
         } else {
             0.0
         }
     };
+    // the largest certified upper bound of a grasp found (the optimum may
+    // be up to it, even when its lower bound ranks it below another)
+    let mut found_upper = grasps.iter().map(|g| g.q1_upper).fold(0.0, f64::max);
     let mut nodes = 0u64;
     let mut cut_by_bound = 0u64;
     let mut cut_by_symmetry = 0u64;
+    let mut not_force_closure = 0u64;
+    let mut uncertified = 0u64;
+    let mut unverified = 0u64;
     let mut unproven: f64 = 0.0;
     let mut history = Vec::new();
     let mut stopped = false;
@@ -725,19 +886,31 @@ pub fn plan(
         let over_nodes = options.node_limit.is_some_and(|n| nodes >= n);
         let reached = options
             .q_threshold
-            .is_some_and(|q| grasps.first().is_some_and(|g| g.q1_search >= q));
+            .is_some_and(|q| grasps.first().is_some_and(|g| g.q1 >= q));
         if over_time || over_nodes || reached {
             queue.push(Open(bound, b));
             stopped = true;
             break;
         }
+        if s.is_leaf(b) && s.bb[b].bracket.is_none() {
+            // a leaf's first pop: its certified Q1 replaces the monotone
+            // bound, and it goes back in line at its certified upper bound
+            let tuple = s.tuple_of(b);
+            let bracket = s.certify(&tuple);
+            s.bb[b].bracket = Some(bracket);
+            if !bracket.in_force_closure() {
+                not_force_closure += 1;
+                if bracket.upper > 0.0 {
+                    uncertified += 1;
+                }
+                continue;
+            }
+            queue.push(Open(bound.min(bracket.upper), b));
+            continue;
+        }
         nodes += 1;
         if s.is_leaf(b) {
-            let members: Vec<usize> = s.bb[b]
-                .nodes
-                .iter()
-                .map(|&n| s.tree.nodes[n].members[0])
-                .collect();
+            let members = s.tuple_of(b);
             let mut distinct = members.clone();
             distinct.sort_unstable();
             distinct.dedup();
@@ -756,79 +929,45 @@ pub fn plan(
                 };
                 match s.bottom_up(b, floor) {
                     Some(true) => {
-                        let contacts: Vec<Contact> =
-                            members.iter().map(|&i| s.contact(i)).collect();
-                        let g = Grasp {
-                            q1: s.space.q1_refined(&contacts),
-                            q1_search: bound,
-                            samples: members,
-                            contacts,
-                            ik: s.bb[b]
-                                .answer
-                                .clone()
-                                .expect("a feasible leaf has its answer"),
-                        };
-                        grasps.push(g);
-                        grasps.sort_by(|a, b| b.q1_search.total_cmp(&a.q1_search));
-                        grasps.truncate(best);
+                        let answer = s.bb[b]
+                            .answer
+                            .clone()
+                            .expect("a feasible leaf has its answer");
+                        let q1_search = s.table.q1(&distinct);
+                        match s.grasp_at(&members, q1_search, answer)? {
+                            Some(g) => {
+                                found_upper = found_upper.max(g.q1_upper);
+                                grasps.push(g);
+                                rank(&mut grasps);
+                                grasps.truncate(best);
+                            }
+                            None => {
+                                // not an exact configuration: no grasp,
+                                // and no proof that none exists
+                                unverified += 1;
+                                unproven = unproven.max(bound);
+                            }
+                        }
                     }
                     Some(false) => s.result_counts.cut_by_kinematics += 1,
                     None => unproven = unproven.max(bound),
                 }
             }
         } else if !s.cut_above(b) {
-            // branch on the largest X^i
-            let (i, &n) = s.bb[b]
-                .nodes
-                .iter()
-                .enumerate()
-                .max_by_key(|(i, &n)| (s.tree.nodes[n].members.len(), std::cmp::Reverse(*i)))
-                .expect("a finger");
-            let (l, r) = s.tree.nodes[n]
-                .children
-                .expect("a non-leaf node has children");
-            for child in [l, r] {
-                let mut nodes_i = s.bb[b].nodes.clone();
-                nodes_i[i] = child;
-                let floor = if threshold(&grasps) {
-                    incumbent(&grasps)
-                } else {
-                    f64::NEG_INFINITY
-                };
-                let canonical = s.may_be_canonical(&nodes_i);
-                let scanned = if canonical {
-                    s.bound_of(&nodes_i, bound, s.bb[b].scan, floor)
-                } else {
-                    None
-                };
-                let (child_bound, scan) = scanned.unwrap_or((0.0, 0));
-                let id = s.bb.len();
-                s.bb.push(BbNode {
-                    nodes: nodes_i,
-                    parent: Some(b),
-                    feasible: None,
-                    answer: None,
-                    scan,
-                });
-                if !canonical {
-                    cut_by_symmetry += 1;
-                } else if scanned.is_none()
-                    || (threshold(&grasps) && child_bound <= incumbent(&grasps))
-                    || !holds_force_closure(child_bound)
-                {
-                    cut_by_bound += 1;
-                } else if s.out_of_reach(&s.bb[id].nodes) {
-                    s.bb[id].feasible = Some(false);
-                    s.result_counts.cut_by_kinematics += 1;
-                } else {
-                    queue.push(Open(child_bound, id));
-                }
-            }
+            s.branch(
+                b,
+                bound,
+                &grasps,
+                best,
+                &mut queue,
+                &mut cut_by_bound,
+                &mut cut_by_symmetry,
+            );
         } else {
             s.result_counts.cut_by_kinematics += 1;
         }
         let open_bound = queue.peek().map_or(0.0, |o| o.0);
-        let inc = grasps.first().map_or(0.0, |g| g.q1_search);
+        let inc = grasps.first().map_or(0.0, |g| g.q1);
         if history.last().is_none_or(|h: &Progress| h.incumbent != inc) || nodes % 64 == 0 {
             history.push(Progress {
                 nodes,
@@ -840,8 +979,18 @@ pub fn plan(
         observer.update(nodes, inc, open_bound.max(inc), s.result_counts.micp_solves);
     }
     let open_bound = queue.peek().map_or(0.0, |o| o.0).max(unproven);
-    let inc = grasps.first().map_or(0.0, |g| g.q1_search);
-    let status = if stopped || (unproven > 0.0 && unproven > incumbent(&grasps)) {
+    let inc = grasps.first().map_or(0.0, |g| g.q1);
+    // a leaf left unproven (its check ended without proof, or its answer
+    // failed the exact acceptance) leaves the proof whole only when its
+    // bound is within the certified Q1's own tolerance of the incumbent
+    // (for instance another finger order of the incumbent's own samples)
+    let within = |b: f64| {
+        let k = incumbent(&grasps);
+        b <= k
+            || (k > 0.0
+                && b - k <= k * options.q1_tolerance / (1.0 - options.q1_tolerance).max(1e-12))
+    };
+    let status = if stopped || (unproven > 0.0 && !within(unproven)) {
         PlanStatus::Limit
     } else if grasps.is_empty() {
         PlanStatus::Infeasible
@@ -849,10 +998,11 @@ pub fn plan(
         PlanStatus::Optimal
     };
     let bound = if status == PlanStatus::Limit {
-        open_bound.max(inc)
+        open_bound.max(found_upper)
     } else {
-        inc
+        found_upper.max(unproven)
     };
+    let gap = (inc > 0.0).then(|| ((bound - inc) / inc).max(0.0));
     history.push(Progress {
         nodes,
         seconds: search_clock.elapsed().as_secs_f64(),
@@ -861,11 +1011,17 @@ pub fn plan(
     });
     let total = clock.elapsed().as_secs_f64();
     s.seconds.total = total;
-    s.seconds.search = (total - s.seconds.precompute - s.seconds.micp - s.seconds.local).max(0.0);
+    s.seconds.search =
+        (total - s.seconds.precompute - s.seconds.micp - s.seconds.local - s.seconds.certify)
+            .max(0.0);
     Ok(PlanResult {
         status,
         grasps,
         bound,
+        gap,
+        not_force_closure,
+        uncertified,
+        unverified,
         nodes,
         cut_by_bound,
         cut_by_kinematics: s.result_counts.cut_by_kinematics,
@@ -885,4 +1041,74 @@ pub fn plan(
         history,
         samples: s.samples,
     })
+}
+
+/// Orders grasps best first: by certified Q1, then by sample indices (so
+/// ties break the same way on every run).
+pub(super) fn rank(grasps: &mut [Grasp]) {
+    grasps.sort_by(|a, b| {
+        b.q1.total_cmp(&a.q1)
+            .then_with(|| a.samples.cmp(&b.samples))
+    });
+}
+
+impl Search<'_> {
+    /// Splits BBNode `b` on its largest `X^i` and queues the children that
+    /// may beat the incumbent.
+    #[allow(clippy::too_many_arguments)]
+    fn branch(
+        &mut self,
+        b: usize,
+        bound: f64,
+        grasps: &[Grasp],
+        best: usize,
+        queue: &mut BinaryHeap<Open>,
+        cut_by_bound: &mut u64,
+        cut_by_symmetry: &mut u64,
+    ) {
+        let (i, &n) = self.bb[b]
+            .nodes
+            .iter()
+            .enumerate()
+            .max_by_key(|(i, &n)| (self.tree.nodes[n].members.len(), std::cmp::Reverse(*i)))
+            .expect("a finger");
+        let (l, r) = self.tree.nodes[n]
+            .children
+            .expect("a non-leaf node has children");
+        let incumbent = (grasps.len() >= best).then(|| grasps[best - 1].q1);
+        for child in [l, r] {
+            let mut nodes_i = self.bb[b].nodes.clone();
+            nodes_i[i] = child;
+            let floor = incumbent.unwrap_or(f64::NEG_INFINITY);
+            let canonical = self.may_be_canonical(&nodes_i);
+            let scanned = if canonical {
+                self.bound_of(&nodes_i, bound, self.bb[b].scan, floor)
+            } else {
+                None
+            };
+            let (child_bound, scan) = scanned.unwrap_or((0.0, 0));
+            let id = self.bb.len();
+            self.bb.push(BbNode {
+                nodes: nodes_i,
+                parent: Some(b),
+                feasible: None,
+                answer: None,
+                scan,
+                bracket: None,
+            });
+            if !canonical {
+                *cut_by_symmetry += 1;
+            } else if scanned.is_none()
+                || incumbent.is_some_and(|q| child_bound <= q)
+                || !holds_force_closure(child_bound)
+            {
+                *cut_by_bound += 1;
+            } else if self.out_of_reach(&self.bb[id].nodes) {
+                self.bb[id].feasible = Some(false);
+                self.result_counts.cut_by_kinematics += 1;
+            } else {
+                queue.push(Open(child_bound, id));
+            }
+        }
+    }
 }

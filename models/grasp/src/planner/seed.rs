@@ -25,7 +25,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::local::solve_local;
-use crate::{Contact, GraspError, IkAnswer};
+use crate::{GraspError, IkAnswer};
 
 use super::tuples::TupleList;
 use super::{Grasp, Search};
@@ -47,6 +47,7 @@ impl Search<'_> {
             ..local
         };
         let clock = Instant::now();
+        let certify_before = self.seconds.certify;
         let k = self.gripper.fingertips.len();
         let root = vec![0; k];
         let mut tuples: Vec<(f64, Vec<usize>)> = Vec::new();
@@ -55,13 +56,30 @@ impl Search<'_> {
             if tuples.len() >= budget || list.q1_at(position) <= 0.0 {
                 break;
             }
-            for tuple in list.assignments(position, &root, self.cyclic) {
+            let members = list.assignments(position, &root, self.cyclic);
+            // a set not certified in force closure is no grasp (mod.rs)
+            if members
+                .first()
+                .is_some_and(|t| !self.certify(t).in_force_closure())
+            {
+                continue;
+            }
+            for tuple in members {
                 if self.tuple_in_reach(&tuple) {
                     tuples.push((list.q1_at(position), tuple));
                 }
             }
         }
         tuples.truncate(budget);
+        // best certified Q1 first, so that the first hit is the best seed
+        // (the listed order is the monotone bound's)
+        let mut certified: Vec<(f64, f64, Vec<usize>)> = tuples
+            .into_iter()
+            .map(|(q1, t)| (self.certify(&t).lower, q1, t))
+            .collect();
+        certified.sort_by(|a, b| b.0.total_cmp(&a.0).then_with(|| a.2.cmp(&b.2)));
+        let mut tuples: Vec<(f64, Vec<usize>)> =
+            certified.into_iter().map(|(_, q1, t)| (q1, t)).collect();
         let considered = tuples.len();
         // the joint reach first: a tuple it refuses needs no local solve,
         // and its verdict is kept for the search (joint.rs)
@@ -89,15 +107,13 @@ impl Search<'_> {
                     }
                     Some(ik) => {
                         self.result_counts.local_hits += 1;
-                        let contacts: Vec<Contact> =
-                            tuple.iter().map(|&i| self.contact(i)).collect();
-                        grasps.push(Grasp {
-                            q1: self.space.q1_refined(&contacts),
-                            q1_search: *q1,
-                            samples: tuple.clone(),
-                            contacts,
-                            ik,
-                        });
+                        match self.grasp_at(tuple, *q1, ik)? {
+                            Some(g) => grasps.push(g),
+                            // not an exact grasp after all: the search checks it again
+                            None => {
+                                self.local_failed.insert(tuple.clone());
+                            }
+                        }
                         if grasps.len() >= best {
                             break 'batches;
                         }
@@ -105,7 +121,9 @@ impl Search<'_> {
                 }
             }
         }
-        self.seconds.local += clock.elapsed().as_secs_f64();
+        super::rank(&mut grasps);
+        let certifying = self.seconds.certify - certify_before;
+        self.seconds.local += (clock.elapsed().as_secs_f64() - certifying).max(0.0);
         if grasps.is_empty() && considered >= budget {
             // not one hit in the whole budget: the leaves' local solves
             // would fail as these did (PlanOptions::seed_tuples)

@@ -1,10 +1,11 @@
-//! Figs. 7-8 of the seed paper: the planner's Q1 against the annealing
-//! baseline's, the baseline given the planner's time, ten times it, and the
-//! paper's 45,000 steps.
+//! Figs. 7-8 of Liu et al.: the planner's certified Q1 against the annealing
+//! baseline's, in the restricted space and in GraspIt's own setting, the
+//! baseline given the planner's time, ten times it, and the paper's 45,000
+//! steps.
 
 use std::fmt::Write as _;
 
-use mixcone_grasp::{anneal, plan, AnnealOptions};
+use mixcone_grasp::{anneal, plan, AnnealContacts, AnnealOptions};
 
 use crate::{object_at, write_table, ObjectSet, PlanArgs};
 
@@ -21,31 +22,36 @@ pub fn anneal_table(
     let grippers = set.load_grippers()?;
     let (flag, scaled) = set.describe(&grippers);
     let longer = factor > 1.0;
-    let mut header = String::from(
-        "| object | gripper | plan status | plan Q1 | plan Q1 (search) | plan s | anneal Q1 (search), equal time | steps | s |",
-    );
-    let mut rule = String::from("|---|---|---|---|---|---|---|---|---|");
+    let mut runs: Vec<String> = vec!["equal time".into()];
     if longer {
-        write!(header, " anneal Q1 (search), {factor}x time | steps | s |").unwrap();
-        rule.push_str("---|---|---|");
+        runs.push(format!("{factor}x time"));
     }
     if iterations > 0 {
-        write!(
-            header,
-            " anneal Q1 (search), {iterations} steps | steps | s |"
-        )
-        .unwrap();
-        rule.push_str("---|---|---|");
+        runs.push(format!("{iterations} steps"));
     }
+    let mut header =
+        String::from("| object | gripper | plan status | plan Q1 | plan gap | plan s |");
+    let mut rule = String::from("|---|---|---|---|---|---|");
+    for run in &runs {
+        for model in ["samples", "surface"] {
+            write!(header, " anneal Q1 ({model}), {run} | steps | s |").unwrap();
+            rule.push_str("---|---|---|");
+        }
+    }
+    header.push_str(" plan against surface baseline |");
+    rule.push_str("---|");
     let mut t = format!(
-        "# The planner against the annealing baseline (the seed paper's Figs. 7-8)\n\n\
+        "# The planner against the annealing baseline (Figs. 7-8 of Liu et al.)\n\n\
          Written by `mixcone-grasp-bench anneal {} {flag} --factor {factor} --iterations {iterations}` (release build). \
-         {scaled} The baseline (GraspIt's simulated annealing with \
-         auto-grasp, `mixcone_grasp::anneal`) searches the planner's restricted space: its contacts \
-         snap to the same samples and its candidates pass the same kinematics check. It runs for the \
-         plan's total time (equal time){}, then checks its candidates for at most as long again; its \
-         seconds include both.{} Q1 is the refined value, Q1 (search) the monotone one the \
-         planner maximises; `-`: no grasp found.\n\n{header}\n{rule}\n",
+         {scaled} The baseline is GraspIt's simulated annealing with auto-grasp \
+         (`mixcone_grasp::anneal`) in two settings. `samples`: its contacts snap to the planner's \
+         samples and its candidates pass the planner's kinematics check (the restricted space). \
+         `surface`: GraspIt's own setting, the contacts where the fingers close on the surface, \
+         settled by the local exact solve. Each runs for the plan's total time (equal time){}, \
+         then checks its candidates for at most as long again; its seconds include both.{} \
+         Every Q1 is the certified lower bound (`WrenchSpace::q1_certified`, relative gap at most \
+         1e-3) of a configuration that passes the exact acceptance (`GraspCheck`); `-`: no grasp \
+         found. The last column is the plan's Q1 minus the best surface baseline's.\n\n{header}\n{rule}\n",
         plan_args.describe(),
         if longer {
             format!(" and for {factor} times it")
@@ -61,11 +67,8 @@ pub fn anneal_table(
             String::new()
         },
     );
-    let q = |g: Option<&mixcone_grasp::Grasp>| {
-        g.map_or("-".to_string(), |g| {
-            format!("{:.4} ({:.4})", g.q1, g.q1_search)
-        })
-    };
+    let q =
+        |g: Option<&mixcone_grasp::Grasp>| g.map_or("-".to_string(), |g| format!("{:.4}", g.q1));
     for o in &set.objects {
         for (g, gripper) in set.grippers.iter().zip(&grippers) {
             let object = object_at(o, set.size_for(gripper))?;
@@ -75,8 +78,8 @@ pub fn anneal_table(
             let mut row = format!(
                 "| {o} | {g} | {} | {} | {} | {:.1} |",
                 p.status.as_str(),
-                best.map_or("-".into(), |b| format!("{:.4}", b.q1)),
-                best.map_or("-".into(), |b| format!("{:.4}", b.q1_search)),
+                q(best),
+                p.gap.map_or("-".into(), |g| format!("{g:.1e}")),
                 p.seconds.total
             );
             let timed = |scale: f64| AnnealOptions {
@@ -85,29 +88,51 @@ pub fn anneal_table(
                 check_time_limit: Some(scale * p.seconds.total),
                 ..AnnealOptions::matching(&options)
             };
-            let mut runs = vec![timed(1.0)];
+            let mut settings = vec![timed(1.0)];
             if longer {
-                runs.push(timed(factor));
+                settings.push(timed(factor));
             }
             if iterations > 0 {
-                runs.push(AnnealOptions {
+                settings.push(AnnealOptions {
                     iterations,
                     time_limit: None,
                     check_time_limit: Some(600.0),
                     ..AnnealOptions::matching(&options)
                 });
             }
-            for run in runs {
-                let a = anneal(&object, gripper, &run).map_err(|e| e.to_string())?;
-                write!(
-                    row,
-                    " {} | {} | {:.1} |",
-                    q(a.grasp.as_ref()),
-                    a.iterations,
-                    a.anneal_seconds + a.check_seconds
-                )
-                .unwrap();
+            let mut surface_best: Option<f64> = None;
+            for setting in settings {
+                for contacts in [AnnealContacts::Samples, AnnealContacts::Surface] {
+                    let run = AnnealOptions {
+                        contacts,
+                        ..setting.clone()
+                    };
+                    let a = anneal(&object, gripper, &run).map_err(|e| e.to_string())?;
+                    if contacts == AnnealContacts::Surface {
+                        if let Some(found) = &a.grasp {
+                            surface_best = Some(surface_best.map_or(found.q1, |b| b.max(found.q1)));
+                        }
+                    }
+                    write!(
+                        row,
+                        " {} | {} | {:.1} |",
+                        q(a.grasp.as_ref()),
+                        a.iterations,
+                        a.anneal_seconds + a.check_seconds
+                    )
+                    .unwrap();
+                }
             }
+            let planned = best.map_or(0.0, |g| g.q1);
+            write!(
+                row,
+                " {} |",
+                surface_best.map_or("above (no baseline grasp)".into(), |b| format!(
+                    "{:+.4}",
+                    planned - b
+                ))
+            )
+            .unwrap();
             eprintln!("{row}");
             writeln!(t, "{row}").unwrap();
         }

@@ -5,7 +5,7 @@ use mixcone_grasp::{anneal, AnnealOptions, AnnealResult, GraspError, Gripper, Ob
 use serde_json::{json, Value};
 
 use crate::commands::pretty;
-use crate::output::{contacts, gripper_pose, load_scene, write_files};
+use crate::output::{contacts, gripper_pose, load_scene, residuals, write_files};
 use crate::render;
 
 /// The `anneal` command's settings.
@@ -26,10 +26,16 @@ pub fn result_json(r: &AnnealResult, object: &str, gripper: &str) -> Value {
     json!({
         "status": if g.is_some() { "found" } else { "none" },
         "q1": g.map(|g| g.q1),
+        "q1_upper": g.map(|g| g.q1_upper),
         "q1_search": g.map(|g| g.q1_search),
+        "residuals": g.map(|g| residuals(&g.check)),
         "joints": g.map(|g| g.ik.joints.clone()),
         "gripper_pose": g.map(gripper_pose),
         "contacts": g.map(|g| contacts(&g.contacts)),
+        "contact_model": match r.contacts {
+            mixcone_grasp::AnnealContacts::Samples => "samples",
+            mixcone_grasp::AnnealContacts::Surface => "surface",
+        },
         "samples": g.map(|g| g.samples.clone()),
         "iterations": r.iterations,
         "accepted": r.accepted,

@@ -163,13 +163,25 @@ pub fn metric(
     let o = load(object)?;
     let cs = read_contacts(contacts)?;
     let ws = WrenchSpace::new(o.centroid, o.r_max, mu)?;
-    let q1 = ws.q1_refined(&cs);
+    let q1 = ws.q1_certified(&cs, &mixcone_grasp::Q1Options::default());
     let search = ws.q1_on(&cs, &mixcone_grasp::metric::search_directions(directions));
     let qvew = ws.qvew(&cs);
     Ok(if json_out {
-        pretty(&json!({"q1": q1, "q1_search": search, "qvew": qvew}))
+        pretty(&json!({
+            "q1": q1.lower,
+            "q1_upper": q1.upper,
+            "gap": q1.gap(),
+            "force_closure": q1.in_force_closure(),
+            "q1_search": search,
+            "qvew": qvew,
+        }))
     } else {
-        format!("q1 {q1:.6} (search {search:.6}), qvew {qvew:.6e}")
+        format!(
+            "q1 {:.6} (certified; at most {:.6}, gap {:.2e}; search {search:.6}), qvew {qvew:.6e}",
+            q1.lower,
+            q1.upper,
+            q1.gap()
+        )
     })
 }
 

@@ -159,6 +159,9 @@ struct SearchArgs {
     /// Refutes an internal BBNode only when it holds this many tuples above the incumbent (0: always).
     #[arg(long, default_value_t = mixcone_grasp::planner::DEFAULT_REFUTE_MIN_TUPLES)]
     refute_min_tuples: usize,
+    /// Relative gap to which each leaf tuple's certified Q1 is refined.
+    #[arg(long, default_value_t = mixcone_grasp::metric::DEFAULT_Q1_TOLERANCE)]
+    q1_tolerance: f64,
 }
 
 impl SearchArgs {
@@ -172,9 +175,19 @@ impl SearchArgs {
             tuple_limit: self.tuple_limit,
             seed_tuples: self.seed_tuples,
             refute_min_tuples: self.refute_min_tuples,
+            q1_tolerance: self.q1_tolerance,
             ..options
         }
     }
+}
+
+/// Where the annealing baseline's contacts are.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ContactsArg {
+    /// Snapped to the nearest surface sample.
+    Samples,
+    /// Where the fingertips close on the surface.
+    Surface,
 }
 
 #[derive(Subcommand)]
@@ -246,7 +259,7 @@ enum Command {
         /// Most BBNodes.
         #[arg(long)]
         node_limit: Option<u64>,
-        /// Stop at the first grasp whose Q1 (search) reaches this.
+        /// Stop at the first grasp whose certified Q1 reaches this.
         #[arg(long)]
         q_threshold: Option<f64>,
         /// How many best distinct grasps to keep.
@@ -285,6 +298,10 @@ enum Command {
         /// Wall-clock budget in seconds for checking the candidates.
         #[arg(long, allow_hyphen_values = true)]
         check_time_limit: Option<f64>,
+        /// Where the contacts are: snapped to the samples (the planner's
+        /// restricted space) or where the fingers close (GraspIt's setting).
+        #[arg(long, value_enum, default_value_t = ContactsArg::Samples)]
+        contacts: ContactsArg,
         /// Writes result.json, grasp.svg and scene.obj here.
         #[arg(long)]
         out: Option<String>,
@@ -440,6 +457,7 @@ fn main() -> ExitCode {
             time_limit,
             candidates,
             check_time_limit,
+            contacts,
             out,
             json,
         } => anneal_command::anneal_command(&anneal_command::AnnealArgs {
@@ -452,6 +470,10 @@ fn main() -> ExitCode {
                 time_limit,
                 candidates,
                 check_time_limit,
+                contacts: match contacts {
+                    ContactsArg::Samples => mixcone_grasp::AnnealContacts::Samples,
+                    ContactsArg::Surface => mixcone_grasp::AnnealContacts::Surface,
+                },
                 ..mixcone_grasp::AnnealOptions::matching(&space.plan_options())
             },
             out,

@@ -1,6 +1,6 @@
 //! JSON shapes of the command's answers (the keys are a contract).
 
-use mixcone_grasp::{Contact, Grasp, GraspError, Gripper, Object};
+use mixcone_grasp::{Contact, Grasp, GraspCheck, GraspError, Gripper, Object};
 use nalgebra::{Point3, Vector3};
 use serde_json::{json, Value};
 
@@ -37,6 +37,16 @@ pub fn gripper_pose(g: &Grasp) -> Value {
     json!({
         "rotation": (0..3).map(|i| json!([m[(i, 0)], m[(i, 1)], m[(i, 2)]])).collect::<Vec<_>>(),
         "translation": vector(&t),
+    })
+}
+
+/// A grasp's residuals by exact forward kinematics and collision queries.
+pub fn residuals(c: &GraspCheck) -> Value {
+    json!({
+        "position": c.position_residual,
+        "normal": c.normal_residual,
+        "joint_excess": c.joint_excess,
+        "penetration": c.penetration,
     })
 }
 

@@ -8,7 +8,7 @@ use mixcone_grasp::{plan, GraspError, Gripper, Object, PlanObserver, PlanOptions
 use serde_json::{json, Value};
 
 use crate::commands::pretty;
-use crate::output::{contacts, gripper_pose, load_scene, write_files};
+use crate::output::{contacts, gripper_pose, load_scene, residuals, write_files};
 use crate::render;
 
 /// The `plan` command's settings.
@@ -63,16 +63,23 @@ pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
         .iter()
         .map(|g| {
             json!({
-                "q1": g.q1, "q1_search": g.q1_search, "joints": g.ik.joints, "samples": g.samples,
-                "contacts": contacts(&g.contacts),
+                "q1": g.q1, "q1_upper": g.q1_upper, "q1_search": g.q1_search,
+                "joints": g.ik.joints, "samples": g.samples,
+                "contacts": contacts(&g.contacts), "residuals": residuals(&g.check),
             })
         })
         .collect();
     json!({
         "status": r.status.as_str(),
         "q1": best.map(|g| g.q1),
+        "q1_upper": best.map(|g| g.q1_upper),
         "q1_search": best.map(|g| g.q1_search),
         "bound": r.bound,
+        "gap": r.gap,
+        "residuals": best.map(|g| residuals(&g.check)),
+        "not_force_closure": r.not_force_closure,
+        "uncertified": r.uncertified,
+        "unverified": r.unverified,
         "joints": best.map(|g| g.ik.joints.clone()),
         "gripper_pose": best.map(gripper_pose),
         "contacts": best.map(|g| contacts(&g.contacts)),
@@ -96,6 +103,7 @@ pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
             "search": r.seconds.search,
             "micp": r.seconds.micp,
             "local": r.seconds.local,
+            "certify": r.seconds.certify,
             "total": r.seconds.total,
         },
         "grasps": grasps,
@@ -126,9 +134,10 @@ pub fn plan_command(args: &PlanArgs) -> Result<String, GraspError> {
     } else {
         let best = result.grasps.first();
         format!(
-            "{}: Q1 {} (search {}), {} nodes ({} cut by bound, {} by kinematics), {} MICP solves, {} local hits, {:.2} s{}",
+            "{}: Q1 {} (certified, gap {}; search {}), {} nodes ({} cut by bound, {} by kinematics), {} MICP solves, {} local hits, {:.2} s{}",
             result.status.as_str(),
             best.map_or("-".into(), |g| format!("{:.5}", g.q1)),
+            result.gap.map_or("-".into(), |g| format!("{:.2e}", g)),
             best.map_or("-".into(), |g| format!("{:.5}", g.q1_search)),
             result.nodes,
             result.cut_by_bound,

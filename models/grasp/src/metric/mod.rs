@@ -7,13 +7,20 @@
 //! maps a force `f` to the wrench `G_i f = [f ; lambda (p_i - c) x f]`. The
 //! support function of its unit-normal-force wrenches in a 6-D direction `d`
 //! is `h_i(d) = max(0, a.n_i + mu |(I - n_i n_i') a|)` with `a = G_i' d`, and
-//! `Q1 = min_{|d| = 1} max_i h_i(d)` (../shared/DESIGN.md; Ferrari and Canny
-//! 1992 for the L1 metric). Over any fixed direction set the minimum is an
-//! upper bound of Q1 that is exactly monotone in the contact set — the
-//! bound the high-level branch-and-bound needs.
+//! `Q1 = min_{|d| = 1} max_i h_i(d)` (Ferrari and Canny 1992 for the L1
+//! metric; Liu et al. use it with quadratic friction cones). Over any fixed
+//! direction set the minimum is an upper bound of Q1 that is exactly
+//! monotone in the contact set — the bound the high-level branch-and-bound
+//! needs. The certified value, a bracket `lower <= Q1 <= upper`, is
+//! [`WrenchSpace::q1_certified`] (`certified.rs`).
 
 use nalgebra::{Matrix6, Point3, Vector3};
 use serde::{Deserialize, Serialize};
+
+mod certified;
+mod hull;
+
+pub use certified::{Q1Bracket, Q1Options, DEFAULT_Q1_TOLERANCE};
 
 use crate::directions::{wrench_directions, Wrench};
 use crate::rng::SplitMix64;
@@ -95,9 +102,11 @@ impl WrenchSpace {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// Q1 refined for reporting: the best directions of a dense set, each
-    /// improved by a pattern search on the unit sphere; every value it
-    /// evaluates is at least the exact Q1, and it lands within 1% of it.
+    /// An upper bound of Q1 from a direction search: the best directions of
+    /// a dense set, each improved by a pattern search on the unit sphere.
+    /// Every value it evaluates is at least the exact Q1, but nothing bounds
+    /// how far above it stops; [`WrenchSpace::q1_certified`] gives a
+    /// certified bracket.
     ///
     /// ```
     /// use mixcone_grasp::{Contact, WrenchSpace};
