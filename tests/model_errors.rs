@@ -303,10 +303,21 @@ fn a_grid_with_too_many_points_is_refused() {
     );
     let mut small = mixcone::Model::new();
     small.add_grid(vec![vec![0.0, 1.0]; 3]).unwrap();
-    let json = small.to_json();
-    let three = serde_json::to_string(&vec![vec![0.0, 1.0]; 3]).unwrap();
-    let sixty_four = serde_json::to_string(&axes).unwrap();
-    assert!(json.contains(&three), "{json}");
-    let e = mixcone::Model::from_json(&json.replace(&three, &sixty_four)).unwrap_err();
+    let mut json: serde_json::Value = serde_json::from_str(&small.to_json()).unwrap();
+    fn widen(v: &mut serde_json::Value, axes: &[Vec<f64>]) -> bool {
+        match v {
+            serde_json::Value::Object(map) => {
+                if let Some(a) = map.get_mut("axes") {
+                    *a = serde_json::to_value(axes).unwrap();
+                    return true;
+                }
+                map.values_mut().any(|x| widen(x, axes))
+            }
+            serde_json::Value::Array(list) => list.iter_mut().any(|x| widen(x, axes)),
+            _ => false,
+        }
+    }
+    assert!(widen(&mut json, &axes), "the grid's axes in {json}");
+    let e = mixcone::Model::from_json(&json.to_string()).unwrap_err();
     assert!(e.to_string().contains("too many points"), "{e}");
 }
