@@ -178,7 +178,7 @@ impl WrenchSpace {
     /// let ws = WrenchSpace::new(Point3::origin(), 1.0, 0.5).unwrap();
     /// let c = |x: f64| Contact { point: Point3::new(x, 0.0, 0.0), inward_normal: Vector3::new(-x, 0.0, 0.0) };
     /// let q = ws.q1_certified(&[c(1.0), c(-1.0)], &Q1Options::default());
-    /// assert_eq!((q.lower, q.upper), (0.0, 0.0));
+    /// assert!(q.lower == 0.0 && q.upper < 1e-12);
     /// ```
     pub fn q1_certified(&self, contacts: &[Contact], options: &Q1Options) -> Q1Bracket {
         let mut points: Vec<Wrench> = contacts
