@@ -59,11 +59,8 @@ fn the_cross_polytope_grasp_is_bracketed_at_one_over_root_three() {
     assert!(q.gap() <= 1e-3, "{q:?}");
 }
 
-#[test]
-fn frictionless_contacts_at_the_centres_of_a_cubes_faces_resist_no_torque() {
-    // every normal passes through the centroid: the wrenches are +-e_k in
-    // force space, and Q1 = 0 exactly
-    let ws = WrenchSpace::new(Point3::origin(), 3f64.sqrt(), 0.0).unwrap();
+/// Contacts at the centres of the faces of the cube `[-1, 1]^3`, normals inward.
+fn cube_face_centres() -> Vec<Contact> {
     let mut faces = Vec::new();
     for k in 0..3 {
         for s in [1.0, -1.0] {
@@ -72,6 +69,15 @@ fn frictionless_contacts_at_the_centres_of_a_cubes_faces_resist_no_torque() {
             faces.push(contact(p, [-p[0], -p[1], -p[2]]));
         }
     }
+    faces
+}
+
+#[test]
+fn frictionless_contacts_at_the_centres_of_a_cubes_faces_resist_no_torque() {
+    // every normal passes through the centroid: the wrenches are +-e_k in
+    // force space, and Q1 = 0 exactly
+    let ws = WrenchSpace::new(Point3::origin(), 3f64.sqrt(), 0.0).unwrap();
+    let faces = cube_face_centres();
     let q = certified(&ws, &faces);
     assert_eq!((q.lower, q.upper), (0.0, 0.0));
 }
@@ -82,14 +88,7 @@ fn with_friction_the_cube_grasp_is_in_force_closure_below_the_pure_torque_suppor
     // with tangential arm 1: its support is mu lambda
     let (mu, r_max) = (0.5, 3f64.sqrt());
     let ws = WrenchSpace::new(Point3::origin(), r_max, mu).unwrap();
-    let mut faces = Vec::new();
-    for k in 0..3 {
-        for s in [1.0, -1.0] {
-            let mut p = [0.0; 3];
-            p[k] = s;
-            faces.push(contact(p, [-p[0], -p[1], -p[2]]));
-        }
-    }
+    let faces = cube_face_centres();
     let q = certified(&ws, &faces);
     assert!(q.in_force_closure(), "{q:?}");
     assert!(q.upper <= mu / r_max * (1.0 + 2e-3), "{q:?}");
