@@ -98,12 +98,6 @@ impl GraspCheck {
             .zip(&answer.joints)
             .map(|(&(lower, upper), &q)| (lower - q).max(q - upper).max(0.0))
             .fold(0.0, f64::max);
-        let clamped: Vec<f64> = gripper
-            .limits()
-            .iter()
-            .zip(&answer.joints)
-            .map(|(&(lower, upper), &q)| q.clamp(lower, upper))
-            .collect();
         if joint_excess > 0.0 {
             // forward kinematics refuses values outside the limits; the
             // excess alone already rejects the configuration
@@ -115,7 +109,7 @@ impl GraspCheck {
                 accepted: false,
             });
         }
-        let kin = gripper.forward(&clamped)?;
+        let kin = gripper.forward(&answer.joints)?;
         let (r, t) = (&answer.rotation, &answer.translation);
         let mut position_residual: f64 = 0.0;
         let mut normal_residual: f64 = 0.0;

@@ -6,38 +6,14 @@ use mixcone_grasp::{Contact, WrenchSpace, DEFAULT_DIRECTIONS};
 use nalgebra::{Point3, Rotation3, Vector3};
 use proptest::prelude::*;
 
+mod common;
+use common::cross_polytope_grasp;
+
 fn contact(p: [f64; 3], n: [f64; 3]) -> Contact {
     Contact {
         point: Point3::from(p),
         inward_normal: Vector3::from(n).normalize(),
     }
-}
-
-/// Twelve frictionless contacts whose primitive wrenches are `+-v_k` for six
-/// mutually orthogonal `v_k = [n_k ; m_k]` of length sqrt(2) (unit force `n_k`,
-/// unit moment `m_k`, lambda = 1): the hull is a cross-polytope of
-/// circumradius sqrt(2), whose inradius is sqrt(2) / sqrt(6) = 1 / sqrt(3).
-/// A contact with normal `n` at `n x m` has moment `(n x m) x n = m`; its
-/// opposite, normal `-n` at `n x m - n / 2`, has moment `-m`.
-fn cross_polytope_grasp() -> Vec<Contact> {
-    let e = [Vector3::x(), Vector3::y(), Vector3::z()];
-    let mut out = Vec::new();
-    for k in 0..3 {
-        let n = e[k];
-        for s in [1.0, -1.0] {
-            let m = s * e[(k + 1) % 3];
-            let p = n.cross(&m);
-            out.push(Contact {
-                point: Point3::from(p),
-                inward_normal: n,
-            });
-            out.push(Contact {
-                point: Point3::from(p - 0.5 * n),
-                inward_normal: -n,
-            });
-        }
-    }
-    out
 }
 
 #[test]

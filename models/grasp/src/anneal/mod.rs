@@ -708,19 +708,8 @@ fn check_candidates(
                     unresolved += 1;
                     continue;
                 }
-                let grasp = Grasp {
-                    q1: bracket.lower,
-                    q1_upper: bracket.upper.min(a.space.q1_on(&contacts, &a.dirs)),
-                    q1_search: a.space.q1_on(&contacts, &a.dirs),
-                    samples: tuple,
-                    contacts,
-                    ik: IkAnswer {
-                        position_residual: check.position_residual,
-                        normal_residual: check.normal_residual,
-                        ..ik
-                    },
-                    check,
-                };
+                let q1_search = a.space.q1_on(&contacts, &a.dirs);
+                let grasp = Grasp::certified(tuple, contacts, bracket, q1_search, ik, check);
                 return Ok((Some(grasp), checked, unresolved, micp_solves));
             }
             Some(false) => {}
@@ -775,19 +764,8 @@ fn settle_surface_candidates(
         if !check.accepted {
             continue;
         }
-        let grasp = Grasp {
-            samples: Vec::new(),
-            q1: bracket.lower,
-            q1_upper: bracket.upper.min(a.space.q1_on(&contacts, &a.dirs)),
-            q1_search: a.space.q1_on(&contacts, &a.dirs),
-            contacts,
-            ik: IkAnswer {
-                position_residual: check.position_residual,
-                normal_residual: check.normal_residual,
-                ..ik
-            },
-            check,
-        };
+        let q1_search = a.space.q1_on(&contacts, &a.dirs);
+        let grasp = Grasp::certified(Vec::new(), contacts, bracket, q1_search, ik, check);
         return Ok((Some(grasp), checked, 0, 0));
     }
     Ok((None, checked, 0, 0))

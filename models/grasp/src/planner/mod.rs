@@ -285,6 +285,33 @@ pub struct Grasp {
 }
 
 impl Grasp {
+    /// The grasp of `samples` (empty for contacts off the samples) at a
+    /// configuration that passed `check`, with its certified Q1 and the
+    /// monotone value `q1_search`; the upper bound is the lesser of the two
+    /// (both bound Q1 from above), the residuals those of the check.
+    pub fn certified(
+        samples: Vec<usize>,
+        contacts: Vec<Contact>,
+        bracket: Q1Bracket,
+        q1_search: f64,
+        ik: IkAnswer,
+        check: GraspCheck,
+    ) -> Grasp {
+        Grasp {
+            samples,
+            contacts,
+            q1_search,
+            q1: bracket.lower,
+            q1_upper: bracket.upper.min(q1_search),
+            ik: IkAnswer {
+                position_residual: check.position_residual,
+                normal_residual: check.normal_residual,
+                ..ik
+            },
+            check,
+        }
+    }
+
     /// The palm's pose in object coordinates: (rotation, translation).
     pub fn gripper_pose(&self) -> (Rotation3<f64>, Vector3<f64>) {
         let r = self.ik.rotation.inverse();
@@ -604,19 +631,14 @@ impl Search<'_> {
                 None => return Ok(None),
             }
         };
-        Ok(Some(Grasp {
-            samples: tuple.to_vec(),
+        Ok(Some(Grasp::certified(
+            tuple.to_vec(),
             contacts,
+            bracket,
             q1_search,
-            q1: bracket.lower,
-            q1_upper: bracket.upper.min(q1_search),
-            ik: IkAnswer {
-                position_residual: check.position_residual,
-                normal_residual: check.normal_residual,
-                ..answer
-            },
+            answer,
             check,
-        }))
+        )))
     }
 
     /// The local exact solve at `contacts` from `answer`, with the default

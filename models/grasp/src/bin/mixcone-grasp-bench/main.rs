@@ -7,7 +7,7 @@
 //! mixcone-grasp-bench scale  [--points 100 --cells 8 --time-limit 600] [--object duck_vhacd.obj] [--factors 1,2,4,8]
 //! mixcone-grasp-bench anneal [--points 100 --cells 8 --time-limit 600] [--objects a.obj,...] [--grippers ...] [--factor 10] [--iterations 45000]
 //! ```
-//! `ik-table2` is the seed paper's Table II: random IK trials with the
+//! `ik-table2` is Table II of Liu et al.: random IK trials with the
 //! 3-finger gripper (targets by forward kinematics of a random collision-free
 //! configuration under a random object pose), one MICP solve each (no local
 //! solve, no collision rows), for our formulation with each mixed-integer
@@ -419,7 +419,7 @@ fn ik_table2(
         .filter(|v| keys.iter().any(|k| k == v.key))
         .collect();
     let mut table = String::new();
-    writeln!(table, "# IK solve times (the seed paper's Table II)\n").unwrap();
+    writeln!(table, "# IK solve times (Table II of Liu et al.)\n").unwrap();
     writeln!(
         table,
         "Written by `mixcone-grasp-bench ik-table2 --trials {trials} --cells {} --time-limit {time_limit} --gripper {gripper} --variants {}` \

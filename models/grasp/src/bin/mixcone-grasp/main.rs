@@ -283,7 +283,7 @@ enum Command {
         scene: SceneArgs,
         #[command(flatten)]
         space: SpaceArgs,
-        /// Annealing steps (the seed paper ran 45,000).
+        /// Annealing steps (Liu et al. ran 45,000).
         #[arg(long, default_value_t = 45_000)]
         iterations: usize,
         /// Seed of the annealing's random walk.
@@ -372,7 +372,7 @@ enum Command {
 /// Which IK model `ik` builds.
 #[derive(Clone, Copy, ValueEnum)]
 enum Formulation {
-    /// The seed paper's: grids of joint values and rotation vectors.
+    /// Liu et al.'s: grids of joint values and rotation vectors.
     Ours,
     /// Dai, Izatt and Tedrake's: mixed-integer SO(3) relaxations of every link frame.
     Dai,
