@@ -116,6 +116,8 @@ pub struct IkOptions {
     /// Most branch-and-bound nodes per solve (default none); like the time
     /// limit, a solve stopped by it proves nothing.
     pub node_limit: Option<u64>,
+    /// Progress of each solve on stderr (default false).
+    pub progress: bool,
 }
 
 impl Default for IkOptions {
@@ -126,6 +128,7 @@ impl Default for IkOptions {
             algorithm: MicpAlgorithm::Auto,
             time_limit: None,
             node_limit: None,
+            progress: false,
         }
     }
 }
@@ -551,6 +554,7 @@ pub(crate) fn solve_model(
     let solve_options = mixcone::SolveOptions {
         time_limit: options.time_limit,
         node_limit: options.node_limit,
+        progress: options.progress,
         ..Default::default()
     };
     let backend = options.algorithm.backend(small);

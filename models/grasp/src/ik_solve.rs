@@ -79,6 +79,11 @@ pub struct IkOutcome {
     /// ([`IkRequest::refute_only`]): it proves only that the MICP without
     /// collision rows is feasible.
     pub collisions_unchecked: bool,
+    /// The bodies that collided in the last MICP answer, when the call ends
+    /// without a configuration (`f1_proximal / f2_proximal`, or a link and
+    /// `object part K`); empty otherwise.
+    #[serde(default)]
+    pub colliding: Vec<String>,
     /// The joint reach ([`crate::joint_reach`]) proved the targets out of
     /// reach before any solve (`answer` is `None`).
     #[serde(default)]
@@ -185,6 +190,14 @@ pub fn solve_node_ik(
             micp_options.time_limit = Some(request.ik.time_limit.map_or(left, |t| t.min(left)));
         }
         outcome.micp_solves += 1;
+        if request.ik.progress {
+            eprintln!(
+                "ik: MICP solve {} with {} collision rows, {:.1} s so far",
+                outcome.micp_solves,
+                outcome.collisions_added,
+                clock.elapsed().as_secs_f64()
+            );
+        }
         let micp_clock = Instant::now();
         let solved = ik.solve_from(&micp_options, last.as_deref());
         outcome.micp_seconds += micp_clock.elapsed().as_secs_f64();
@@ -237,8 +250,10 @@ pub fn solve_node_ik(
         let hits = detect(gripper, object, &kin, &config.rotation, &config.translation);
         if hits.is_empty() {
             outcome.answer = Some(reconstruction(config));
+            outcome.colliding.clear();
             break;
         }
+        outcome.colliding = hits.iter().map(|h| colliding_pair(gripper, h)).collect();
         for h in &hits {
             rows.add(&mut ik, gripper, h)?;
             outcome.collisions_added += 1;
@@ -272,7 +287,19 @@ impl IkOutcome {
             unresolved: None,
             node_limited: false,
             collisions_unchecked: false,
+            colliding: Vec::new(),
             joint_refused: false,
+        }
+    }
+}
+
+/// The two bodies of a collision by name.
+fn colliding_pair(gripper: &Gripper, hit: &crate::collision::Hit) -> String {
+    let link = |l: usize| gripper.links[l].name.as_str();
+    match hit.pair {
+        crate::collision::Pair::LinkLink { a, b } => format!("{} / {}", link(a.0), link(b.0)),
+        crate::collision::Pair::LinkObject { link: l, part, .. } => {
+            format!("{} / object part {part}", link(l))
         }
     }
 }

@@ -277,6 +277,7 @@ fn ik_prints_the_contract_keys_and_exports_the_micp() {
         assert!(v.get(key).is_some(), "missing {key}: {v}");
     }
     assert_eq!(v["feasible"], true);
+    assert_eq!(v["status"], "feasible");
     assert_eq!(v["binaries"], 12);
     assert_eq!(v["joints"].as_array().unwrap().len(), 9);
     let rotation = &v["object_pose"]["rotation"];
@@ -307,6 +308,48 @@ fn ik_prints_the_contract_keys_and_exports_the_micp() {
     assert!(v["micp_solves"].as_u64().unwrap() >= 1);
 }
 
+/// The whole command has a time limit by default; a run that ends at it
+/// says `limit` and exits with 1, and proves nothing.
+#[test]
+fn ik_ends_at_its_total_time_limit_with_status_limit() {
+    // fingertips of a configuration whose fingers overlap each other
+    let targets = targets_at(
+        "three-finger",
+        "0,0.5,0.75,0,0.5,0,0,0.5,0.75",
+        "ik-self-colliding.json",
+    );
+    let (code, out, err) = run(&[
+        "ik",
+        "--gripper",
+        "three-finger",
+        "--targets",
+        &targets,
+        "--cells",
+        "2",
+        "--no-local",
+        "--total-time-limit",
+        "1e-9",
+        "--json",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["status"], "limit", "{v}");
+    assert_eq!(v["feasible"], false);
+    assert!(v["unresolved"].as_str().unwrap().contains("budget"), "{v}");
+    // a limit that is no time at all is refused
+    let (code, _, err) = run(&[
+        "ik",
+        "--gripper",
+        "three-finger",
+        "--targets",
+        &targets,
+        "--total-time-limit",
+        "-1",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--total-time-limit"), "{err}");
+}
+
 #[test]
 fn ik_proves_targets_beyond_reach_infeasible_with_both_formulations() {
     let far = temp("ik-far.json");
@@ -331,6 +374,7 @@ fn ik_proves_targets_beyond_reach_infeasible_with_both_formulations() {
             "--json",
         ]);
         assert_eq!(v["feasible"], false, "{formulation}: {v}");
+        assert_eq!(v["status"], "infeasible", "{formulation}: {v}");
         assert!(v["joints"].is_null());
     }
     // a target count that does not match the fingers

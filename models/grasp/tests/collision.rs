@@ -303,3 +303,26 @@ fn micp_only_at_n2() -> mixcone_grasp::IkRequest {
         ..Default::default()
     }
 }
+
+/// The configuration `0, 0.5, 0.75, 0, 0.5, 0, 0, 0.5, 0.75` of the
+/// 3-finger gripper, whose fingertip targets an IK search once chased for
+/// minutes: its links collide with each other, and detection names them.
+#[test]
+fn the_configuration_of_the_long_ik_case_collides_with_itself() {
+    let g = Gripper::builtin("three-finger").unwrap();
+    let joints = [0.0, 0.5, 0.75, 0.0, 0.5, 0.0, 0.0, 0.5, 0.75];
+    let kin = g.forward(&joints).unwrap();
+    let hits = detect(&g, None, &kin, &Rotation3::identity(), &Vector3::zeros());
+    let name = |(link, _): (usize, usize)| g.links[link].name.as_str();
+    let pairs: Vec<(&str, &str)> = hits
+        .iter()
+        .filter_map(|h| match h.pair {
+            Pair::LinkLink { a, b } => Some((name(a), name(b))),
+            Pair::LinkObject { .. } => None,
+        })
+        .collect();
+    assert_eq!(pairs.len(), hits.len(), "no object, so only link pairs");
+    // the proximal links of fingers 1 and 2 overlap by millimetres, not by rounding
+    assert!(pairs.contains(&("f1_proximal", "f2_proximal")), "{pairs:?}");
+    assert!(hits.iter().any(|h| h.depth > 5e-3), "{hits:?}");
+}

@@ -195,27 +195,91 @@ impl StandardForm {
         worst
     }
 
-    /// Whether `x` is feasible within `tolerance` relative to its size: its
-    /// [`max_violation`](Self::max_violation) is at most `tolerance` times the
-    /// largest of 1 and `|x_j|`. The test both mixed-integer algorithms apply
-    /// to a candidate before it becomes an incumbent.
+    /// Whether `x` is feasible within `tolerance`, relative to the size of
+    /// each part of the check: a bound's violation against the largest of 1
+    /// and the bound, integrality against the largest of 1 and the value, a
+    /// row's against the largest of 1, its bound and `sum_j |a_ij x_j|`, and
+    /// a cone block's against the largest of 1 and its entries. One large
+    /// variable elsewhere loosens no row. The test both mixed-integer
+    /// algorithms apply to a candidate before it becomes an incumbent.
     ///
     /// ```
-    /// use mixcone_api::StandardForm;
+    /// use mixcone_api::{CscMatrix, StandardForm};
     /// let form = StandardForm {
-    ///     objective: vec![0.0],
-    ///     col_lower: vec![0.0],
-    ///     col_upper: vec![1e6],
-    ///     integer: vec![false],
+    ///     objective: vec![0.0, 0.0],
+    ///     col_lower: vec![0.0, 0.0],
+    ///     col_upper: vec![1e6, 1e6],
+    ///     integer: vec![false, false],
+    ///     // x0 >= 1
+    ///     rows: CscMatrix::from_triplets(1, 2, &[(0, 0, 1.0)]).unwrap(),
+    ///     row_lower: vec![1.0],
+    ///     row_upper: vec![f64::INFINITY],
     ///     ..Default::default()
     /// };
-    /// assert!(form.is_feasible_within(&[-1e-7], 1e-6));
-    /// assert!(!form.is_feasible_within(&[-1e-5], 1e-6));
-    /// assert!(form.is_feasible_within(&[1e6 + 0.5], 1e-6));
+    /// assert!(form.is_feasible_within(&[1.0 - 1e-7, 0.0], 1e-6));
+    /// assert!(!form.is_feasible_within(&[1.0 - 1e-5, 0.0], 1e-6));
+    /// assert!(form.is_feasible_within(&[1.0, 1e6 + 0.5], 1e-6));
+    /// // a large x1 does not excuse the row on x0
+    /// assert!(!form.is_feasible_within(&[0.5, 1e6], 1e-6));
     /// ```
     pub fn is_feasible_within(&self, x: &[f64], tolerance: f64) -> bool {
-        let scale = x.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-        self.max_violation(x) <= tolerance * scale
+        self.max_relative_violation(x) <= tolerance
+    }
+
+    /// The largest violation at `x`, each relative to its own size as in
+    /// [`is_feasible_within`](Self::is_feasible_within) (0 when feasible,
+    /// infinite for a point of the wrong length or with non-finite entries).
+    pub fn max_relative_violation(&self, x: &[f64]) -> f64 {
+        if x.len() != self.num_cols() || x.iter().any(|v| !v.is_finite()) {
+            return f64::INFINITY;
+        }
+        // an infinite bound is never violated by a finite point
+        let relative = |violation: f64, size: f64| {
+            if violation.is_finite() {
+                violation / size.abs().max(1.0)
+            } else {
+                0.0
+            }
+        };
+        let mut worst = 0.0f64;
+        for (j, &v) in x.iter().enumerate() {
+            worst = worst
+                .max(relative(self.col_lower[j] - v, self.col_lower[j]))
+                .max(relative(v - self.col_upper[j], self.col_upper[j]));
+            if self.integer[j] {
+                worst = worst.max(relative((v - v.round()).abs(), v));
+            }
+        }
+        if self.num_rows() > 0 {
+            let mut magnitude = vec![0.0; self.num_rows()];
+            for (i, j, a) in self.rows.triplets() {
+                magnitude[i] += (a * x[j]).abs();
+            }
+            for (i, a) in self.rows.mul_vec(x).into_iter().enumerate() {
+                let size = |bound: f64| {
+                    if bound.is_finite() {
+                        magnitude[i].max(bound.abs())
+                    } else {
+                        magnitude[i]
+                    }
+                };
+                worst = worst
+                    .max(relative(self.row_lower[i] - a, size(self.row_lower[i])))
+                    .max(relative(a - self.row_upper[i], size(self.row_upper[i])));
+            }
+        }
+        if !self.cones.is_empty() {
+            let mut g = self.cones.matrix.mul_vec(x);
+            g.iter_mut()
+                .zip(&self.cones.offset)
+                .for_each(|(gi, h)| *gi += h);
+            for (b, start) in self.cones.blocks.iter().zip(self.cones.block_starts()) {
+                let block = &g[start..start + b.dim];
+                let size = block.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                worst = worst.max(relative(b.kind.violation(block), size));
+            }
+        }
+        worst
     }
 
     /// Checks dimensions, finiteness of coefficients (bounds may be infinite,

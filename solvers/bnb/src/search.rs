@@ -175,8 +175,9 @@ impl<'a> Search<'a> {
     }
 
     /// Accepts `x` as incumbent if it is feasible for the original form (after
-    /// rounding the integers, and if needed after a solve with them fixed) and better.
-    fn offer(&mut self, x: &[f64]) -> Result<(), BackendError> {
+    /// rounding the integers, and if needed after a solve with them fixed) and
+    /// better. Returns whether it (or its polish) was feasible.
+    fn offer(&mut self, x: &[f64]) -> Result<bool, BackendError> {
         let mut point = x.to_vec();
         self.form.round_integers(&mut point);
         if !self.point_is_feasible(&point) {
@@ -196,10 +197,10 @@ impl<'a> Search<'a> {
                     point = y;
                     self.form.round_integers(&mut point);
                 }
-                _ => return Ok(()),
+                _ => return Ok(false),
             }
             if !self.point_is_feasible(&point) {
-                return Ok(());
+                return Ok(false);
             }
         }
         let value = self.sign * self.form.objective_value(&point);
@@ -207,7 +208,7 @@ impl<'a> Search<'a> {
             self.incumbent = Some((value, point));
             self.improvements += 1;
         }
-        Ok(())
+        Ok(true)
     }
 
     /// Whether `x` satisfies the original form within the incumbent tolerance.
@@ -270,6 +271,53 @@ impl<'a> Search<'a> {
             })),
             origin,
         }
+    }
+
+    /// Splits `node`'s box `[lower, upper]` in two on its widest unfixed
+    /// integer, both halves queued with `bound`; with every integer fixed,
+    /// the node stays unresolved (its bound keeps the answer from being a
+    /// proof).
+    fn split_widest(
+        &mut self,
+        node: &Node,
+        bound: f64,
+        lower: &[f64],
+        upper: &[f64],
+        heap: &mut BinaryHeap<Queued>,
+    ) {
+        let widest = (0..lower.len())
+            .filter(|&j| self.form.integer[j] && lower[j] < upper[j])
+            .max_by(|&a, &b| (upper[a] - lower[a]).total_cmp(&(upper[b] - lower[b])));
+        let Some(col) = widest else {
+            self.unresolved = self.unresolved.min(bound);
+            return;
+        };
+        let (lo, up) = (lower[col], upper[col]);
+        let mid = if lo.is_finite() && up.is_finite() {
+            ((lo + up) / 2.0).floor()
+        } else if lo.is_finite() {
+            lo
+        } else if up.is_finite() {
+            up - 1.0
+        } else {
+            0.0
+        };
+        heap.push(Queued(self.child(
+            node,
+            bound,
+            col,
+            f64::NEG_INFINITY,
+            mid,
+            None,
+        )));
+        heap.push(Queued(self.child(
+            node,
+            bound,
+            col,
+            mid + 1.0,
+            f64::INFINITY,
+            None,
+        )));
     }
 
     pub(crate) fn run(mut self) -> Result<Solution, BackendError> {
@@ -356,7 +404,12 @@ impl<'a> Search<'a> {
                         .filter(|&(_, v)| (v - v.round()).abs() > self.bnb.integrality_tolerance)
                         .collect();
                     if fractional.is_empty() {
-                        self.offer(x)?;
+                        if !self.offer(x)? {
+                            // an integral point the form refutes, and no polish: no
+                            // proof either way, so the box is split (or, with every
+                            // integer fixed, left unresolved)
+                            self.split_widest(&node, bound, &lower, &upper, &mut heap);
+                        }
                         continue;
                     }
                     if node.depth == 0 {
@@ -402,44 +455,7 @@ impl<'a> Search<'a> {
                         }
                         continue;
                     }
-                    // branch on an unfixed integer
-                    let open = (0..lower.len())
-                        .filter(|&j| self.form.integer[j] && lower[j] < upper[j])
-                        .max_by(|&a, &b| {
-                            let w = |j: usize| upper[j] - lower[j];
-                            w(a).total_cmp(&w(b))
-                        });
-                    match open {
-                        Some(col) => {
-                            let (lo, up) = (lower[col], upper[col]);
-                            let mid = if lo.is_finite() && up.is_finite() {
-                                ((lo + up) / 2.0).floor()
-                            } else if lo.is_finite() {
-                                lo
-                            } else if up.is_finite() {
-                                up - 1.0
-                            } else {
-                                0.0
-                            };
-                            heap.push(Queued(self.child(
-                                &node,
-                                bound,
-                                col,
-                                f64::NEG_INFINITY,
-                                mid,
-                                None,
-                            )));
-                            heap.push(Queued(self.child(
-                                &node,
-                                bound,
-                                col,
-                                mid + 1.0,
-                                f64::INFINITY,
-                                None,
-                            )));
-                        }
-                        None => self.unresolved = self.unresolved.min(bound),
-                    }
+                    self.split_widest(&node, bound, &lower, &upper, &mut heap);
                 }
             }
         }

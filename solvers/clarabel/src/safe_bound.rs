@@ -15,6 +15,15 @@
 //! the zero, nonnegative and second-order cones. A margin proportional to the
 //! magnitudes summed keeps rounding in the products from turning a near miss
 //! into a claim.
+//!
+//! An infeasibility certificate from floating point leaves rounding noise in
+//! `A'z` (about 1e-12 of `z`) on columns without bounds, where
+//! `min_box (A'z)'x` is then minus infinity. Such a column counts as bounded
+//! by [`FREE_COLUMN_RADIUS`] in magnitude: the certificate then proves that
+//! no feasible `x` has every unbounded column within that radius (with noise
+//! of 1e-12 against `b'z` of order 1, a feasible point would need entries
+//! beyond 1e11). Every Clarabel `PrimalInfeasible` answer is checked this way
+//! before it is reported.
 
 use clarabel::solver::SupportedConeT;
 
@@ -22,6 +31,10 @@ use crate::conic_data::ConicData;
 
 /// Relative margin applied to every recovered bound and certificate.
 pub(crate) const MARGIN: f64 = 1e-9;
+
+/// The magnitude an unbounded column counts as bounded by in an
+/// infeasibility certificate (module doc).
+pub(crate) const FREE_COLUMN_RADIUS: f64 = 1e8;
 
 /// The projection of `z` onto the dual cone of `cones` (the cones are
 /// self-dual except the zero cone, whose dual is free); `None` for a cone
@@ -117,13 +130,23 @@ fn normalised_dual(data: &ConicData, z: &[f64]) -> Option<(Vec<f64>, f64, f64)> 
     Some((z, bz, magnitude))
 }
 
-/// Whether `z` proves that `A x + s = b, s in K, l <= x <= u` has no solution.
+/// Whether `z` proves that `A x + s = b, s in K, l <= x <= u` has no
+/// solution with its unbounded columns within [`FREE_COLUMN_RADIUS`].
 pub(crate) fn proves_infeasible(data: &ConicData, z: &[f64], lower: &[f64], upper: &[f64]) -> bool {
     let Some((z, bz, b_magnitude)) = normalised_dual(data, z) else {
         return false;
     };
     let r = transpose_times(data, &z);
-    let Some((min_rx, r_magnitude)) = box_minimum(&r, lower, upper) else {
+    let within = |bound: f64, radius: f64| if bound.is_finite() { bound } else { radius };
+    let lower: Vec<f64> = lower
+        .iter()
+        .map(|&l| within(l, -FREE_COLUMN_RADIUS))
+        .collect();
+    let upper: Vec<f64> = upper
+        .iter()
+        .map(|&u| within(u, FREE_COLUMN_RADIUS))
+        .collect();
+    let Some((min_rx, r_magnitude)) = box_minimum(&r, &lower, &upper) else {
         return false;
     };
     bz - min_rx < -MARGIN * (1.0 + b_magnitude + r_magnitude)
@@ -208,6 +231,33 @@ pub(crate) mod tests {
             &form.col_lower,
             &form.col_upper
         ));
+    }
+
+    /// A certificate whose `A'z` has rounding noise on a column without
+    /// bounds still proves infeasibility within the free-column radius; a
+    /// column that really matters (noise far above rounding) voids it.
+    #[test]
+    fn rounding_noise_on_a_free_column_keeps_the_certificate_within_the_radius() {
+        for (coefficient, proves) in [(1e-12, true), (1e-3, false)] {
+            let mut form = ball_outside_box();
+            form.col_lower[1] = f64::NEG_INFINITY;
+            form.col_upper[1] = f64::INFINITY;
+            // the cone's second entry x0 - 3 + c x1: only |x1| >= 1 / c reaches the box
+            form.cones.matrix =
+                CscMatrix::from_triplets(3, 2, &[(1, 0, 1.0), (1, 1, coefficient), (2, 1, 1.0)])
+                    .unwrap();
+            let data = ConicData::from_form(&form);
+            let cone = rows_of(&data) - 3;
+            let mut z = vec![0.0; rows_of(&data)];
+            z[0] = 1.0; // x0 <= 1
+            z[cone] = 1.0;
+            z[cone + 1] = 1.0;
+            assert_eq!(
+                proves_infeasible(&data, &z, &form.col_lower, &form.col_upper),
+                proves,
+                "coefficient {coefficient}"
+            );
+        }
     }
 
     #[test]

@@ -253,9 +253,16 @@ impl BoundSession for ClarabelSession<'_> {
                     safe_bound::lower_bound(&self.node, &q, &z, &box_lower, &box_upper)
                         .map(to_user);
             }
-            Outcome::PrimalInfeasible => {
+            Outcome::PrimalInfeasible
+                if safe_bound::proves_infeasible(&self.node, &z, &box_lower, &box_upper) =>
+            {
                 solution.status = Status::Infeasible;
                 self.certificates.keep(&self.base, &z, lower, upper);
+            }
+            Outcome::PrimalInfeasible => {
+                // Clarabel's certificate does not check out against the data:
+                // no proof, and nothing to prune on
+                solution.status = Status::NumericalError;
             }
             Outcome::DualInfeasible => {
                 // The certificate says: infeasible or unbounded. Decide with a feasibility solve.
@@ -269,7 +276,16 @@ impl BoundSession for ClarabelSession<'_> {
                         solution.x = Some(x);
                         Status::Unbounded
                     }
-                    Outcome::PrimalInfeasible => Status::Infeasible,
+                    Outcome::PrimalInfeasible
+                        if safe_bound::proves_infeasible(
+                            &self.node,
+                            &feasibility.z,
+                            &box_lower,
+                            &box_upper,
+                        ) =>
+                    {
+                        Status::Infeasible
+                    }
                     _ => Status::NumericalError,
                 };
             }

@@ -609,6 +609,7 @@ fn check_candidates(
             algorithm: options.algorithm,
             time_limit: options.micp_time_limit,
             node_limit: None,
+            progress: false,
         },
         local: options.local.then(LocalOptions::default),
         directions: options.directions,

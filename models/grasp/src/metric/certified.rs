@@ -12,9 +12,11 @@
 //!   inside `W`, so the radius of the ball around the origin inside it is at
 //!   most Q1. The polytope starts from a regular polygon inscribed in each
 //!   contact's disc and grows as in the expanding polytope algorithm (van
-//!   den Bergen 2001): the support point of `W` in the normal of each of its
-//!   nearest facets is added, and the support value there lowers `upper`.
-//!   The hull and its facets' distances are verified in `hull.rs`.
+//!   den Bergen 2001): the support point of `W` in the normal of its
+//!   nearest facet is added, and the support value there lowers `upper`.
+//!   The first hull comes from Qhull (`hull.rs`); each step updates it in
+//!   place (`polytope.rs`), and the finished surface is verified before its
+//!   distances are used.
 //!
 //! `lower` is positive only for a set in force closure (a ball around the
 //! origin inside `W`). A set is proved to be in no force closure, with
@@ -24,6 +26,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::hull::{hull, Hull};
+use super::polytope::{Degenerate, Polytope};
 use super::{Contact, WrenchSpace};
 use crate::directions::Wrench;
 
@@ -67,8 +70,6 @@ pub struct Q1Options {
     pub absolute_tolerance: f64,
     /// Edges of the polygon first inscribed in each friction disc.
     pub initial_edges: usize,
-    /// Facets whose support points are added per round.
-    pub facets_per_round: usize,
     /// Most points of the inner polytope (the cap on the work).
     pub max_points: usize,
 }
@@ -79,7 +80,6 @@ impl Default for Q1Options {
             tolerance: DEFAULT_Q1_TOLERANCE,
             absolute_tolerance: 1e-6,
             initial_edges: 3,
-            facets_per_round: 1,
             max_points: 160,
         }
     }
@@ -87,6 +87,9 @@ impl Default for Q1Options {
 
 /// The default relative gap of a certified Q1.
 pub const DEFAULT_Q1_TOLERANCE: f64 = 1e-3;
+
+/// New hulls from scratch when the incremental one loses its conditioning.
+const MAX_REBUILDS: usize = 4;
 
 /// Iterations of the search for a separating direction.
 const SEPARATION_STEPS: usize = 256;
@@ -181,7 +184,7 @@ impl WrenchSpace {
     /// assert!(q.lower == 0.0 && q.upper < 1e-12);
     /// ```
     pub fn q1_certified(&self, contacts: &[Contact], options: &Q1Options) -> Q1Bracket {
-        let mut points: Vec<Wrench> = contacts
+        let points: Vec<Wrench> = contacts
             .iter()
             .flat_map(|c| self.disc_polygon(c, options.initial_edges))
             .collect();
@@ -193,87 +196,84 @@ impl WrenchSpace {
             bracket.upper = 0.0;
             return bracket;
         }
-        let mut separation_tried = false;
-        loop {
-            let mut facets = match hull(&points) {
+        let built = Polytope::of_points(points.clone());
+        let mut polytope = match built {
+            Some(polytope) => polytope,
+            None => match hull(&points) {
                 Hull::Flat(normal) => {
                     // W's affine hull is the points': every disc is spanned by its polygon
                     let (value, _) = self.grasp_support_point(contacts, &normal);
-                    bracket.upper = bracket.upper.min(value.max(0.0));
+                    bracket.upper = value.max(0.0);
                     return bracket;
                 }
-                Hull::Failed => {
-                    if let Some(upper) = self.separation(contacts, &points) {
-                        bracket.upper = bracket.upper.min(upper);
-                    }
-                    return self.finish_upper(contacts, bracket, &points);
-                }
-                Hull::Facets(facets, vertices) => {
-                    // points inside the hull shape none of its facets
-                    if vertices.len() < points.len() {
-                        points = vertices.iter().map(|&i| points[i]).collect();
-                    }
-                    facets
-                }
-            };
-            facets.sort_by(|a, b| a.1.total_cmp(&b.1));
-            bracket.lower = bracket.lower.max(facets[0].1.max(0.0));
-            if facets[0].1 <= 0.0 && !separation_tried {
+                Hull::Failed => return self.without_hull(contacts, bracket, &points),
+                Hull::Facets(simplices) => match Polytope::new(points.clone(), &simplices) {
+                    Some(polytope) => polytope,
+                    None => return self.without_hull(contacts, bracket, &points),
+                },
+            },
+        };
+        let mut separation_tried = false;
+        let mut rebuilds = 0;
+        while let Some(nearest) = polytope.nearest() {
+            if nearest.distance <= 0.0 && !separation_tried {
                 // the origin is not inside the inner polytope: look for a
                 // direction that separates it from the whole wrench set
                 separation_tried = true;
-                if let Some(upper) = self.separation(contacts, &points) {
+                if let Some(upper) = self.separation(contacts, polytope.points()) {
                     bracket.upper = bracket.upper.min(upper);
                 }
             }
-            let added = self.expand(contacts, &facets, options, &mut points, &mut bracket);
+            let (value, point) = self.grasp_support_point(contacts, &nearest.normal);
+            bracket.upper = bracket.upper.min(value.max(0.0));
             if bracket.upper <= 0.0 {
                 return Q1Bracket {
                     lower: 0.0,
                     upper: 0.0,
                 };
             }
-            if bracket.gap() <= options.tolerance
-                || bracket.upper - bracket.lower <= options.absolute_tolerance
-                || added == 0
-                || points.len() >= options.max_points
+            let provisional = Q1Bracket {
+                lower: nearest.distance.max(0.0),
+                upper: bracket.upper,
+            };
+            let beyond = value > nearest.distance + NEW_POINT_MARGIN * value.abs().max(1.0);
+            if provisional.gap() <= options.tolerance
+                || provisional.upper - provisional.lower <= options.absolute_tolerance
+                || polytope.points().len() >= options.max_points
+                || !beyond
             {
-                return bracket;
-            }
-        }
-    }
-
-    /// One round of the expanding polytope: the support points in the
-    /// normals of the nearest facets (one per distinct normal) that lie
-    /// beyond their facets join `points`; every support value lowers the
-    /// upper bound. Returns how many points joined.
-    fn expand(
-        &self,
-        contacts: &[Contact],
-        facets: &[(Wrench, f64)],
-        options: &Q1Options,
-        points: &mut Vec<Wrench>,
-        bracket: &mut Q1Bracket,
-    ) -> usize {
-        let mut added = 0;
-        let mut normals: Vec<Wrench> = Vec::with_capacity(options.facets_per_round);
-        for (normal, distance) in facets {
-            if added >= options.facets_per_round || normals.len() >= 4 * options.facets_per_round {
                 break;
             }
-            if normals.iter().any(|m| (m - normal).norm() < 1e-12) {
-                continue; // a piece of the same (triangulated) facet
-            }
-            normals.push(*normal);
-            let (value, point) = self.grasp_support_point(contacts, normal);
-            bracket.upper = bracket.upper.min(value.max(0.0));
-            let beyond = value > distance + NEW_POINT_MARGIN * value.abs().max(1.0);
-            if beyond && !points.iter().any(|p| (p - point).norm() < 1e-12) {
-                points.push(point);
-                added += 1;
+            match polytope.add(nearest.id, point) {
+                Ok(true) => {}
+                Ok(false) => break,
+                Err(Degenerate) => {
+                    // the update lost its conditioning: the hull anew, from
+                    // all the points (the new one among them)
+                    rebuilds += 1;
+                    match rebuilt(polytope.points()) {
+                        Some(fresh) if rebuilds <= MAX_REBUILDS => polytope = fresh,
+                        _ => break,
+                    }
+                }
             }
         }
-        added
+        bracket.lower = certified_lower(&polytope).min(bracket.upper);
+        bracket
+    }
+
+    /// Without a hull: no lower bound, and the upper bound from a search for
+    /// a separating direction and from the points' own directions.
+    fn without_hull(
+        &self,
+        contacts: &[Contact],
+        mut bracket: Q1Bracket,
+        points: &[Wrench],
+    ) -> Q1Bracket {
+        if let Some(upper) = self.separation(contacts, points) {
+            bracket.upper = bracket.upper.min(upper);
+        }
+        self.finish_upper(contacts, bracket, points)
     }
 
     /// A direction whose support over the wrench set is at most 0, when
@@ -329,6 +329,31 @@ impl WrenchSpace {
             bracket.upper = self.q1_on(contacts, &crate::directions::wrench_directions(64));
         }
         bracket
+    }
+}
+
+/// The polytope of `points` through a new hull, if it has one.
+fn rebuilt(points: &[Wrench]) -> Option<Polytope> {
+    match hull(points) {
+        Hull::Facets(simplices) => Polytope::new(points.to_vec(), &simplices),
+        _ => None,
+    }
+}
+
+/// The radius of a ball around the origin inside `polytope`: from its own
+/// surface when that verifies, else from a new hull of its points (0
+/// without a certificate).
+fn certified_lower(polytope: &Polytope) -> f64 {
+    if let Some(radius) = polytope.certified_radius() {
+        return radius;
+    }
+    match hull(polytope.points()) {
+        Hull::Facets(simplices) => simplices
+            .iter()
+            .map(|s| s.distance)
+            .fold(f64::INFINITY, f64::min)
+            .max(0.0),
+        _ => 0.0,
     }
 }
 

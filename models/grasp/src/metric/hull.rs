@@ -21,11 +21,10 @@ use crate::directions::Wrench;
 /// The hull of a point set, seen from the origin.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum Hull {
-    /// A full-dimensional hull: each facet's outward unit normal and a
-    /// lower bound on its distance from the origin (negative where the
-    /// origin is on its outer side), and the indices of the points that are
-    /// vertices of some facet (ascending).
-    Facets(Vec<(Wrench, f64)>, Vec<usize>),
+    /// A full-dimensional hull: its simplicial facets, each with its outward
+    /// unit normal and a lower bound on its distance from the origin
+    /// (negative where the origin is on its outer side).
+    Facets(Vec<Simplex>),
     /// The points span less than the six dimensions: a unit direction
     /// normal to their affine hull, turned so that every point has
     /// `d.p <= 0` up to rounding. No such set holds a ball.
@@ -34,8 +33,17 @@ pub(crate) enum Hull {
     Failed,
 }
 
-/// Facets (unit normal, distance bound) and the vertices' indices.
-type FacetsAndVertices = (Vec<(Wrench, f64)>, Vec<usize>);
+/// A simplicial facet of a hull.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Simplex {
+    /// The indices of its six vertices in the point set (ascending).
+    pub vertices: [usize; 6],
+    /// Its outward unit normal.
+    pub normal: Wrench,
+    /// `min_v normal.v` over its vertices: at most the distance of any of
+    /// its points from the origin.
+    pub distance: f64,
+}
 
 /// Below this ratio of the smallest to the largest spread (eigenvalues of
 /// the scatter matrix) of the points, they count as flat. Flat is always a
@@ -54,7 +62,7 @@ pub(crate) fn hull(points: &[Wrench]) -> Hull {
     // points and are verified the same way
     facets(points, "Qt")
         .or_else(|| facets(points, "QJ"))
-        .map_or(Hull::Failed, |(f, v)| Hull::Facets(f, v))
+        .map_or(Hull::Failed, Hull::Facets)
 }
 
 /// A normal of the points' affine hull when it is not all of R^6.
@@ -85,7 +93,7 @@ fn flat_normal(points: &[Wrench]) -> Option<Wrench> {
 
 /// The verified facets of a full-dimensional hull, computed by Qhull with
 /// `option` (`Qt`: triangulated output; `QJ`: joggled input).
-fn facets(points: &[Wrench], option: &str) -> Option<FacetsAndVertices> {
+fn facets(points: &[Wrench], option: &str) -> Option<Vec<Simplex>> {
     let mut coordinates: Vec<f64> = points.iter().flat_map(|p| p.iter().copied()).collect();
     let qh = qhull::QhBuilder::default()
         .capture_stderr(false)
@@ -130,13 +138,14 @@ fn facets(points: &[Wrench], option: &str) -> Option<FacetsAndVertices> {
             }
             *ridges.entry(ridge).or_insert(0) += 1;
         }
-        out.push((normal, distance));
+        out.push(Simplex {
+            vertices,
+            normal,
+            distance,
+        });
     }
     let closed = !out.is_empty() && ridges.values().all(|&c| c == 2);
-    let mut vertices: Vec<usize> = ridges.keys().flatten().copied().collect();
-    vertices.sort_unstable();
-    vertices.dedup();
-    closed.then_some((out, vertices))
+    closed.then_some(out)
 }
 
 #[cfg(test)]
@@ -152,12 +161,12 @@ mod tests {
     #[test]
     fn the_cross_polytope_has_sixty_four_facets_at_one_over_root_six() {
         let points: Vec<Wrench> = (0..6).flat_map(|k| [unit(k, 1.0), unit(k, -1.0)]).collect();
-        let Hull::Facets(facets, _) = hull(&points) else {
+        let Hull::Facets(facets) = hull(&points) else {
             panic!("a full-dimensional hull");
         };
         assert_eq!(facets.len(), 64);
-        for (_, d) in facets {
-            assert!((d - 1.0 / 6f64.sqrt()).abs() < 1e-12);
+        for f in facets {
+            assert!((f.distance - 1.0 / 6f64.sqrt()).abs() < 1e-12);
         }
     }
 
@@ -181,10 +190,10 @@ mod tests {
             .flat_map(|k| [unit(k, 1.0), unit(k, -1.0)])
             .map(|p| p + Wrench::repeat(2.0))
             .collect();
-        let Hull::Facets(facets, _) = hull(&points) else {
+        let Hull::Facets(facets) = hull(&points) else {
             panic!("full-dimensional");
         };
-        assert!(facets.iter().any(|f| f.1 < 0.0));
+        assert!(facets.iter().any(|f| f.distance < 0.0));
     }
 }
 
@@ -199,12 +208,12 @@ mod random_tests {
             let points: Vec<Wrench> = (0..30)
                 .map(|_| Wrench::from_fn(|_, _| rng.normal()))
                 .collect();
-            let Hull::Facets(facets, _) = hull(&points) else {
+            let Hull::Facets(facets) = hull(&points) else {
                 panic!("30 random points span R^6");
             };
-            for (a, distance) in &facets {
+            for f in &facets {
                 for p in &points {
-                    assert!(a.dot(p) <= distance + 1e-12);
+                    assert!(f.normal.dot(p) <= f.distance + 1e-12);
                 }
             }
         }

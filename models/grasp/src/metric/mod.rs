@@ -19,6 +19,7 @@ use serde::{Deserialize, Serialize};
 
 mod certified;
 mod hull;
+mod polytope;
 
 pub use certified::{Q1Bracket, Q1Options, DEFAULT_Q1_TOLERANCE};
 

@@ -813,6 +813,7 @@ pub fn plan(
                 algorithm: options.algorithm,
                 time_limit: options.micp_time_limit,
                 node_limit: None,
+                progress: false,
             },
             local: options.local.then(LocalOptions::default),
             directions: options.directions,

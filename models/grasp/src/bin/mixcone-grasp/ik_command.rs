@@ -22,10 +22,45 @@ pub struct IkArgs {
     pub local: bool,
     pub directions: usize,
     pub time_limit: Option<f64>,
+    pub total_time_limit: f64,
+    pub quiet: bool,
     pub json: bool,
 }
 
-pub fn ik(args: &IkArgs) -> Result<String, GraspError> {
+/// What `ik` settled: a configuration, a proof that none exists, or neither
+/// within its limits (`status` in the JSON; exit codes 0, 0 and 1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IkStatus {
+    Feasible,
+    Infeasible,
+    Limit,
+}
+
+impl IkStatus {
+    fn as_str(self) -> &'static str {
+        match self {
+            IkStatus::Feasible => "feasible",
+            IkStatus::Infeasible => "infeasible",
+            IkStatus::Limit => "limit",
+        }
+    }
+
+    /// Whether the answer is settled (the command's exit code 0).
+    pub fn is_definitive(self) -> bool {
+        self != IkStatus::Limit
+    }
+}
+
+pub fn ik(args: &IkArgs) -> Result<(String, IkStatus), GraspError> {
+    if !(args.total_time_limit.is_finite() && args.total_time_limit > 0.0) {
+        return Err(GraspError::Input {
+            what: "--total-time-limit".into(),
+            message: format!(
+                "must be a positive number of seconds, got {}",
+                args.total_time_limit
+            ),
+        });
+    }
     let g = Gripper::named_or_file(&args.gripper)?;
     let targets = read_contacts(&args.targets)?;
     let object = match &args.object {
@@ -36,8 +71,13 @@ pub fn ik(args: &IkArgs) -> Result<String, GraspError> {
         cells: args.cells,
         eps: args.eps,
         algorithm: args.algorithm,
-        time_limit: args.time_limit,
+        // one MICP (Dai et al.'s) never runs past the whole command's limit
+        time_limit: Some(
+            args.time_limit
+                .map_or(args.total_time_limit, |t| t.min(args.total_time_limit)),
+        ),
         node_limit: None,
+        progress: !args.quiet,
     };
     let clock = std::time::Instant::now();
     let export = |model: &mixcone::Model| -> Result<(), GraspError> {
@@ -51,36 +91,40 @@ pub fn ik(args: &IkArgs) -> Result<String, GraspError> {
             None => Ok(()),
         }
     };
-    // (answer, exact, local_hit, micp_solves, collisions_added, binaries)
-    let (answer, exact, local_hit, solves, collisions, binaries) = if args.dai {
+    let mut colliding: Vec<String> = Vec::new();
+    // (answer, exact, local_hit, micp_solves, collisions_added, binaries, unresolved)
+    let (answer, exact, local_hit, solves, collisions, binaries, unresolved) = if args.dai {
         let d = DaiModel::build(&g, &targets, &options)?;
         export(&d.model)?;
         let binaries = d.binaries()?;
-        match d.solve(&options)? {
-            None => (None, false, false, 1, 0, binaries),
-            Some((values, _)) => {
+        match d.solve(&options) {
+            Ok(None) => (None, false, false, 1, 0, binaries, None),
+            Ok(Some((values, _))) => {
                 let a = d.reconstruct(&g, &targets, &values)?;
                 let (a, exact) = polish(&g, &targets, object.as_ref(), a, args.eps)?;
-                (Some(a), exact, false, 1, 0, binaries)
+                (Some(a), exact, false, 1, 0, binaries, None)
             }
+            Err(e @ (GraspError::Limit { .. } | GraspError::Solve { .. })) => {
+                (None, false, false, 1, 0, binaries, Some(e.to_string()))
+            }
+            Err(e) => return Err(e),
         }
     } else {
         let model = IkModel::build(&g, &targets, &options)?;
         export(&model.model)?;
         let binaries = model.binaries()?;
         let request = IkRequest {
-            ik: options.clone(),
+            ik: IkOptions {
+                time_limit: args.time_limit,
+                ..options.clone()
+            },
             local: args.local.then(LocalOptions::default),
             directions: args.directions,
+            time_budget: Some(args.total_time_limit),
             ..Default::default()
         };
         let o = solve_grasp_ik(&g, object.as_ref(), &targets, &request)?;
-        if let (None, Some(why)) = (&o.answer, &o.unresolved) {
-            return Err(GraspError::Solve {
-                what: "IK".into(),
-                message: format!("no proof either way: {why}"),
-            });
-        }
+        colliding.clone_from(&o.colliding);
         let binaries = if o.micp_solves > 0 {
             o.binaries
         } else {
@@ -93,7 +137,13 @@ pub fn ik(args: &IkArgs) -> Result<String, GraspError> {
             o.micp_solves,
             o.collisions_added,
             binaries,
+            o.unresolved,
         )
+    };
+    let status = match (&answer, &unresolved) {
+        (Some(_), _) => IkStatus::Feasible,
+        (None, None) => IkStatus::Infeasible,
+        (None, Some(_)) => IkStatus::Limit,
     };
     let seconds = clock.elapsed().as_secs_f64();
     let pose = answer.as_ref().map(|a| {
@@ -104,6 +154,9 @@ pub fn ik(args: &IkArgs) -> Result<String, GraspError> {
         })
     });
     let v = json!({
+        "status": status.as_str(),
+        "unresolved": unresolved,
+        "colliding": colliding,
         "feasible": answer.is_some(),
         "joints": answer.as_ref().map(|a| a.joints.clone()),
         "object_pose": pose,
@@ -120,11 +173,12 @@ pub fn ik(args: &IkArgs) -> Result<String, GraspError> {
         "formulation": if args.dai { "dai" } else { "ours" },
         "gripper": g.name,
     });
-    Ok(if args.json {
+    let text = if args.json {
         pretty(&v)
     } else {
-        summary(&v, answer.as_ref())
-    })
+        summary(&v, answer.as_ref(), unresolved.as_deref())
+    };
+    Ok((text, status))
 }
 
 /// The local solve from a relaxed answer: the exact configuration when it converges.
@@ -157,8 +211,24 @@ fn polish(
     )
 }
 
-fn summary(v: &Value, answer: Option<&IkAnswer>) -> String {
+fn summary(v: &Value, answer: Option<&IkAnswer>, unresolved: Option<&str>) -> String {
     match answer {
+        None if unresolved.is_some() => format!(
+            "no proof either way in {:.3} s: {}{}",
+            v["seconds"].as_f64().unwrap_or(0.0),
+            unresolved.unwrap_or_default(),
+            match v["colliding"].as_array() {
+                Some(pairs) if !pairs.is_empty() => format!(
+                    "; the last MICP answer collides: {}",
+                    pairs
+                        .iter()
+                        .filter_map(|p| p.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+                _ => String::new(),
+            }
+        ),
         None => format!(
             "infeasible (proven by the MICP, {} binaries) in {:.3} s",
             v["binaries"], v["seconds"].as_f64().unwrap_or(0.0)

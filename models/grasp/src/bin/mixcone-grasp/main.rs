@@ -7,6 +7,7 @@
 //! mixcone-grasp fk     --gripper NAME|PATH --joints a,b,c,...|mid|random:SEED [--json]
 //! mixcone-grasp ik     --gripper NAME|PATH --targets FILE [--cells N] [--formulation ours|dai]
 //!                      [--backend bnb|oa] [--json] [--export FILE.cbf] [--object PATH [--scale S]]
+//!                      [--time-limit T] [--total-time-limit T] [--quiet]
 //! mixcone-grasp plan   [--object PATH] [--scale S] [--gripper NAME|PATH] [--points P] [--cells N]
 //!                      [--directions S] [--eps E] [--time-limit T] [--node-limit K] [--q-threshold Q]
 //!                      [--best K] [--seed K] [--out DIR] [--json]
@@ -14,7 +15,8 @@
 //!                      [--iterations K] [--walk-seed K] [--time-limit T] [--out DIR] [--json]
 //! mixcone-grasp batch  MANIFEST --shard i/n [--out FILE.jsonl] [--threads T]
 //! ```
-//! Bad files or arguments: a one-line error and exit code 2.
+//! Bad files or arguments: a one-line error and exit code 2. An `ik` that
+//! ends at its limits without a proof either way: `status` `limit`, exit code 1.
 
 mod anneal_command;
 mod batch_command;
@@ -363,6 +365,13 @@ enum Command {
         /// Seconds per MICP solve.
         #[arg(long)]
         time_limit: Option<f64>,
+        /// Seconds for the whole command: no MICP solve starts or runs past
+        /// it, and the answer is then `limit` (exit code 1).
+        #[arg(long, default_value_t = 300.0, allow_hyphen_values = true)]
+        total_time_limit: f64,
+        /// No progress lines on stderr.
+        #[arg(long)]
+        quiet: bool,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -399,6 +408,8 @@ fn algorithm(b: MicpBackend) -> mixcone_grasp::MicpAlgorithm {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // whether the answer is settled (`ik` may end at its limits: exit code 1)
+    let mut definitive = true;
     let result = match cli.command {
         Command::Sample {
             object,
@@ -498,6 +509,8 @@ fn main() -> ExitCode {
             no_local,
             directions,
             time_limit,
+            total_time_limit,
+            quiet,
             json,
         } => ik_command::ik(&ik_command::IkArgs {
             gripper,
@@ -511,13 +524,23 @@ fn main() -> ExitCode {
             local: !no_local,
             directions,
             time_limit,
+            total_time_limit,
+            quiet,
             json,
+        })
+        .map(|(text, status)| {
+            definitive = status.is_definitive();
+            text
         }),
     };
     match result {
         Ok(text) => {
             println!("{text}");
-            ExitCode::SUCCESS
+            if definitive {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            }
         }
         Err(e) => {
             eprintln!("mixcone-grasp: {e}");
