@@ -268,3 +268,32 @@ fn every_backend_flag_runs() {
     std::fs::write(&path, m.to_json()).unwrap();
     assert!((objective_with(&path, "clarabel") - 1.0).abs() < 1e-6);
 }
+
+/// `mixcone-bench` names the folder it ran as seen from where it ran (the
+/// repository), never as one machine's absolute path.
+#[test]
+fn the_bench_table_names_its_folder_relative_to_the_working_directory() {
+    let root = std::env::temp_dir().join(format!("mixcone-bench-{}", std::process::id()));
+    let folder = root.join("instances");
+    std::fs::create_dir_all(&folder).unwrap();
+    std::fs::copy(
+        instance("cblib/estein4_A.cbf"),
+        folder.join("estein4_A.cbf"),
+    )
+    .unwrap();
+    let out = root.join("table.md");
+    let status = Command::new(env!("CARGO_BIN_EXE_mixcone-bench"))
+        .current_dir(&root)
+        .args([folder.to_str().unwrap(), "--time-limit", "30", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(status.status.success(), "{status:?}");
+    let table = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        table.starts_with("# MISOCP benchmark: instances\n"),
+        "{table}"
+    );
+    assert!(!table.contains(root.to_str().unwrap()), "{table}");
+    assert!(table.contains("| estein4_A.cbf |"), "{table}");
+}

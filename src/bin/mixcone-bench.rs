@@ -57,11 +57,13 @@ fn main() -> ExitCode {
         ..Default::default()
     };
     let mut table = String::new();
-    let _ = writeln!(table, "# MISOCP benchmark: {}\n", folder.display());
+    let shown = relative_to_current(&folder);
+    let _ = writeln!(table, "# MISOCP benchmark: {}\n", shown.display());
     let _ = writeln!(
         table,
-        "Time limit {time_limit} s per solve, {} threads available. Written by `mixcone-bench`.\n",
-        std::thread::available_parallelism().map_or(1, |n| n.get())
+        "Time limit {time_limit} s per solve, {} threads available. Written by `mixcone-bench {} --time-limit {time_limit}`.\n",
+        std::thread::available_parallelism().map_or(1, |n| n.get()),
+        shown.display()
     );
     let _ = writeln!(
         table,
@@ -104,4 +106,16 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     }
     ExitCode::SUCCESS
+}
+
+/// `path` relative to the current directory when it lies under it (a results
+/// file names the repository's own folders, never one machine's absolute
+/// paths), else as given.
+fn relative_to_current(path: &std::path::Path) -> PathBuf {
+    let absolute = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    std::env::current_dir()
+        .ok()
+        .and_then(|dir| std::fs::canonicalize(dir).ok())
+        .and_then(|dir| absolute.strip_prefix(dir).ok().map(PathBuf::from))
+        .unwrap_or_else(|| path.to_path_buf())
 }
