@@ -593,7 +593,7 @@ fn annealing_on_the_surface_reports_real_grasps() {
             .q1_certified(&g.contacts, &Q1Options::default());
         assert_eq!(q.lower, g.q1);
     }
-    // (on this small case the walks rarely close all three pads facing the
-    // surface within eps; `found` is reported, not required)
-    eprintln!("{found} of 3 walks found a surface grasp");
+    // GraspIt's contact model leaves the pads' angle free, so the closed
+    // hands settle onto their contacts (two of the three walks here)
+    assert!(found >= 1, "no walk found a surface grasp");
 }

@@ -34,6 +34,11 @@
 //!   stay where the fingers close (the surface point nearest each
 //!   fingertip, its triangle's normal), not snapped to samples; the
 //!   candidates are settled onto their contacts by the local exact solve.
+//!   GraspIt's contacts are wherever a finger touches, with the surface's
+//!   normal, so this setting does not ask the pads to face the surface:
+//!   its acceptance is the planner's with no bound on the pad's angle
+//!   ([`SURFACE_CONTACT_EPS`]; the angle is still reported in the
+//!   residuals). It is the looser of the two baselines.
 //! - Both settings, like the planner, rank and report by the certified Q1
 //!   ([`crate::WrenchSpace::q1_certified`]) and report only configurations
 //!   that pass [`GraspCheck::of`].
@@ -192,7 +197,8 @@ pub enum AnnealContacts {
     Samples,
     /// Where the fingertips close on the surface (GraspIt's own setting):
     /// the surface point nearest each fingertip with its triangle's normal,
-    /// settled by the local exact solve from the closed hand.
+    /// settled by the local exact solve from the closed hand, with no bound
+    /// on the pads' angle to the surface ([`SURFACE_CONTACT_EPS`]).
     Surface,
 }
 
@@ -347,16 +353,14 @@ impl Annealer<'_> {
     ) -> Evaluation {
         let mut off = 0.0;
         let mut contacts = Vec::with_capacity(tips.len());
-        let mut facing = true;
         for (f, tip) in tips.iter().enumerate() {
             let near = surface.closest(tip);
             off += 1000.0 * near.distance;
             let pad = r.inverse() * kin.tip_normals[f];
+            // the pad's angle shapes the energy (as on the samples) but,
+            // in GraspIt's contact model, does not decide the contact
             let misaligned = (pad + near.outward_normal).norm_squared() - self.eps;
             off += MISALIGNMENT * misaligned.max(0.0);
-            // a pad that does not face the surface within eps makes no
-            // contact of the planner's model
-            facing &= misaligned <= 0.0;
             contacts.push(near.contact());
         }
         let q1 = self.space.q1_on(&contacts, &self.dirs).max(0.0);
@@ -373,7 +377,7 @@ impl Annealer<'_> {
             .collect();
         Evaluation {
             energy: -(30.0 * volume) - 100.0 * q1 + off,
-            touch: facing.then_some(Touch {
+            touch: Some(Touch {
                 key,
                 samples: Vec::new(),
                 contacts,
@@ -720,6 +724,11 @@ fn check_candidates(
     Ok((None, checked, unresolved, micp_solves))
 }
 
+/// The bound on the squared chord between a pad's normal and the surface's
+/// in GraspIt's setting ([`AnnealContacts::Surface`]): 4, which is no bound
+/// (a squared chord of unit vectors is at most 4).
+pub const SURFACE_CONTACT_EPS: f64 = 4.0;
+
 /// GraspIt's report with surface contacts: the candidates, best certified
 /// Q1 first, each settled by the local exact solve from the closed hand
 /// onto its contacts (auto-grasp stops within its bisection's resolution);
@@ -731,11 +740,11 @@ fn settle_surface_candidates(
 ) -> Result<(Option<Grasp>, usize, usize, usize), GraspError> {
     let clock = Instant::now();
     let local = LocalOptions {
-        eps: options.eps,
+        eps: SURFACE_CONTACT_EPS,
         ..LocalOptions::default()
     };
     let acceptance = Acceptance {
-        eps: options.eps,
+        eps: SURFACE_CONTACT_EPS,
         ..Acceptance::default()
     };
     let mut checked = 0;

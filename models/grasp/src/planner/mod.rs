@@ -776,6 +776,7 @@ pub fn plan(
     } else {
         None
     };
+    let contacts = samples.contacts();
     let list = tuples::TupleList::build(
         &table,
         &tree,
@@ -783,6 +784,10 @@ pub fn plan(
         k,
         options.tuple_limit,
         pair_reach.clone(),
+        Some(&tuples::Tightening {
+            space: &space,
+            contacts: &contacts,
+        }),
     );
     let mut s = Search {
         gripper,

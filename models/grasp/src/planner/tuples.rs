@@ -17,6 +17,14 @@
 //! starts where the parent's stopped; a scan is also cut short after
 //! [`SCAN_BUDGET`] sets, and then bounds by the Q1 of the set it stopped at
 //! (every later set is no better).
+//!
+//! With a [`Tightening`], each listed set's value is the smaller of that Q1
+//! and the certified upper bound of its exact Q1 at a loose gap
+//! ([`BOUND_Q1_TOLERANCE`]): both are upper bounds of the exact Q1, so the
+//! best value a BBNode holds still bounds every tuple in it, and it is far
+//! below the fixed-direction value (a median of about a fifth of it is the
+//! exact Q1). The search's cuts compare these bounds with the incumbent's
+//! certified lower bound.
 
 use std::sync::Arc;
 
@@ -61,6 +69,35 @@ impl SupportTable {
                     .fold(0.0, f64::max)
             })
             .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// The relative gap of the certified Q1 whose upper bound tightens a
+/// listed set's value (only the upper bound is used, so a loose gap costs
+/// little and still bounds within a few per cent).
+pub(super) const BOUND_Q1_TOLERANCE: f64 = 0.02;
+
+/// What tightens the listed sets' values: the certified upper bound of each
+/// set's exact Q1.
+pub(super) struct Tightening<'a> {
+    pub space: &'a WrenchSpace,
+    /// The samples' contacts, by sample index.
+    pub contacts: &'a [Contact],
+}
+
+impl Tightening<'_> {
+    /// The tighter of `search` (the fixed-direction Q1 of `set`) and the
+    /// certified upper bound of its exact Q1.
+    fn value(&self, set: &[usize], search: f64) -> f64 {
+        if search <= 0.0 {
+            return search; // a direction of support 0 already bounds it
+        }
+        let contacts: Vec<Contact> = set.iter().map(|&i| self.contacts[i]).collect();
+        let options = crate::Q1Options {
+            tolerance: BOUND_Q1_TOLERANCE,
+            ..Default::default()
+        };
+        search.min(self.space.q1_certified(&contacts, &options).upper)
     }
 }
 
@@ -129,6 +166,7 @@ impl TupleList {
         k: usize,
         limit: u64,
         reach: Option<Arc<SampleReach>>,
+        tightening: Option<&Tightening>,
     ) -> Option<TupleList> {
         if k == 0 || points < k || points > u32::MAX as usize {
             return None;
@@ -150,8 +188,9 @@ impl TupleList {
                     .as_deref()
                     .is_none_or(|r| orderable(r, &set, &mut tuple))
                 {
+                    let search = table.q1(&set);
                     out.push((
-                        table.q1(&set),
+                        tightening.map_or(search, |t| t.value(&set, search)),
                         set.iter().map(|&i| i as u32).collect::<Vec<u32>>(),
                     ));
                 }
@@ -388,7 +427,7 @@ mod tests {
     #[test]
     fn the_list_holds_every_set_once_best_first() {
         let (table, tree, _, _, _) = setup(9);
-        let list = TupleList::build(&table, &tree, 9, 3, 1000, None).unwrap();
+        let list = TupleList::build(&table, &tree, 9, 3, 1000, None, None).unwrap();
         assert_eq!(list.len(), 84);
         let mut seen: Vec<Vec<usize>> = (0..list.len()).map(|p| list.set(p).collect()).collect();
         assert!((1..list.len()).all(|p| list.q1_at(p - 1) >= list.q1_at(p)));
@@ -399,13 +438,13 @@ mod tests {
         seen.sort();
         seen.dedup();
         assert_eq!(seen.len(), 84);
-        assert!(TupleList::build(&table, &tree, 9, 3, 83, None).is_none());
+        assert!(TupleList::build(&table, &tree, 9, 3, 83, None, None).is_none());
     }
 
     #[test]
     fn a_scan_finds_the_best_tuple_a_bbnode_holds() {
         let (table, tree, _, _, _) = setup(10);
-        let list = TupleList::build(&table, &tree, 10, 3, 1000, None).unwrap();
+        let list = TupleList::build(&table, &tree, 10, 3, 1000, None, None).unwrap();
         scans_match_brute_force(&table, &tree, &list, None);
     }
 
@@ -424,7 +463,7 @@ mod tests {
                 .unwrap()
                 .over(&contacts),
         );
-        let list = TupleList::build(&table, &tree, 10, 3, 1000, Some(reach.clone())).unwrap();
+        let list = TupleList::build(&table, &tree, 10, 3, 1000, Some(reach.clone()), None).unwrap();
         assert_eq!(list.len() as u64 + list.refused_sets(), 120);
         let ordered = |admitted: bool| {
             let all =

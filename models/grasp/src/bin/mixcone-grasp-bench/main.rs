@@ -259,12 +259,28 @@ fn write_table(out: &str, table: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// The machine a table ran on: its cores and, where Linux says, the CPU.
+fn machine() -> String {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|info| {
+            info.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|m| m.trim().to_string())
+        })
+        .unwrap_or_else(|| "an unnamed CPU".into());
+    format!("{cores} cores of {cpu}")
+}
+
 fn table3(plan_args: &PlanArgs, set: &ObjectSet, out: &str) -> Result<(), String> {
     let grippers = set.load_grippers()?;
     let (flag, scaled) = set.describe(&grippers);
     let mut t = format!(
-        "# The planner per object (Table III of Liu et al.)\n\nWritten by `mixcone-grasp-bench table3 {} {flag}` (release build). {scaled} Status `limit`: stopped by the time limit (Q1 is then the best found, not proven).\n\n| object | gripper | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-        plan_args.describe()
+        "# The planner per object (Table III of Liu et al.)\n\nWritten by `mixcone-grasp-bench table3 {} {flag}` (release build) on {}. {scaled} Status `limit`: stopped by the time limit (Q1 is then the best found, not proven). Q1 is the certified lower bound of the best grasp's Q1 and gap the relative gap of the search's certified bounds, `(bound - q1) / q1`.\n\n| object | gripper | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        plan_args.describe(),
+        machine()
     );
     for o in &set.objects {
         for (g, gripper) in set.grippers.iter().zip(&grippers) {
