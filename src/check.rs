@@ -123,6 +123,41 @@ impl Model {
     /// assert_eq!(kinds, vec![ViolationKind::Integrality, ViolationKind::Row]);
     /// ```
     pub fn check(&self, values: &[f64], tol: f64) -> Result<CheckReport, ModelError> {
+        self.check_within(values, tol, |_| tol)
+    }
+
+    /// [`Model::check`] with each tolerance relative to the size of what it
+    /// checks: `tol` times the largest of 1 and the bound (for a variable's
+    /// bounds), the value (integrality), `sum |a_j x_j| + |constant|` and the
+    /// row's finite bounds (a row, indicator or big-M row, with `M`), the
+    /// largest entry (a cone), the members' magnitudes (an SOS set) or the
+    /// function's values (a piecewise-linear function). One large variable
+    /// loosens no other constraint. The check every solve applies to its
+    /// answer, with [`CHECK_TOLERANCE`](crate::CHECK_TOLERANCE).
+    ///
+    /// ```
+    /// use mixcone::Model;
+    /// let mut m = Model::new();
+    /// let x = m.continuous(0.0, 10.0).unwrap();
+    /// let big = m.continuous(0.0, 1e9).unwrap();
+    /// m.add_named("x at least 1", (x + 0.0).geq(1.0)).unwrap();
+    /// // 1e9 elsewhere does not excuse x = 0.5 in a row of size 1
+    /// assert!(!m.check_relative(&[0.5, 1e9], 1e-6).unwrap().is_feasible());
+    /// assert!(m.check_relative(&[1.0 - 1e-7, 1e9], 1e-6).unwrap().is_feasible());
+    /// ```
+    pub fn check_relative(&self, values: &[f64], tol: f64) -> Result<CheckReport, ModelError> {
+        self.check_within(values, tol, |size: f64| tol * size.abs().max(1.0))
+    }
+
+    /// The check with `allowance(size)` as the tolerance of a part of size
+    /// `size` (violations of constraints whose kind is decided with `tol`,
+    /// such as an indicator's binary, use `tol` itself).
+    fn check_within(
+        &self,
+        values: &[f64],
+        tol: f64,
+        allowance: impl Fn(f64) -> f64,
+    ) -> Result<CheckReport, ModelError> {
         if values.len() != self.vars.len() {
             return Err(ModelError::ValueCount {
                 expected: self.vars.len(),
@@ -135,8 +170,8 @@ impl Model {
                 index,
                 name: def.name.clone().unwrap_or_default(),
             };
-            let mut push = |kind, amount: f64| {
-                if amount > tol {
+            let mut push = |kind, amount: f64, size: f64| {
+                if amount > allowance(size) {
                     report.violations.push(Violation {
                         place: place(),
                         kind,
@@ -145,18 +180,26 @@ impl Model {
                 }
             };
             if !x.is_finite() {
-                push(ViolationKind::NonFinite, f64::INFINITY);
+                push(ViolationKind::NonFinite, f64::INFINITY, 0.0);
                 continue;
             }
-            push(ViolationKind::LowerBound, def.lower - x);
-            push(ViolationKind::UpperBound, x - def.upper);
+            push(
+                ViolationKind::LowerBound,
+                def.lower - x,
+                finite_or_zero(def.lower),
+            );
+            push(
+                ViolationKind::UpperBound,
+                x - def.upper,
+                finite_or_zero(def.upper),
+            );
             if def.kind.is_integral() {
-                push(ViolationKind::Integrality, (x - x.round()).abs());
+                push(ViolationKind::Integrality, (x - x.round()).abs(), x);
             }
         }
         for (index, c) in self.constraints.iter().enumerate() {
             let (kind, amount) = violation(c, values, tol);
-            if amount > tol {
+            if amount > allowance(size(c, values)) {
                 report.violations.push(Violation {
                     place: Place::Constraint {
                         index,
@@ -168,6 +211,60 @@ impl Model {
             }
         }
         Ok(report)
+    }
+}
+
+/// `v`, or 0 when it is infinite (an infinite bound has no size).
+fn finite_or_zero(v: f64) -> f64 {
+    if v.is_finite() {
+        v
+    } else {
+        0.0
+    }
+}
+
+/// `sum |a_j x_j| + |constant|` of `e` at `x`.
+fn magnitude(e: &crate::LinExpr, x: &[f64]) -> f64 {
+    e.terms()
+        .iter()
+        .map(|(v, c)| (c * x.get(v.index()).copied().unwrap_or(0.0)).abs())
+        .sum::<f64>()
+        + e.constant().abs()
+}
+
+/// The size of a row: its magnitude at `x` and its finite bounds.
+fn row_size(r: &crate::constraint::LinearRow, x: &[f64]) -> f64 {
+    magnitude(&r.expr, x)
+        .max(finite_or_zero(r.lower).abs())
+        .max(finite_or_zero(r.upper).abs())
+}
+
+/// The size of constraint `c` at `x`, which its violation is measured against
+/// in [`Model::check_relative`].
+fn size(c: &Constraint, x: &[f64]) -> f64 {
+    let largest = |es: &[&crate::LinExpr]| es.iter().map(|e| magnitude(e, x)).fold(0.0, f64::max);
+    let members = |s: &SosSet| s.ordered().iter().map(|v| x[v.index()].abs()).sum::<f64>();
+    let size = match c {
+        Constraint::Linear(r) => row_size(r, x),
+        Constraint::SecondOrderCone(k) => {
+            largest(&std::iter::once(&k.t).chain(&k.x).collect::<Vec<_>>())
+        }
+        Constraint::RotatedCone(k) => {
+            largest(&[&k.u, &k.v].into_iter().chain(&k.w).collect::<Vec<_>>())
+        }
+        Constraint::Sos1(s) | Constraint::Sos2(s) => members(s),
+        Constraint::Indicator(i) => row_size(&i.row, x),
+        Constraint::BigM(b) => row_size(&b.row, x).max(b.m.abs()),
+        Constraint::Grid(_) => 1.0,
+        Constraint::PiecewiseLinear(p) => {
+            let ys = p.ys.iter().fold(0.0f64, |m, y| m.max(y.abs()));
+            magnitude(&p.x, x).max(magnitude(&p.y, x)).max(ys)
+        }
+    };
+    if size.is_nan() {
+        0.0
+    } else {
+        size
     }
 }
 

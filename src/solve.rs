@@ -242,6 +242,41 @@ impl Model {
         }
     }
 
+    /// Whether a cheap check refutes the backend's claim: `infeasible` (or
+    /// `cutoff`) while the start is a feasible point (better than the
+    /// cutoff), or an `optimal` answer whose bound lies beyond its own
+    /// objective by more than the check's tolerance.
+    fn claim_is_refuted(
+        &self,
+        status: Status,
+        objective: Option<f64>,
+        bound: Option<f64>,
+        start: Option<&[f64]>,
+        options: &SolveOptions,
+    ) -> Result<bool, SolveError> {
+        let sign = self.sense().sign();
+        match status {
+            Status::Infeasible | Status::Cutoff => {
+                let Some(start) = start else { return Ok(false) };
+                if start.len() != self.num_vars()
+                    || !self.check_relative(start, CHECK_TOLERANCE)?.is_feasible()
+                {
+                    return Ok(false);
+                }
+                let value = sign * self.objective_value(start);
+                Ok(
+                    status == Status::Infeasible
+                        || options.cutoff.is_some_and(|c| value < sign * c),
+                )
+            }
+            Status::Optimal => Ok(match (objective, bound) {
+                (Some(o), Some(b)) => sign * b > sign * o + CHECK_TOLERANCE * o.abs().max(1.0),
+                _ => false,
+            }),
+            _ => Ok(false),
+        }
+    }
+
     /// Encodes (when the model needs it), lowers, lets `choose` pick the backend
     /// for the standard form, solves, lifts the point back and checks it
     /// against this, the original, model.
@@ -275,12 +310,14 @@ impl Model {
         let mut check = CheckReport::default();
         let mut objective = raw.objective;
         if let Some(v) = &values {
-            let scale = v.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-            check = self.check(v, CHECK_TOLERANCE * scale)?;
+            check = self.check_relative(v, CHECK_TOLERANCE)?;
             objective = Some(self.objective_value(v));
             if !check.is_feasible() && status == Status::Optimal {
                 status = Status::NumericalError;
             }
+        }
+        if self.claim_is_refuted(status, objective, raw.bound, start, options)? {
+            status = Status::NumericalError;
         }
         Ok(ModelSolution {
             status,

@@ -68,9 +68,8 @@ impl Model {
         values: &[f64],
     ) -> Option<Vec<f64>> {
         // a point that violates the model has no completion: say so cheaply
-        let scale = values.iter().fold(1.0f64, |m, x| m.max(x.abs()));
         if !self
-            .check(values, crate::CHECK_TOLERANCE * scale)
+            .check_relative(values, crate::CHECK_TOLERANCE)
             .ok()?
             .is_feasible()
         {

@@ -234,7 +234,7 @@ fn plan_row(object: &Object, gripper: &Gripper, options: &PlanOptions) -> Result
     let r = plan(object, gripper, options, &mut ()).map_err(|e| e.to_string())?;
     let best = r.grasps.first();
     Ok(format!(
-        "{} | {} | {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.0}% |",
+        "{} | {} | {} | {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.0}% |",
         r.status.as_str(),
         best.map_or("-".into(), |g| format!("{:.4}", g.q1)),
         r.gap.map_or("-".into(), |g| format!("{:.1e}", g)),
@@ -242,13 +242,14 @@ fn plan_row(object: &Object, gripper: &Gripper, options: &PlanOptions) -> Result
         r.nodes,
         r.micp_solves,
         r.unresolved_checks,
+        r.unverified,
         r.seconds.micp,
         r.seconds.total,
         100.0 * r.seconds.micp / r.seconds.total.max(1e-9),
     ))
 }
 
-const PLAN_HEADER: &str = "status | Q1 (certified) | gap | Q1 (search) | nodes | MICP solves | unresolved | MICP s | total s | share in MICP |";
+const PLAN_HEADER: &str = "status | Q1 (certified) | gap | Q1 (search) | nodes | MICP solves | unresolved | unverified | MICP s | total s | share in MICP |";
 
 fn write_table(out: &str, table: &str) -> Result<(), String> {
     if let Some(dir) = std::path::Path::new(out).parent() {
@@ -278,7 +279,7 @@ fn table3(plan_args: &PlanArgs, set: &ObjectSet, out: &str) -> Result<(), String
     let grippers = set.load_grippers()?;
     let (flag, scaled) = set.describe(&grippers);
     let mut t = format!(
-        "# The planner per object (Table III of Liu et al.)\n\nWritten by `mixcone-grasp-bench table3 {} {flag}` (release build) on {}. {scaled} Status `limit`: stopped by the time limit (Q1 is then the best found, not proven). Q1 is the certified lower bound of the best grasp's Q1 and gap the relative gap of the search's certified bounds, `(bound - q1) / q1`.\n\n| object | gripper | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "# The planner per object (Table III of Liu et al.)\n\nWritten by `mixcone-grasp-bench table3 {} {flag}` (release build) on {}. {scaled} Status `limit`: no proof, stopped by the time limit or with leaves left unproven (`unresolved` checks, or `unverified` answers that failed the exact acceptance); Q1 is then the best found. Q1 is the certified lower bound of the best grasp's Q1 and gap the relative gap of the search's certified bounds, `(bound - q1) / q1`.\n\n| object | gripper | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         plan_args.describe(),
         machine()
     );
@@ -303,7 +304,7 @@ fn scale_table(
 ) -> Result<(), String> {
     let g = Gripper::named_or_file(gripper).map_err(|e| e.to_string())?;
     let mut t = format!(
-        "# One object scaled (Fig. 6 of Liu et al.)\n\nWritten by `mixcone-grasp-bench scale {} --object {object} --gripper {gripper} --size {size}` (release build). r_max at factor 1: {size} m.\n\n| factor | r_max m | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "# One object scaled (Fig. 6 of Liu et al.)\n\nWritten by `mixcone-grasp-bench scale {} --object {object} --gripper {gripper} --size {size}` (release build). r_max at factor 1: {size} m.\n\n| factor | r_max m | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         plan_args.describe()
     );
     for &f in factors {
