@@ -306,6 +306,24 @@ fn ik_prints_the_contract_keys_and_exports_the_micp() {
     ]);
     assert_eq!(v["feasible"], true, "{v}");
     assert!(v["micp_solves"].as_u64().unwrap() >= 1);
+    // each MICP solve says so on stderr, unless --quiet
+    let args = [
+        "ik",
+        "--gripper",
+        "three-finger",
+        "--targets",
+        &targets,
+        "--cells",
+        "2",
+        "--no-local",
+        "--backend",
+        "bnb",
+    ];
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("ik: MICP solve 1"), "{err}");
+    let (_, _, err) = run(&[&args[..], &["--quiet"]].concat());
+    assert!(!err.contains("ik: MICP solve"), "{err}");
 }
 
 /// The whole command has a time limit by default; a run that ends at it

@@ -326,3 +326,38 @@ fn the_configuration_of_the_long_ik_case_collides_with_itself() {
     assert!(pairs.contains(&("f1_proximal", "f2_proximal")), "{pairs:?}");
     assert!(hits.iter().any(|h| h.depth > 5e-3), "{hits:?}");
 }
+
+/// When the collision loop ends without a configuration, the outcome names
+/// the bodies that collided in the last MICP answer.
+#[test]
+fn a_loop_that_ends_colliding_names_the_colliding_links() {
+    let g = Gripper::builtin("three-finger").unwrap();
+    let kin = g
+        .forward(&[0.0, 0.5, 0.75, 0.0, 0.5, 0.0, 0.0, 0.5, 0.75])
+        .unwrap();
+    let targets: Vec<Contact> = kin
+        .tip_points
+        .iter()
+        .zip(&kin.tip_normals)
+        .map(|(p, n)| Contact {
+            point: *p,
+            inward_normal: *n,
+        })
+        .collect();
+    let request = mixcone_grasp::IkRequest {
+        ik: IkOptions {
+            cells: 2,
+            ..Default::default()
+        },
+        local: None,
+        max_solves: 1,
+        ..Default::default()
+    };
+    let o = mixcone_grasp::solve_grasp_ik(&g, None, &targets, &request).unwrap();
+    assert_eq!(o.micp_solves, 1);
+    // the MICP's first answer has the fingers through each other, and the
+    // loop is at its cap
+    assert!(o.answer.is_none() && o.unresolved.is_some(), "{o:?}");
+    assert!(!o.colliding.is_empty(), "{o:?}");
+    assert!(o.colliding.iter().all(|p| p.contains(" / ")), "{o:?}");
+}
