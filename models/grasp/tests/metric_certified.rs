@@ -142,7 +142,8 @@ proptest! {
         let dense = dense_upper(&ws, &contacts);
         prop_assert!(q.lower <= dense + 1e-12, "{q:?} above the dense minimum {dense}");
         if q.in_force_closure() {
-            prop_assert!(q.gap() <= 1e-3, "{q:?}");
+            // refined to the relative gap, or to the absolute one for a tiny Q1
+            prop_assert!(q.gap() <= 1e-3 || q.upper - q.lower <= 1e-6, "{q:?}");
         }
         if dense == 0.0 {
             prop_assert_eq!(q.lower, 0.0);

@@ -99,7 +99,7 @@ impl Search<'_> {
                     solve_local(this.gripper, &targets, Some(this.object), None, &local)
                 })
                 .collect();
-            for ((q1, tuple), answer) in batch.iter().zip(answers) {
+            for ((_, tuple), answer) in batch.iter().zip(answers) {
                 self.result_counts.seed_local_solves += 1;
                 match answer? {
                     None => {
@@ -107,7 +107,12 @@ impl Search<'_> {
                     }
                     Some(ik) => {
                         self.result_counts.local_hits += 1;
-                        match self.grasp_at(tuple, *q1, ik)? {
+                        // the grasp's search value is the fixed-direction Q1 (the
+                        // list's value may be tightened below it)
+                        let mut distinct = tuple.clone();
+                        distinct.sort_unstable();
+                        let q1_search = self.table.q1(&distinct);
+                        match self.grasp_at(tuple, q1_search, ik)? {
                             Some(g) => grasps.push(g),
                             // not an exact grasp after all: the search checks it again
                             None => {

@@ -77,12 +77,6 @@ impl SupportTable {
 /// little and still bounds within a few per cent).
 pub(super) const BOUND_Q1_TOLERANCE: f64 = 0.02;
 
-/// The cap on the inner polytope's points for a listed set's upper bound
-/// (a set with a tiny Q1 would otherwise take the certified Q1's whole
-/// budget to reach a relative gap; the upper bound is valid wherever it
-/// stops).
-pub(super) const BOUND_Q1_POINTS: usize = 40;
-
 /// What tightens the listed sets' values: the certified upper bound of each
 /// set's exact Q1.
 pub(super) struct Tightening<'a> {
@@ -101,7 +95,6 @@ impl Tightening<'_> {
         let contacts: Vec<Contact> = set.iter().map(|&i| self.contacts[i]).collect();
         let options = crate::Q1Options {
             tolerance: BOUND_Q1_TOLERANCE,
-            max_points: BOUND_Q1_POINTS,
             ..Default::default()
         };
         search.min(self.space.q1_certified(&contacts, &options).upper)
