@@ -137,7 +137,7 @@ impl BigMRow {
     }
 }
 
-/// A d-dimensional grid of convex weights (the seed paper's Eqs. 1 and 3):
+/// A d-dimensional grid of convex weights (Liu et al.'s Eqs. 1 and 3):
 /// `w >= 0`, `sum w = 1`, and on every axis the marginal weights
 /// `mu_k[j] = sum of w over grid points whose k-th index is j` form an SOS2.
 /// So the weights are supported on the corners of one grid cell.

@@ -24,7 +24,7 @@ fn grid_model(d: usize, cells: usize) -> (Model, mixcone::Grid) {
 
 #[test]
 fn grid_binary_counts_follow_the_paper() {
-    // d * ceil(log2 N): the seed paper's rotation grid (d = 3) at N = 2, 4, 8
+    // d * ceil(log2 N): Liu et al.'s rotation grid (d = 3) at N = 2, 4, 8
     for (cells, bits) in [(2, 3), (4, 6), (8, 9)] {
         let (m, _) = grid_model(3, cells);
         let enc = m.encode(&EncodingOptions::default()).unwrap();

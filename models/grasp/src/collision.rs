@@ -1,4 +1,4 @@
-//! Lazy collision constraints (Section IV-F, Eqs. 9-10 of the seed paper).
+//! Lazy collision constraints (Section IV-F, Eqs. 9-10 of Liu et al.).
 //!
 //! After a solve, exact queries with parry between the moved object's convex
 //! parts and every link that is not a fingertip link, and between links of

@@ -1,4 +1,4 @@
-//! The formulation the seed paper measures against (its Table II): the
+//! The formulation Liu et al. measure against (its Table II): the
 //! global IK of Dai, Izatt and Tedrake ("Global inverse kinematics via
 //! mixed-integer convex optimization", ISRR 2017 / IJRR 2019), for the same
 //! gripper and targets.

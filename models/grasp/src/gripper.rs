@@ -5,7 +5,7 @@
 //! pad normal. Forward kinematics gives every link's pose and every
 //! fingertip's point and normal in the palm frame.
 //!
-//! Built in: `three-finger` and `three-finger-small` (the seed paper's
+//! Built in: `three-finger` and `three-finger-small` (Liu et al.'s
 //! axially symmetric 3-finger gripper) and `barrett` (BH8-282).
 
 use std::collections::HashMap;

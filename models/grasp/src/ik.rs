@@ -1,5 +1,5 @@
 //! The gripper IK as a mixed-integer conic model in the DSL (Section IV-C of
-//! the seed paper), for a leaf BBNode: one target point and inward normal per
+//! Liu et al.), for a leaf BBNode: one target point and inward normal per
 //! finger.
 //!
 //! The palm is fixed; the object moves by `(R, t)`. `R` is a convex

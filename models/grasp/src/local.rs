@@ -1,5 +1,5 @@
 //! The local, non-convex solve of the exact IK tried before the MICP
-//! (Section V of the seed paper): when it finds a configuration that meets
+//! (Section V of Liu et al.): when it finds a configuration that meets
 //! the targets exactly, within the joint limits and free of collisions, the
 //! MICP is skipped.
 //!

@@ -1,5 +1,5 @@
 //! Cyclic symmetry of a gripper: turning the hand by `2 pi / K` about the
-//! palm's z axis maps every finger onto the next (the seed paper's axially
+//! palm's z axis maps every finger onto the next (Liu et al.'s axially
 //! symmetric 3-finger gripper). Then a grasp that puts fingers `1..K` on
 //! samples `(p_1, ..., p_K)` turns into one that puts them on a cyclic
 //! shift of that tuple (the same joint values one finger on, the object's

@@ -56,7 +56,7 @@ fn optimum_equals_brute_force(symmetry: bool) {
             .map(|g| (g.q1, &g.samples))
             .collect::<Vec<_>>()
     );
-    // on the seed paper's bound alone the search is longer and meets
+    // on Liu et al.'s bound alone the search is longer and meets
     // BBNodes without canonical tuples (with exact bounds, so few BBNodes
     // are popped here that it may meet none)
     let monotone = plan(
@@ -363,7 +363,7 @@ fn exact_bounds_the_seed_and_fewer_refutations_change_the_work_not_the_optimum()
     let (object, gripper, options) = small_case();
     let run = |o: PlanOptions| plan(&object, &gripper, &o, &mut ()).unwrap();
     let default = run(options.clone());
-    // the seed paper's bound alone (no tuple list, so no seed either)
+    // Liu et al.'s bound alone (no tuple list, so no seed either)
     let monotone = run(PlanOptions {
         tuple_limit: 0,
         ..options.clone()

@@ -75,7 +75,7 @@ use schedule::{accept, neighbour, temperature, Variable};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct AnnealOptions {
-    /// Annealing steps (the seed paper ran 45,000).
+    /// Annealing steps (Liu et al. ran 45,000).
     pub iterations: usize,
     /// Seed of the surface sampling (as the planner's, so that both search
     /// the same samples).

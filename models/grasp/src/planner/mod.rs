@@ -1,4 +1,4 @@
-//! The two-level branch-and-bound of the seed paper (Algorithms 2 and 3).
+//! The two-level branch-and-bound of Liu et al. (Algorithms 2 and 3).
 //!
 //! A BBNode is one KD-tree node `X^i` per finger. Its upper bound is the
 //! monotone metric on the union of the nodes' samples, `Q(X^1 u ... u X^K)`
@@ -92,7 +92,7 @@ pub struct PlanOptions {
     pub algorithm: MicpAlgorithm,
     /// Seconds per MICP solve.
     pub micp_time_limit: Option<f64>,
-    /// Run the collision loop at internal BBNodes too (the seed paper's
+    /// Run the collision loop at internal BBNodes too (Liu et al.'s
     /// Algorithm 4 everywhere). Off by default: an internal BBNode's check
     /// only serves to cut its subtree, and the MICP without collision rows,
     /// a relaxation, proves that as validly, in one solve, while the loop
@@ -132,7 +132,7 @@ pub struct PlanOptions {
     /// With the tuple list, an internal BBNode is refuted only when it
     /// holds at least this many tuples with Q1 above the incumbent, divided
     /// by the share of the plan's refutations so far that succeeded (one
-    /// half before any; 0: every one, as in the seed paper's Algorithm 2).
+    /// half before any; 0: every one, as in Liu et al.'s Algorithm 2).
     /// A refutation costs several leaf checks and may fail; fewer tuples
     /// are cheaper to check as leaves. The share is counted over the walk's
     /// applied checks, so the plan is the same for every thread count.

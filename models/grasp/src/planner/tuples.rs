@@ -12,7 +12,7 @@
 //! listed set that can be assigned one sample per finger inside its `X^i`,
 //! is then the exact bound of the BBNode: no grasp below it is better, and
 //! one reaches it. It is never above the monotone bound
-//! `Q(X^1 u ... u X^K)` of the seed paper, and often far below it. A
+//! `Q(X^1 u ... u X^K)` of Liu et al., and often far below it. A
 //! child's best tuple is never listed before its parent's, so each scan
 //! starts where the parent's stopped; a scan is also cut short after
 //! [`SCAN_BUDGET`] sets, and then bounds by the Q1 of the set it stopped at
