@@ -19,6 +19,19 @@ fn cube(h: f64) -> Object {
     Object::from_mesh(mesh, "cube").unwrap()
 }
 
+/// The fingertips of `gripper` at `joints` as point targets in the palm frame.
+fn fingertip_targets(gripper: &Gripper, joints: &[f64]) -> Vec<Contact> {
+    let kin = gripper.forward(joints).unwrap();
+    kin.tip_points
+        .iter()
+        .zip(&kin.tip_normals)
+        .map(|(p, n)| Contact {
+            point: *p,
+            inward_normal: *n,
+        })
+        .collect()
+}
+
 #[test]
 fn a_cube_pressed_into_the_palm_is_detected_with_its_depth() {
     let g = Gripper::builtin("three-finger").unwrap();
@@ -144,16 +157,7 @@ fn a_detected_penetration_is_removed_by_the_collision_rows() {
 #[test]
 fn a_spent_time_budget_leaves_the_check_unresolved_never_infeasible() {
     let g = Gripper::builtin("three-finger").unwrap();
-    let kin = g.forward(&g.mid()).unwrap();
-    let targets: Vec<Contact> = kin
-        .tip_points
-        .iter()
-        .zip(&kin.tip_normals)
-        .map(|(p, n)| Contact {
-            point: *p,
-            inward_normal: *n,
-        })
-        .collect();
+    let targets = fingertip_targets(&g, &g.mid());
     let request = mixcone_grasp::IkRequest {
         ik: IkOptions {
             cells: 2,
@@ -332,18 +336,7 @@ fn the_configuration_of_the_long_ik_case_collides_with_itself() {
 #[test]
 fn a_loop_that_ends_colliding_names_the_colliding_links() {
     let g = Gripper::builtin("three-finger").unwrap();
-    let kin = g
-        .forward(&[0.0, 0.5, 0.75, 0.0, 0.5, 0.0, 0.0, 0.5, 0.75])
-        .unwrap();
-    let targets: Vec<Contact> = kin
-        .tip_points
-        .iter()
-        .zip(&kin.tip_normals)
-        .map(|(p, n)| Contact {
-            point: *p,
-            inward_normal: *n,
-        })
-        .collect();
+    let targets = fingertip_targets(&g, &[0.0, 0.5, 0.75, 0.0, 0.5, 0.0, 0.0, 0.5, 0.75]);
     let request = mixcone_grasp::IkRequest {
         ik: IkOptions {
             cells: 2,

@@ -183,16 +183,25 @@ impl StandardForm {
                 worst = worst.max(self.row_lower[i] - a).max(a - self.row_upper[i]);
             }
         }
-        if !self.cones.is_empty() {
-            let mut g = self.cones.matrix.mul_vec(x);
-            g.iter_mut()
-                .zip(&self.cones.offset)
-                .for_each(|(gi, h)| *gi += h);
-            for (b, start) in self.cones.blocks.iter().zip(self.cones.block_starts()) {
-                worst = worst.max(b.kind.violation(&g[start..start + b.dim]));
-            }
-        }
+        self.cone_blocks_at(x, |kind, block| {
+            worst = worst.max(kind.violation(block));
+        });
         worst
+    }
+
+    /// Calls `visit` with each cone block's kind and its entries `G x + h`
+    /// at `x`.
+    fn cone_blocks_at(&self, x: &[f64], mut visit: impl FnMut(ConeKind, &[f64])) {
+        if self.cones.is_empty() {
+            return;
+        }
+        let mut g = self.cones.matrix.mul_vec(x);
+        g.iter_mut()
+            .zip(&self.cones.offset)
+            .for_each(|(gi, h)| *gi += h);
+        for (b, start) in self.cones.blocks.iter().zip(self.cones.block_starts()) {
+            visit(b.kind, &g[start..start + b.dim]);
+        }
     }
 
     /// Whether `x` is feasible within `tolerance`, relative to the size of
@@ -268,17 +277,10 @@ impl StandardForm {
                     .max(relative(a - self.row_upper[i], size(self.row_upper[i])));
             }
         }
-        if !self.cones.is_empty() {
-            let mut g = self.cones.matrix.mul_vec(x);
-            g.iter_mut()
-                .zip(&self.cones.offset)
-                .for_each(|(gi, h)| *gi += h);
-            for (b, start) in self.cones.blocks.iter().zip(self.cones.block_starts()) {
-                let block = &g[start..start + b.dim];
-                let size = block.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                worst = worst.max(relative(b.kind.violation(block), size));
-            }
-        }
+        self.cone_blocks_at(x, |kind, block| {
+            let size = block.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            worst = worst.max(relative(kind.violation(block), size));
+        });
         worst
     }
 
