@@ -26,7 +26,9 @@ pub fn branch_and_bound() -> Box<dyn Backend> {
     Box::new(BranchAndBound::new(clarabel()))
 }
 
-/// Outer approximation: a HiGHS master and Clarabel subproblems (MISOCP).
+/// Outer approximation: a HiGHS master and Clarabel subproblems (MISOCP);
+/// forms with special ordered sets get branch-and-bound over HiGHS as
+/// their master, which branches on the sets natively.
 ///
 /// The subproblems refine every KKT solve ([`Refinement::Always`]): the
 /// cuts are taken at their optima, and on sssd-weak-15-4 the cuts from
@@ -37,7 +39,11 @@ pub fn outer_approximation() -> Box<dyn Backend> {
         refinement: Refinement::Always,
         ..ClarabelBackend::default()
     };
-    Box::new(OuterApproximation::new(highs(), Box::new(subproblems)))
+    let sos_master = BranchAndBound::new(highs());
+    Box::new(
+        OuterApproximation::new(highs(), Box::new(subproblems))
+            .with_sos_master(Box::new(sos_master)),
+    )
 }
 
 /// A backend by name (one of [`NAMES`]).

@@ -1,7 +1,7 @@
-//! Lowering of an encoded model (rows, cones, bounds, integrality) to the
+//! Lowering of an encoded model (rows, cones, SOS sets, bounds, integrality) to the
 //! numeric [`StandardForm`].
 
-use mixcone_api::{ConeBlock, ConeKind, ConeRows, CscMatrix, StandardForm};
+use mixcone_api::{ConeBlock, ConeKind, ConeRows, CscMatrix, SosKind, StandardForm};
 
 use crate::constraint::{BigMRow, Constraint, LinearRow};
 use crate::error::LowerError;
@@ -90,9 +90,10 @@ impl Cones {
 
 impl Model {
     /// Lowers a model made only of linear rows, explicit big-M rows, cones,
-    /// bounds and integrality to the numeric standard form. SOS sets,
-    /// indicators, grids and piecewise-linear functions need the encoding pass
-    /// first ([`LowerError::NeedsEncoding`]).
+    /// SOS sets (as natively branched sets, [`StandardForm::sos`]), bounds
+    /// and integrality to the numeric standard form. Indicators, grids and
+    /// piecewise-linear functions need the encoding pass first
+    /// ([`LowerError::NeedsEncoding`]).
     ///
     /// ```
     /// use mixcone::Model;
@@ -111,6 +112,7 @@ impl Model {
         let n = self.vars.len();
         let mut rows = Rows::default();
         let mut cones = Cones::default();
+        let mut sos = Vec::new();
         for (index, c) in self.constraints.iter().enumerate() {
             match c {
                 Constraint::Linear(r) => rows.push_row(r, index),
@@ -123,6 +125,8 @@ impl Model {
                     let entries: Vec<&LinExpr> = [&k.u, &k.v].into_iter().chain(&k.w).collect();
                     cones.push(ConeKind::RotatedSecondOrder, &entries, index);
                 }
+                Constraint::Sos1(set) => sos.push(native_set(SosKind::One, set)),
+                Constraint::Sos2(set) => sos.push(native_set(SosKind::Two, set)),
                 other => {
                     return Err(LowerError::NeedsEncoding {
                         index,
@@ -158,6 +162,7 @@ impl Model {
                 offset: cones.offset,
                 blocks: cones.blocks,
             },
+            sos,
         };
         Ok(Lowered {
             form,
@@ -165,5 +170,13 @@ impl Model {
             row_constraint: rows.origin,
             cone_constraint: cones.origin,
         })
+    }
+}
+
+/// A model's SOS set as the form's: its members' columns in weight order.
+fn native_set(kind: SosKind, set: &crate::constraint::SosSet) -> mixcone_api::SosSet {
+    mixcone_api::SosSet {
+        kind,
+        columns: set.ordered().iter().map(|v| v.index()).collect(),
     }
 }

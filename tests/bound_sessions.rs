@@ -1,7 +1,8 @@
 //! Bound sessions: one Clarabel solver re-solved under changing column
 //! boxes (fixed columns substituted out, bounds turning infinite) gives the
 //! answers of fresh solves, and on LPs the answers of HiGHS, whatever the
-//! session's policy for iterative refinement.
+//! session's policy for iterative refinement; one HiGHS instance re-solved
+//! under changing boxes gives the answers of fresh HiGHS solves.
 
 use mixcone::{Backend, Constraint, LinExpr, Model, SolveOptions, StandardForm, Status};
 use mixcone_clarabel::{ClarabelBackend, Refinement};
@@ -141,6 +142,36 @@ proptest! {
                         prop_assert!(close(reused.objective, highs.objective), "{:?} vs HiGHS {:?}", reused.objective, highs.objective);
                     }
                 }
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn a_reused_highs_session_answers_as_fresh_highs_solves_do(
+        p in problem(),
+        boxes in prop::collection::vec(prop::collection::vec(change(), 5), 1..8),
+    ) {
+        let p = Problem { cone: false, ..p };
+        let form = form_of(&p);
+        let highs = HighsBackend::default();
+        let options = SolveOptions::default();
+        let mut session = highs.session(&form).unwrap();
+        for changes in &boxes {
+            let (lower, upper) = box_of(&form, &changes[..form.num_cols()]);
+            let reused = session.solve_within(&lower, &upper, &options).unwrap();
+            let mut fresh_form = form.clone();
+            fresh_form.col_lower.clone_from(&lower);
+            fresh_form.col_upper.clone_from(&upper);
+            let fresh = highs.solve(&fresh_form, &options).unwrap();
+            prop_assert_eq!(reused.status, fresh.status, "{:?} {:?}", lower, upper);
+            if reused.status == Status::Optimal {
+                prop_assert!(close(reused.objective, fresh.objective), "{:?} vs {:?}", reused.objective, fresh.objective);
+                let x = reused.x.as_ref().unwrap();
+                prop_assert!(fresh_form.max_violation(x) <= 1e-6, "violation {}", fresh_form.max_violation(x));
             }
         }
     }

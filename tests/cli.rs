@@ -297,3 +297,42 @@ fn the_bench_table_names_its_folder_relative_to_the_working_directory() {
     assert!(!table.contains(root.to_str().unwrap()), "{table}");
     assert!(table.contains("| estein4_A.cbf |"), "{table}");
 }
+
+#[test]
+fn every_sos_encoding_name_is_accepted_and_solves_or_says_why() {
+    for enc in [
+        "log",
+        "linear",
+        "zigzag",
+        "zigzag-integer",
+        "log-ib",
+        "mc",
+        "cc",
+        "incremental",
+        "dlog",
+        "native",
+        "auto",
+    ] {
+        let (code, out, err) = mixcone(&[
+            "solve",
+            &instance("sos/ex1sos.mps"),
+            "--sos-encoding",
+            enc,
+            "--json",
+            "--quiet",
+        ]);
+        if code == 2 {
+            // the convex-weight formulations refuse ex1sos's general members, by name
+            assert!(err.contains("needs convex weights"), "{enc}: {err}");
+            assert!(err.contains(&format!("`{enc}`")), "{enc}: {err}");
+            continue;
+        }
+        assert_eq!(code, 0, "{enc}: {err}");
+        let v: Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["status"], "optimal", "{enc}");
+        assert!(
+            (v["objective"].as_f64().unwrap() + 9.0).abs() < 1e-6,
+            "{enc}"
+        );
+    }
+}

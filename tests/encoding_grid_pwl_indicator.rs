@@ -43,6 +43,7 @@ proptest! {
         let per_axis = match enc_kind {
             SosEncoding::Logarithmic => bits_for(cells),
             SosEncoding::Linear => cells,
+            other => unreachable!("{other:?} is not among the encodings of this suite"),
         };
         prop_assert_eq!(bins.len(), d * per_axis);
         let runs = assignments(bins.len());

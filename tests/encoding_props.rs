@@ -53,6 +53,7 @@ fn expected_binaries(kind: Kind, enc: SosEncoding, n: usize) -> usize {
         (Kind::Sos1, SosEncoding::Linear) => n,
         (Kind::Sos2, SosEncoding::Logarithmic) => bits_for(n - 1),
         (Kind::Sos2, SosEncoding::Linear) => n - 1,
+        (_, other) => unreachable!("{other:?} is not among the encodings of this suite"),
     }
 }
 
@@ -187,11 +188,20 @@ fn unbounded_general_members_are_refused_with_the_set_named() {
     let z = m.continuous(0.0, 1.0).unwrap();
     m.add_named("pair", Constraint::sos2(vec![x, y, z], vec![1.0, 2.0, 3.0]))
         .unwrap();
-    let e = m.encode(&EncodingOptions::default()).unwrap_err();
+    let log = EncodingOptions {
+        sos: SosEncoding::Logarithmic,
+        ..Default::default()
+    };
+    let e = m.encode(&log).unwrap_err();
     assert!(
         matches!(&e, mixcone::EncodeError::UnboundedSosMember { place, var } if place.contains("pair") && var == "x0"),
         "{e}"
     );
+    // `auto`, the default, keeps such a set for native branching
+    let auto = m.encode(&EncodingOptions::default()).unwrap();
+    assert_eq!(auto.model.stats().sos2, 1);
+    assert_eq!(auto.model.stats().binaries, 0);
+    assert_eq!(auto.model.lower().unwrap().form.sos.len(), 1);
     // the same members as convex weights need no bounds
     let mut m = Model::new();
     let v: Vec<Var> = (0..3)

@@ -97,3 +97,49 @@ fn sparse2_cannot_be_encoded_and_says_why() {
         );
     }
 }
+
+/// The SOS instances that an encoding also solves, with their sets branched
+/// on natively by both of our algorithms instead: the optima of SCIP's
+/// collection (sparse2, which no encoding can take, is the next test's).
+#[test]
+fn sos_instances_solve_natively_with_both_algorithms() {
+    let native = EncodingOptions {
+        sos: SosEncoding::Native,
+        ..Default::default()
+    };
+    for &(file, _, _, optimum) in SOS {
+        let m = read_model(instances("sos").join(file)).unwrap();
+        // pcu_0.1's 15 SOS2 sets take branch-and-bound over Clarabel about a
+        // minute on two cores: outer approximation alone proves it here
+        let names: &[&str] = if file == "pcu_0.1.mps" {
+            &["oa"]
+        } else {
+            &["bnb", "oa"]
+        };
+        for &name in names {
+            let backend = mixcone::backends::by_name(name).unwrap();
+            let s = m
+                .solve_with_encoding(backend.as_ref(), &SolveOptions::default(), &native)
+                .unwrap_or_else(|e| panic!("{file} {name}: {e}"));
+            assert_eq!(s.status, Status::Optimal, "{file} {name}");
+            let obj = s.objective.unwrap();
+            assert!(
+                (obj - optimum).abs() <= 1e-6 * optimum.abs().max(1.0),
+                "{file} {name}: {obj} vs {optimum}"
+            );
+            assert!(s.check.is_feasible(), "{file} {name}");
+        }
+    }
+}
+
+/// With the default encoding (`auto`) sparse2 needs no choice at all: its
+/// unbounded sets are branched on, by the first registered backend that can
+/// (outer approximation, whose master is branch-and-bound over HiGHS).
+#[test]
+fn sparse2_solves_to_26_with_the_default_encoding() {
+    let m = read_model(instances("sos").join("sparse2.mps")).unwrap();
+    let s = m.solve().unwrap();
+    assert_eq!(s.status, Status::Optimal, "{}", s.backend);
+    assert!((s.objective.unwrap() - 26.0).abs() < 1e-6);
+    assert!(s.check.is_feasible());
+}

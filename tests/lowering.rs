@@ -46,6 +46,7 @@ fn rows_bounds_integrality_and_objective() {
             offset: vec![],
             blocks: vec![],
         },
+        sos: vec![],
     };
     assert_eq!(low.form, expected);
     assert_eq!(low.row_constraint, vec![0, 1, 2, 3]);
@@ -122,20 +123,33 @@ fn explicit_big_m_rows_become_linear_rows() {
 }
 
 #[test]
-fn symbolic_constraints_need_encoding() {
+fn sos_sets_lower_to_native_sets_and_other_symbolic_constraints_need_encoding() {
     let mut m = Model::new();
     let v = m
         .add_vars(3, VarDef::continuous().bounds(0.0, 1.0))
         .unwrap();
     m.add(v[0].leq(1.0)).unwrap();
-    m.add_named("pick", Constraint::sos1(v, vec![1.0, 2.0, 3.0]))
+    // weights out of order: the form lists the columns by weight
+    m.add_named("pick", Constraint::sos1(v.clone(), vec![3.0, 1.0, 2.0]))
+        .unwrap();
+    let low = m.lower().unwrap();
+    assert_eq!(
+        low.form.sos,
+        vec![mixcone_api::SosSet {
+            kind: mixcone_api::SosKind::One,
+            columns: vec![1, 2, 0],
+        }]
+    );
+    low.form.validate().unwrap();
+    let b = m.binary().unwrap();
+    m.add_named("switch", Constraint::indicator(b, true, v[0].leq(0.5)))
         .unwrap();
     match m.lower() {
         Err(LowerError::NeedsEncoding {
-            index: 1,
+            index: 2,
             name,
-            kind: "sos1",
-        }) => assert_eq!(name, " (pick)"),
+            kind: "indicator",
+        }) => assert_eq!(name, " (switch)"),
         other => panic!("unexpected {other:?}"),
     }
 }

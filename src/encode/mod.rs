@@ -17,11 +17,17 @@
 //! assert!(enc.model.lower().is_ok());
 //! ```
 
+mod dlog;
 mod gray;
 mod implied;
+mod incremental;
 mod indicator;
+mod linear;
+mod log;
 mod members;
+mod multiple_choice;
 mod sos;
+mod zigzag;
 
 use std::collections::{BTreeMap, HashSet};
 
@@ -38,16 +44,142 @@ use crate::{LinExpr, Model, Var};
 use members::MemberBounds;
 
 /// How an SOS set (and the SOS2 sets inside grids and piecewise-linear
-/// functions) is turned into binaries.
+/// functions) is turned into binaries, or kept for native branching.
+///
+/// The formulations follow Huchette and Vielma, "Nonconvex piecewise linear
+/// functions: advanced formulations and simple modeling tools" (Operations
+/// Research, 2023); each lives in its own file of this module, whose
+/// documentation says what it consumes and produces. `n` is the number of
+/// members, `d = n - 1` the number of SOS2 segments.
+///
+/// | encoding | name | binaries (SOS2) | members it takes |
+/// |---|---|---|---|
+/// | [`Logarithmic`](Self::Logarithmic) | `log` | `ceil(log2 d)` | bounded or convex weights |
+/// | [`Linear`](Self::Linear) | `linear` | `d` | bounded or convex weights |
+/// | [`ZigZag`](Self::ZigZag) | `zigzag` | `ceil(log2 d)` | convex weights |
+/// | [`ZigZagInteger`](Self::ZigZagInteger) | `zigzag-integer` | `ceil(log2 d)` general integers | convex weights |
+/// | [`LogarithmicIb`](Self::LogarithmicIb) | `log-ib` | `ceil(log2 d)` | bounded or convex weights |
+/// | [`MultipleChoice`](Self::MultipleChoice) | `mc` | `d` | bounded or convex weights |
+/// | [`ConvexCombination`](Self::ConvexCombination) | `cc` | `d` | bounded or convex weights |
+/// | [`Incremental`](Self::Incremental) | `incremental` | `d - 1` | convex weights |
+/// | [`DisaggregatedLogarithmic`](Self::DisaggregatedLogarithmic) | `dlog` | `ceil(log2 d)` | convex weights |
+/// | [`Native`](Self::Native) | `native` | none: the set is branched on | any, bounded or not |
+/// | [`Auto`](Self::Auto) | `auto` | as `log`, or `native` where `log` cannot be built | any |
+///
+/// Convex weights are nonnegative members that a row of the model sums to
+/// exactly 1 (the weights of grids and piecewise-linear functions always
+/// are); "bounded" members have finite bounds, stated or implied by the rows.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SosEncoding {
-    /// Logarithmic: SOS1 with `ceil(log2 n)` binaries (binary codes), SOS2 with
+    /// Logarithmic independent branching (Vielma and Nemhauser 2011): SOS1
+    /// with `ceil(log2 n)` binaries (binary codes), SOS2 with
     /// `ceil(log2(n-1))` binaries (Gray codes), two rows per binary.
-    #[default]
     Logarithmic,
     /// One binary per member (SOS1, one-hot) or per segment (SOS2).
     Linear,
+    /// The binary zig-zag formulation (Huchette and Vielma): logarithmic
+    /// in size, with codes whose bits flip in a zig-zag rather than a Gray
+    /// order, so branching on a bit splits the segments into interleaved halves.
+    ZigZag,
+    /// The integer zig-zag formulation: `ceil(log2 d)` general integer
+    /// variables, bit `i` in `[0, 2^(k-i)]`, and unit-vector rows.
+    ZigZagInteger,
+    /// Logarithmic independent branching under its name in Huchette and
+    /// Vielma: the same rows as [`Logarithmic`](Self::Logarithmic) (whose
+    /// formulation it is).
+    LogarithmicIb,
+    /// Multiple choice: every segment owns a binary and its own copy of
+    /// its two members, bounded by the binary.
+    MultipleChoice,
+    /// Convex combination (Dantzig): one binary per segment, each weight
+    /// at most the sum of its segments' binaries. For SOS sets these are
+    /// the rows of [`Linear`](Self::Linear).
+    ConvexCombination,
+    /// Incremental (Markowitz and Manne): fill variables `delta` with
+    /// binaries between consecutive ones.
+    Incremental,
+    /// Disaggregated logarithmic (Vielma, Ahmed and Nemhauser 2010): the
+    /// multiple-choice copies, selected by `ceil(log2 d)` binaries.
+    DisaggregatedLogarithmic,
+    /// No binaries: the set stays an SOS constraint for a backend that
+    /// branches on it natively (branch-and-bound, outer approximation).
+    /// Needs no bounds on the members.
+    Native,
+    /// [`Logarithmic`](Self::Logarithmic) where it can be built,
+    /// [`Native`](Self::Native) for sets whose members have no finite bounds.
+    #[default]
+    Auto,
+}
+
+impl SosEncoding {
+    /// Every encoding, in the order of the table above.
+    pub const ALL: [SosEncoding; 11] = [
+        SosEncoding::Logarithmic,
+        SosEncoding::Linear,
+        SosEncoding::ZigZag,
+        SosEncoding::ZigZagInteger,
+        SosEncoding::LogarithmicIb,
+        SosEncoding::MultipleChoice,
+        SosEncoding::ConvexCombination,
+        SosEncoding::Incremental,
+        SosEncoding::DisaggregatedLogarithmic,
+        SosEncoding::Native,
+        SosEncoding::Auto,
+    ];
+
+    /// The encodings that produce binaries (all but `native` and `auto`).
+    pub const BINARY: [SosEncoding; 9] = [
+        SosEncoding::Logarithmic,
+        SosEncoding::Linear,
+        SosEncoding::ZigZag,
+        SosEncoding::ZigZagInteger,
+        SosEncoding::LogarithmicIb,
+        SosEncoding::MultipleChoice,
+        SosEncoding::ConvexCombination,
+        SosEncoding::Incremental,
+        SosEncoding::DisaggregatedLogarithmic,
+    ];
+
+    /// The name on the command line (`--sos-encoding`).
+    ///
+    /// ```
+    /// use mixcone::SosEncoding;
+    /// for e in SosEncoding::ALL {
+    ///     assert_eq!(SosEncoding::from_name(e.name()), Some(e));
+    /// }
+    /// ```
+    pub fn name(self) -> &'static str {
+        match self {
+            SosEncoding::Logarithmic => "log",
+            SosEncoding::Linear => "linear",
+            SosEncoding::ZigZag => "zigzag",
+            SosEncoding::ZigZagInteger => "zigzag-integer",
+            SosEncoding::LogarithmicIb => "log-ib",
+            SosEncoding::MultipleChoice => "mc",
+            SosEncoding::ConvexCombination => "cc",
+            SosEncoding::Incremental => "incremental",
+            SosEncoding::DisaggregatedLogarithmic => "dlog",
+            SosEncoding::Native => "native",
+            SosEncoding::Auto => "auto",
+        }
+    }
+
+    /// The encoding of a command-line name.
+    pub fn from_name(name: &str) -> Option<SosEncoding> {
+        SosEncoding::ALL.into_iter().find(|e| e.name() == name)
+    }
+
+    /// Whether the encoding needs the members to be convex weights.
+    pub fn needs_convex_weights(self) -> bool {
+        matches!(
+            self,
+            SosEncoding::ZigZag
+                | SosEncoding::ZigZagInteger
+                | SosEncoding::Incremental
+                | SosEncoding::DisaggregatedLogarithmic
+        )
+    }
 }
 
 /// Options of the encoding pass: a model-wide default and per-constraint choices.
@@ -59,8 +191,8 @@ pub struct EncodingOptions {
     /// Per-constraint choices, by constraint index.
     pub overrides: BTreeMap<usize, SosEncoding>,
     /// Keep SOS sets as SOS constraints (and state grids and piecewise-linear
-    /// functions with SOS2 sets) instead of binaries: for formats and solvers
-    /// that take SOS natively (MPS).
+    /// functions with SOS2 sets) instead of binaries, whatever the choices
+    /// above: for formats that take SOS natively (MPS).
     pub keep_sos: bool,
 }
 
@@ -81,6 +213,14 @@ pub enum EncodeError {
         place: String,
         /// The member's name.
         var: String,
+    },
+    /// An encoding that needs convex weights, asked of a set whose members are not.
+    #[error("{place}: the `{encoding}` encoding needs convex weights (nonnegative members that a row sums to exactly 1); use `log`, `linear`, `mc`, `cc` or `native` for these members")]
+    NeedsConvexWeights {
+        /// The SOS constraint.
+        place: String,
+        /// The encoding's name.
+        encoding: &'static str,
     },
     /// An indicator row whose big-M needs a bound that is infinite, stated and implied by the rows.
     #[error("{place}: big-M for the indicator row needs a finite {side} bound on `{var}` (none is stated or implied by the rows)")]
@@ -134,8 +274,6 @@ pub(crate) struct Encoder<'a> {
     implied: Option<Vec<(f64, f64)>>,
     /// The LP relaxation for bounds that propagation cannot find, built when first needed.
     relaxation: Option<Option<implied::LpRelaxation>>,
-    /// State SOS2 sets of grids and piecewise-linear functions as SOS constraints.
-    pub(crate) keep_sos: bool,
 }
 
 impl<'a> Encoder<'a> {
@@ -228,7 +366,6 @@ impl Model {
             current: (0, String::new()),
             implied: None,
             relaxation: None,
-            keep_sos: options.keep_sos,
         };
         let id = enc.out.id;
         for (index, c) in self.constraints.iter().enumerate() {
@@ -238,7 +375,11 @@ impl Model {
             }
             let name = self.constraint_names[index].clone();
             enc.current = (index, name.clone().unwrap_or_else(|| format!("c{index}")));
-            let encoding = options.for_constraint(index);
+            let encoding = if options.keep_sos {
+                SosEncoding::Native
+            } else {
+                options.for_constraint(index)
+            };
             match c {
                 Constraint::Linear(_)
                 | Constraint::BigM(_)
@@ -250,22 +391,25 @@ impl Model {
                     };
                     enc.origin.push(index);
                 }
-                Constraint::Sos1(_) | Constraint::Sos2(_) if options.keep_sos => {
-                    match name {
-                        Some(n) => enc.out.add_named(n, c)?,
-                        None => enc.out.add(c)?,
+                Constraint::Sos1(ref s) | Constraint::Sos2(ref s) => {
+                    let members = s.ordered();
+                    let bounds = match (encoding, enc.member_bounds(&members)) {
+                        (SosEncoding::Native, _) | (SosEncoding::Auto, Err(_)) => None,
+                        (_, bounds) => Some(bounds?),
                     };
-                    enc.origin.push(index);
-                }
-                Constraint::Sos1(s) => {
-                    let members = s.ordered();
-                    let bounds = enc.member_bounds(&members)?;
-                    sos::encode_sos1(&mut enc, &members, &bounds, encoding)?;
-                }
-                Constraint::Sos2(s) => {
-                    let members = s.ordered();
-                    let bounds = enc.member_bounds(&members)?;
-                    sos::encode_sos2(&mut enc, &members, &bounds, encoding)?;
+                    match (bounds, &c) {
+                        (None, _) => {
+                            match name {
+                                Some(n) => enc.out.add_named(n, c)?,
+                                None => enc.out.add(c)?,
+                            };
+                            enc.origin.push(index);
+                        }
+                        (Some(b), Constraint::Sos1(_)) => {
+                            sos::encode_sos1(&mut enc, &members, &b, encoding)?
+                        }
+                        (Some(b), _) => sos::encode_sos2(&mut enc, &members, &b, encoding)?,
+                    }
                 }
                 Constraint::Grid(g) => encode_grid(&mut enc, &g, encoding)?,
                 Constraint::PiecewiseLinear(p) => encode_piecewise(&mut enc, &p, encoding)?,

@@ -1,11 +1,12 @@
-//! SOS1 and SOS2 encodings: logarithmic (Vielma and Nemhauser 2011) and linear.
+//! The dispatch of SOS1 and SOS2 sets to their encodings, and the pieces
+//! the encodings share.
 
 use crate::error::ModelError;
 use crate::var::VarDef;
 use crate::{LinExpr, Var};
 
-use super::gray::{bits_for, sos1_member_sets, sos2_vertex_sets};
-use super::members::{switch_off, MemberBounds};
+use super::members::MemberBounds;
+use super::{dlog, incremental, linear, log, multiple_choice, zigzag};
 use super::{EncodeError, Encoder, SosEncoding};
 
 /// SOS2 over `members` (already in weight order).
@@ -15,33 +16,25 @@ pub(crate) fn encode_sos2(
     bounds: &MemberBounds,
     encoding: SosEncoding,
 ) -> Result<(), EncodeError> {
-    let n = members.len();
-    if enc.keep_sos {
-        let weights: Vec<f64> = (0..n).map(|i| i as f64).collect();
+    if encoding == SosEncoding::Native {
+        let weights: Vec<f64> = (0..members.len()).map(|i| i as f64).collect();
         enc.push(crate::Constraint::sos2(members.to_vec(), weights))?;
         return Ok(());
     }
+    require_convex_weights(enc, bounds, encoding)?;
     match encoding {
-        SosEncoding::Logarithmic => {
-            let (left, right) = sos2_vertex_sets(n);
-            let bits = binaries(enc, bits_for(n - 1), "y")?;
-            log_rows(enc, members, bounds, &bits, &left, &right)?;
+        SosEncoding::Logarithmic | SosEncoding::LogarithmicIb | SosEncoding::Auto => {
+            log::encode_sos2(enc, members, bounds)?
         }
-        SosEncoding::Linear => {
-            // one binary per segment; member i is free when segment i-1 or i is chosen
-            let z = binaries(enc, n - 1, "z")?;
-            enc.push(z.iter().sum::<LinExpr>().equals(1.0))?;
-            for i in 0..n {
-                let mut on = LinExpr::new();
-                if i > 0 {
-                    on.add_term(z[i - 1], 1.0);
-                }
-                if i < n - 1 {
-                    on.add_term(z[i], 1.0);
-                }
-                switch_off(enc, members, &[i], &on, bounds)?;
-            }
+        SosEncoding::Linear | SosEncoding::ConvexCombination => {
+            linear::encode_sos2(enc, members, bounds)?
         }
+        SosEncoding::MultipleChoice => multiple_choice::encode_sos2(enc, members, bounds)?,
+        SosEncoding::ZigZag => zigzag::encode_sos2(enc, members, zigzag::Codes::Binary)?,
+        SosEncoding::ZigZagInteger => zigzag::encode_sos2(enc, members, zigzag::Codes::Integer)?,
+        SosEncoding::Incremental => incremental::encode_sos2(enc, members)?,
+        SosEncoding::DisaggregatedLogarithmic => dlog::encode_sos2(enc, members)?,
+        SosEncoding::Native => unreachable!("handled above"),
     }
     Ok(())
 }
@@ -53,43 +46,71 @@ pub(crate) fn encode_sos1(
     bounds: &MemberBounds,
     encoding: SosEncoding,
 ) -> Result<(), EncodeError> {
-    let n = members.len();
+    if encoding == SosEncoding::Native {
+        let weights: Vec<f64> = (0..members.len()).map(|i| i as f64).collect();
+        enc.push(crate::Constraint::sos1(members.to_vec(), weights))?;
+        return Ok(());
+    }
+    require_convex_weights(enc, bounds, encoding)?;
     match encoding {
-        SosEncoding::Logarithmic => {
-            let (left, right) = sos1_member_sets(n);
-            let bits = binaries(enc, bits_for(n), "y")?;
-            log_rows(enc, members, bounds, &bits, &left, &right)?;
+        SosEncoding::Logarithmic | SosEncoding::LogarithmicIb | SosEncoding::Auto => {
+            log::encode_sos1(enc, members, bounds)?
         }
-        SosEncoding::Linear => {
-            let z = binaries(enc, n, "z")?;
-            enc.push(z.iter().sum::<LinExpr>().equals(1.0))?;
-            for (i, &zi) in z.iter().enumerate() {
-                switch_off(enc, members, &[i], &LinExpr::from(zi), bounds)?;
-            }
+        SosEncoding::Linear | SosEncoding::ConvexCombination | SosEncoding::MultipleChoice => {
+            linear::encode_sos1(enc, members, bounds)?
         }
+        SosEncoding::ZigZag => zigzag::encode_sos1(enc, members, zigzag::Codes::Binary)?,
+        SosEncoding::ZigZagInteger => zigzag::encode_sos1(enc, members, zigzag::Codes::Integer)?,
+        SosEncoding::Incremental => incremental::encode_sos1(enc, members)?,
+        SosEncoding::DisaggregatedLogarithmic => dlog::encode_sos1(enc, members)?,
+        SosEncoding::Native => unreachable!("handled above"),
     }
     Ok(())
 }
 
-fn binaries(enc: &mut Encoder<'_>, count: usize, prefix: &str) -> Result<Vec<Var>, ModelError> {
+/// An error when `encoding` needs convex weights and the members are not.
+fn require_convex_weights(
+    enc: &Encoder<'_>,
+    bounds: &MemberBounds,
+    encoding: SosEncoding,
+) -> Result<(), EncodeError> {
+    if encoding.needs_convex_weights() && *bounds != MemberBounds::Convex {
+        return Err(EncodeError::NeedsConvexWeights {
+            place: enc.place(),
+            encoding: encoding.name(),
+        });
+    }
+    Ok(())
+}
+
+/// `count` new binaries named `prefix0`, `prefix1`, ...
+pub(crate) fn binaries(
+    enc: &mut Encoder<'_>,
+    count: usize,
+    prefix: &str,
+) -> Result<Vec<Var>, ModelError> {
     (0..count)
         .map(|j| enc.aux(VarDef::binary(), &format!("{prefix}{j}")))
         .collect()
 }
 
-/// For every bit `j`: the members of `left[j]` are off when `y_j = 0`, those of
-/// `right[j]` when `y_j = 1`.
-fn log_rows(
+/// `count` new continuous variables in `[0, 1]` named `prefix[0]`, `prefix[1]`, ...
+pub(crate) fn fractions(
     enc: &mut Encoder<'_>,
-    members: &[Var],
-    bounds: &MemberBounds,
-    bits: &[Var],
-    left: &[Vec<usize>],
-    right: &[Vec<usize>],
-) -> Result<(), ModelError> {
-    for (j, &y) in bits.iter().enumerate() {
-        switch_off(enc, members, &left[j], &LinExpr::from(y), bounds)?;
-        switch_off(enc, members, &right[j], &(1.0 - y), bounds)?;
-    }
-    Ok(())
+    count: usize,
+    prefix: &str,
+) -> Result<Vec<Var>, ModelError> {
+    (0..count)
+        .map(|j| {
+            enc.aux(
+                VarDef::continuous().bounds(0.0, 1.0),
+                &format!("{prefix}[{j}]"),
+            )
+        })
+        .collect()
+}
+
+/// The sum of `vars`.
+pub(crate) fn sum(vars: &[Var]) -> LinExpr {
+    vars.iter().map(|&v| (v, 1.0)).collect()
 }

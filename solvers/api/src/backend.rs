@@ -14,6 +14,9 @@ pub struct Capabilities {
     pub soc: bool,
     /// Rotated second-order cones.
     pub rsoc: bool,
+    /// Special ordered sets, branched on natively.
+    #[serde(default)]
+    pub sos: bool,
 }
 
 impl Capabilities {
@@ -28,6 +31,7 @@ impl Capabilities {
             integer: form.has_integers(),
             soc: form.has_cone(ConeKind::SecondOrder),
             rsoc: form.has_cone(ConeKind::RotatedSecondOrder),
+            sos: form.has_sos(),
         }
     }
 
@@ -37,6 +41,7 @@ impl Capabilities {
             (self.integer, "integer"),
             (self.soc, "soc"),
             (self.rsoc, "rsoc"),
+            (self.sos, "sos"),
         ]
         .into_iter()
         .filter_map(|(on, n)| on.then_some(n))
@@ -64,6 +69,9 @@ impl Capabilities {
         }
         if form.has_cone(ConeKind::RotatedSecondOrder) && !self.rsoc {
             return Some("rsoc");
+        }
+        if form.has_sos() && !self.sos {
+            return Some("sos");
         }
         None
     }

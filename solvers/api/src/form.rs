@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::{ConeKind, ConeRows, CscMatrix};
+use crate::{ConeKind, ConeRows, CscMatrix, SosSet};
 
 /// Whether the objective is minimised or maximised.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
@@ -23,6 +23,7 @@ pub enum Sense {
 /// subject to  row_lower <= rows * x <= row_upper
 ///             cones.matrix * x + cones.offset  in  K_1 x ... x K_p
 ///             col_lower <= x <= col_upper,   x_j integer where integer[j]
+///             (x_j for j in S) in SOS1 or SOS2, for every set S in sos
 /// ```
 ///
 /// Infinite bounds are `f64::INFINITY` / `f64::NEG_INFINITY`; equal lower and
@@ -49,6 +50,10 @@ pub struct StandardForm {
     pub row_upper: Vec<f64>,
     /// Conic rows.
     pub cones: ConeRows,
+    /// Special ordered sets, for backends that branch on them natively
+    /// ([`Capabilities::sos`](crate::Capabilities::sos)).
+    #[serde(default)]
+    pub sos: Vec<SosSet>,
 }
 
 /// A standard form whose parts do not fit together.
@@ -88,6 +93,14 @@ pub enum FormError {
     #[error("cone block {index}: {reason}")]
     Cone {
         /// Block index.
+        index: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A special ordered set is empty, repeats a column or names a missing one.
+    #[error("SOS set {index}: {reason}")]
+    Sos {
+        /// Set index.
         index: usize,
         /// What is wrong.
         reason: String,
@@ -134,6 +147,11 @@ impl StandardForm {
     /// True when some column is integer.
     pub fn has_integers(&self) -> bool {
         self.integer.iter().any(|&b| b)
+    }
+
+    /// True when the form has special ordered sets.
+    pub fn has_sos(&self) -> bool {
+        !self.sos.is_empty()
     }
 
     /// True when some cone block is of the given kind.
@@ -186,6 +204,9 @@ impl StandardForm {
         self.cone_blocks_at(x, |kind, block| {
             worst = worst.max(kind.violation(block));
         });
+        for set in &self.sos {
+            worst = worst.max(set.violation(x));
+        }
         worst
     }
 
@@ -281,6 +302,9 @@ impl StandardForm {
             let size = block.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             worst = worst.max(relative(kind.violation(block), size));
         });
+        for set in &self.sos {
+            worst = worst.max(relative(set.violation(x), set.magnitude(x)));
+        }
         worst
     }
 
@@ -338,6 +362,26 @@ impl StandardForm {
                 index: self.cones.blocks.len(),
                 reason: format!("blocks cover {covered} rows but there are {k} cone rows"),
             });
+        }
+        self.validate_sos()
+    }
+
+    /// Every set names existing columns, at least one, each once.
+    fn validate_sos(&self) -> Result<(), FormError> {
+        let n = self.num_cols();
+        for (index, set) in self.sos.iter().enumerate() {
+            let fail = |reason: String| Err(FormError::Sos { index, reason });
+            if set.columns.is_empty() {
+                return fail("no members".to_string());
+            }
+            if let Some(&j) = set.columns.iter().find(|&&j| j >= n) {
+                return fail(format!("column {j} is not one of the {n} columns"));
+            }
+            let mut sorted = set.columns.clone();
+            sorted.sort_unstable();
+            if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
+                return fail(format!("column {} appears twice", w[0]));
+            }
         }
         Ok(())
     }

@@ -21,6 +21,7 @@
 //!     row_lower: vec![1.0],
 //!     row_upper: vec![f64::INFINITY],
 //!     cones: Default::default(),
+//!     sos: Vec::new(),
 //! };
 //! assert!(form.validate().is_ok());
 //! assert_eq!(form.num_cols(), 2);
@@ -36,6 +37,7 @@ mod progress;
 mod propagate;
 mod session;
 mod solution;
+mod sos;
 
 pub use backend::{Backend, BackendError, Capabilities, SolveOptions};
 pub use cones::{ConeBlock, ConeKind, ConeRows};
@@ -45,3 +47,4 @@ pub use progress::progress_line;
 pub use propagate::BoundPropagator;
 pub use session::{empty_box, BoundSession, FreshSolves};
 pub use solution::{Solution, Status};
+pub use sos::{SosKind, SosSet, SosSplit};

@@ -105,6 +105,7 @@ impl Backend for BranchAndBound {
             integer: true,
             soc: inner.soc,
             rsoc: inner.rsoc,
+            sos: true,
         }
     }
 

@@ -6,7 +6,7 @@ use std::rc::Rc;
 use std::time::Instant;
 
 use mixcone_api::{
-    progress_line, BackendError, BoundPropagator, BoundSession, Solution, SolveOptions,
+    progress_line, BackendError, BoundPropagator, BoundSession, Solution, SolveOptions, SosSplit,
     StandardForm, Status,
 };
 
@@ -110,6 +110,7 @@ impl<'a> Search<'a> {
                 relaxed.integer[j] = false;
             }
         }
+        relaxed.sos.clear(); // branched on here, never seen by the relaxation
         let session = bnb.relaxation.session(&relaxed)?;
         let propagator = bnb
             .propagation
@@ -190,6 +191,15 @@ impl<'a> Search<'a> {
                 if self.form.integer[j] {
                     (lower[j], upper[j]) = (v, v);
                 }
+            }
+            for set in &self.form.sos {
+                for p in set.outside_best_window(&point) {
+                    let j = set.columns[p];
+                    (lower[j], upper[j]) = (lower[j].max(0.0), upper[j].min(0.0));
+                }
+            }
+            if lower.iter().zip(&upper).any(|(l, u)| l > u) {
+                return Ok(false);
             }
             let s = self.relaxation_solve(&lower, &upper)?;
             match (s.status, s.x) {
@@ -273,6 +283,96 @@ impl<'a> Search<'a> {
         }
     }
 
+    /// Tightens the box by the rows (when propagation is on) and the SOS
+    /// sets, in turn until neither changes it (at most a few rounds);
+    /// false when they prove it empty.
+    fn propagate(&self, lower: &mut [f64], upper: &mut [f64]) -> bool {
+        for _ in 0..4 {
+            if let Some(p) = &self.propagator {
+                if !p.tighten(lower, upper) {
+                    return false;
+                }
+            }
+            let mut changed = false;
+            for set in &self.form.sos {
+                match set.propagate(lower, upper) {
+                    None => return false,
+                    Some(c) => changed |= c,
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        true
+    }
+
+    /// A child of `node` whose box fixes the given columns to zero.
+    fn zeroed_child(&self, node: &Node, bound: f64, columns: &[usize]) -> Node {
+        let mut changes = node.changes.clone();
+        for &col in columns {
+            changes = Some(Rc::new(Change {
+                col,
+                lower: 0.0,
+                upper: 0.0,
+                parent: changes,
+            }));
+        }
+        Node {
+            bound,
+            depth: node.depth + 1,
+            changes,
+            origin: None,
+        }
+    }
+
+    /// Queues the two children of an SOS branching of `set`; the one that
+    /// keeps more of `x` (the relaxation's leaning) is dived into.
+    fn branch_on_sos(
+        &self,
+        node: &Node,
+        bound: f64,
+        set: usize,
+        split: SosSplit,
+        x: Option<&[f64]>,
+    ) -> (Node, Node) {
+        let columns = &self.form.sos[set].columns;
+        let zeroed =
+            |positions: &[usize]| -> Vec<usize> { positions.iter().map(|&p| columns[p]).collect() };
+        let lost = |positions: &[usize]| -> f64 {
+            x.map_or(0.0, |x| {
+                positions.iter().map(|&p| x[columns[p]].abs()).sum()
+            })
+        };
+        let left = self.zeroed_child(node, bound, &zeroed(&split.left));
+        let right = self.zeroed_child(node, bound, &zeroed(&split.right));
+        if lost(&split.left) <= lost(&split.right) {
+            (left, right)
+        } else {
+            (right, left)
+        }
+    }
+
+    /// The SOS set `x` violates most (relative to its members' size), with
+    /// the branching that separates `x`.
+    fn violated_sos(&self, x: &[f64]) -> Option<(usize, SosSplit)> {
+        let tolerance = self.bnb.feasibility_tolerance;
+        self.form
+            .sos
+            .iter()
+            .enumerate()
+            .filter_map(|(k, set)| {
+                let scale = set.magnitude(x).max(1.0);
+                let violation = set.violation(x) / scale;
+                (violation > tolerance)
+                    .then(|| set.split_at(x, tolerance * scale))
+                    .flatten()
+                    .map(|split| (k, split, violation))
+            })
+            .max_by(|a, b| a.2.total_cmp(&b.2))
+            .map(|(k, split, _)| (k, split))
+    }
+
     /// Splits `node`'s box `[lower, upper]` in two on its widest unfixed
     /// integer, both halves queued with `bound`; with every integer fixed,
     /// the node stays unresolved (its bound keeps the answer from being a
@@ -289,7 +389,21 @@ impl<'a> Search<'a> {
             .filter(|&j| self.form.integer[j] && lower[j] < upper[j])
             .max_by(|&a, &b| (upper[a] - lower[a]).total_cmp(&(upper[b] - lower[b])));
         let Some(col) = widest else {
-            self.unresolved = self.unresolved.min(bound);
+            // with every integer fixed, an SOS set the box leaves open is split
+            let open = self
+                .form
+                .sos
+                .iter()
+                .enumerate()
+                .find_map(|(k, set)| set.split_open(lower, upper).map(|split| (k, split)));
+            match open {
+                Some((set, split)) => {
+                    let (first, second) = self.branch_on_sos(node, bound, set, split, None);
+                    heap.push(Queued(first));
+                    heap.push(Queued(second));
+                }
+                None => self.unresolved = self.unresolved.min(bound),
+            }
             return;
         };
         let (lo, up) = (lower[col], upper[col]);
@@ -371,11 +485,9 @@ impl<'a> Search<'a> {
             if lower.iter().zip(&upper).any(|(l, u)| l > u) {
                 continue; // empty box: infeasible
             }
-            if let Some(p) = &self.propagator {
-                if !p.tighten(&mut lower, &mut upper) {
-                    self.record_cutoff(node.origin);
-                    continue; // the rows prove the box empty
-                }
+            if !self.propagate(&mut lower, &mut upper) {
+                self.record_cutoff(node.origin);
+                continue; // the rows or the SOS sets prove the box empty
             }
             let s = self.relaxation_solve(&lower, &upper)?;
             match (s.status, s.x.as_ref()) {
@@ -404,6 +516,13 @@ impl<'a> Search<'a> {
                         .filter(|&(_, v)| (v - v.round()).abs() > self.bnb.integrality_tolerance)
                         .collect();
                     if fractional.is_empty() {
+                        if let Some((set, split)) = self.violated_sos(x) {
+                            let (first, second) =
+                                self.branch_on_sos(&node, bound, set, split, Some(x));
+                            heap.push(Queued(second));
+                            dive = Some(first);
+                            continue;
+                        }
                         if !self.offer(x)? {
                             // an integral point the form refutes, and no polish: no
                             // proof either way, so the box is split (or, with every

@@ -119,6 +119,7 @@ impl Backend for ClarabelBackend {
             integer: false,
             soc: true,
             rsoc: true,
+            sos: false,
         }
     }
 

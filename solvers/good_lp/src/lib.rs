@@ -173,6 +173,7 @@ impl Backend for GoodLpBackend {
             integer: true,
             soc: false,
             rsoc: false,
+            sos: false,
         }
     }
 

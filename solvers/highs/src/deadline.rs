@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 use highs_sys::{
     kHighsCallbackIpmInterrupt, kHighsCallbackMipInterrupt, kHighsCallbackSimplexInterrupt,
     kHighsStatusError, HighsCallbackDataIn, HighsCallbackDataOut, Highs_setCallback,
-    Highs_startCallback,
+    Highs_startCallback, Highs_stopCallback,
 };
 
 /// The moment a run must stop by; registered with a HiGHS instance by
@@ -82,6 +82,27 @@ impl Deadline {
             }
         }
         Ok(())
+    }
+
+    /// Unregisters the deadline from `highs`, so that the instance can run
+    /// again (in a session) after `self` is gone.
+    ///
+    /// # Safety
+    ///
+    /// `highs` must be a live HiGHS instance.
+    pub(crate) unsafe fn remove(&self, highs: *mut c_void) {
+        // SAFETY: the caller guarantees `highs` is live; a callback that was
+        // not started is stopped without harm.
+        unsafe {
+            for kind in [
+                kHighsCallbackMipInterrupt,
+                kHighsCallbackSimplexInterrupt,
+                kHighsCallbackIpmInterrupt,
+            ] {
+                Highs_stopCallback(highs, kind);
+            }
+            Highs_setCallback(highs, None, std::ptr::null_mut());
+        }
     }
 }
 

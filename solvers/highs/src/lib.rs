@@ -8,7 +8,9 @@
 //! infeasible answer there is [`Status::Cutoff`]; [`SolveOptions::solution_limit`]
 //! is HiGHS's `mip_max_improving_sols`. A time limit is enforced twice: as
 //! HiGHS's `time_limit` and by an interrupt callback at the deadline, since
-//! HiGHS does not always stop a MIP at its own limit.
+//! HiGHS does not always stop a MIP at its own limit. A session on an LP
+//! ([`Backend::session`]) keeps one HiGHS instance and changes only its
+//! column bounds between solves, so each solve starts from the last basis.
 //!
 //! ```
 //! use mixcone_api::{Backend, CscMatrix, Sense, SolveOptions, StandardForm, Status};
@@ -34,6 +36,7 @@
 #![warn(missing_docs)]
 
 mod deadline;
+mod session;
 
 use std::time::Instant;
 
@@ -41,7 +44,8 @@ use deadline::Deadline;
 
 use highs::{ColProblem, HighsModelStatus, HighsOptionValue, HighsSolutionStatus, Row};
 use mixcone_api::{
-    Backend, BackendError, Capabilities, Sense, Solution, SolveOptions, StandardForm, Status,
+    Backend, BackendError, BoundSession, Capabilities, FreshSolves, Sense, Solution, SolveOptions,
+    StandardForm, Status,
 };
 
 /// The HiGHS solver as a mixcone backend.
@@ -68,6 +72,18 @@ impl HighsBackend {
         zero_objective: bool,
         options: &SolveOptions,
     ) -> Result<Run, BackendError> {
+        let mut model = self.build(form, zero_objective)?;
+        self.configure(&mut model, form, zero_objective, options)?;
+        let (run, _) = self.solve_model(model, form, options)?;
+        Ok(run)
+    }
+
+    /// The HiGHS model of `form` (with a zero objective for a feasibility solve).
+    fn build(
+        &self,
+        form: &StandardForm,
+        zero_objective: bool,
+    ) -> Result<highs::Model, BackendError> {
         let mut problem = ColProblem::default();
         let rows: Vec<Row> = (0..form.num_rows())
             .map(|i| problem.add_row(form.row_lower[i]..=form.row_upper[i]))
@@ -95,26 +111,32 @@ impl HighsBackend {
             Sense::Minimize => highs::Sense::Minimise,
             Sense::Maximize => highs::Sense::Maximise,
         };
-        let mut model = problem
+        problem
             .try_optimise(sense)
-            .map_err(|e| self.error(format!("HiGHS refused the problem: {e:?}")))?;
+            .map_err(|e| self.error(format!("HiGHS refused the problem: {e:?}")))
+    }
+
+    /// Sets every option a solve depends on, so that a model solved again
+    /// (in a session) keeps none of an earlier solve's.
+    fn configure(
+        &self,
+        model: &mut highs::Model,
+        form: &StandardForm,
+        zero_objective: bool,
+        options: &SolveOptions,
+    ) -> Result<(), BackendError> {
         if options.verbose {
-            self.option(&mut model, "output_flag", true)?;
-            self.option(&mut model, "log_to_console", true)?;
+            self.option(model, "output_flag", true)?;
+            self.option(model, "log_to_console", true)?;
         } else {
             model.make_quiet();
         }
-        if let Some(t) = options.time_limit {
-            self.option(&mut model, "time_limit", t.max(0.0))?;
-        }
-        self.option(&mut model, "mip_rel_gap", options.rel_gap)?;
-        self.option(&mut model, "mip_abs_gap", options.abs_gap)?;
+        let time_limit = options.time_limit.map_or(f64::INFINITY, |t| t.max(0.0));
+        self.option(model, "time_limit", time_limit)?;
+        self.option(model, "mip_rel_gap", options.rel_gap)?;
+        self.option(model, "mip_abs_gap", options.abs_gap)?;
         if let Some(n) = options.node_limit {
-            self.option(
-                &mut model,
-                "mip_max_nodes",
-                i32::try_from(n).unwrap_or(i32::MAX),
-            )?;
+            self.option(model, "mip_max_nodes", i32::try_from(n).unwrap_or(i32::MAX))?;
         }
         if form.has_integers() && !zero_objective {
             if let Some(cutoff) = options.cutoff {
@@ -124,15 +146,15 @@ impl HighsBackend {
                     Sense::Minimize => inner,
                     Sense::Maximize => -inner,
                 };
-                self.option(&mut model, "objective_bound", inner)?;
+                self.option(model, "objective_bound", inner)?;
             }
             if let Some(n) = options.solution_limit {
                 let n = i32::try_from(n.max(1)).unwrap_or(i32::MAX);
-                self.option(&mut model, "mip_max_improving_sols", n)?;
+                self.option(model, "mip_max_improving_sols", n)?;
             }
         }
         if let Some(t) = self.threads {
-            self.option(&mut model, "threads", i32::try_from(t.max(1)).unwrap_or(1))?;
+            self.option(model, "threads", i32::try_from(t.max(1)).unwrap_or(1))?;
         }
         if let Some(start) = options.start.as_ref().filter(|_| !zero_objective) {
             // a start of the wrong length or one HiGHS rejects is only a lost hint
@@ -140,6 +162,17 @@ impl HighsBackend {
                 let _ = model.try_set_solution(Some(start), None, None, None);
             }
         }
+        Ok(())
+    }
+
+    /// Solves a configured model under the deadline of `options`; returns
+    /// what it ended with and the model, ready to be solved again.
+    fn solve_model(
+        &self,
+        mut model: highs::Model,
+        form: &StandardForm,
+        options: &SolveOptions,
+    ) -> Result<(Run, highs::Model), BackendError> {
         // HiGHS's own time limit, and the interrupt callback for when it
         // does not stop there; declared before the solve so it outlives it
         let deadline = options.time_limit.and_then(Deadline::after);
@@ -166,14 +199,20 @@ impl HighsBackend {
             None
         };
         let nodes = if mip { node_count(&solved) } else { 0 };
-        Ok(Run {
+        let run = Run {
             status,
             x,
             objective: solved.objective_value(),
             dual_bound,
             nodes,
             iterations: solved.simplex_iteration_count().max(0) as u64,
-        })
+        };
+        let mut model = highs::Model::from(solved);
+        if let Some(d) = &deadline {
+            // SAFETY: the model is live; the callback is removed before `d` is dropped.
+            unsafe { d.remove(model.as_mut_ptr()) };
+        }
+        Ok((run, model))
     }
 
     fn option<V: HighsOptionValue>(
@@ -205,6 +244,7 @@ impl Backend for HighsBackend {
             integer: true,
             soc: false,
             rsoc: false,
+            sos: false,
         }
     }
 
@@ -230,6 +270,34 @@ impl Backend for HighsBackend {
             return Ok(solution);
         }
         let run = self.run(form, false, options)?;
+        let mut solution = self.answer(form, run, options)?;
+        solution.seconds = start.elapsed().as_secs_f64();
+        Ok(solution)
+    }
+
+    fn session<'a>(
+        &'a self,
+        form: &StandardForm,
+    ) -> Result<Box<dyn BoundSession + 'a>, BackendError> {
+        form.validate()?;
+        self.ensure_supports(form)?;
+        if form.has_integers() || form.num_cols() == 0 {
+            return Ok(Box::new(FreshSolves::new(self, form)));
+        }
+        Ok(Box::new(session::LpSession::new(self, form)))
+    }
+}
+
+impl HighsBackend {
+    /// The solution of `form` from what its run ended with (a second,
+    /// feasibility run decides `UnboundedOrInfeasible`).
+    fn answer(
+        &self,
+        form: &StandardForm,
+        run: Run,
+        options: &SolveOptions,
+    ) -> Result<Solution, BackendError> {
+        let mut solution = Solution::with_status(Status::NumericalError);
         solution.nodes = run.nodes;
         solution.iterations = run.iterations;
         let objective = run.objective + form.objective_constant;
@@ -275,7 +343,6 @@ impl Backend for HighsBackend {
                 solution.bound = bound;
             }
         }
-        solution.seconds = start.elapsed().as_secs_f64();
         Ok(solution)
     }
 }

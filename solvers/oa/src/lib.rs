@@ -61,6 +61,9 @@ use cones::{Cut, Soc};
 /// Outer approximation over a MILP master and a continuous conic backend.
 pub struct OuterApproximation {
     master: Box<dyn Backend>,
+    /// The master for forms with special ordered sets, when `master` does
+    /// not branch on them (HiGHS does not).
+    sos_master: Option<Box<dyn Backend>>,
     conic: Box<dyn Backend>,
     /// Iteration limit (default 500).
     pub max_iterations: usize,
@@ -76,10 +79,28 @@ impl OuterApproximation {
     pub fn new(master: Box<dyn Backend>, conic: Box<dyn Backend>) -> Self {
         OuterApproximation {
             master,
+            sos_master: None,
             conic,
             max_iterations: 500,
             feasibility_tolerance: 1e-6,
             early_masters: true,
+        }
+    }
+
+    /// Solves the masters of forms with special ordered sets with `master`
+    /// (a backend that branches on them natively, such as branch-and-bound
+    /// over an LP backend). The subproblems fix the members outside the
+    /// master point's SOS pattern to zero, as they fix its integers.
+    pub fn with_sos_master(mut self, master: Box<dyn Backend>) -> Self {
+        self.sos_master = Some(master);
+        self
+    }
+
+    /// The master backend for `form`.
+    fn master_for(&self, form: &StandardForm) -> &dyn Backend {
+        match &self.sos_master {
+            Some(m) if form.has_sos() && !self.master.capabilities().sos => m.as_ref(),
+            _ => self.master.as_ref(),
         }
     }
 }
@@ -94,6 +115,7 @@ impl Backend for OuterApproximation {
             integer: true,
             soc: true,
             rsoc: true,
+            sos: self.master.capabilities().sos || self.sos_master.is_some(),
         }
     }
 
@@ -140,6 +162,7 @@ impl<'a> Run<'a> {
         }
         let mut relaxed = form.clone();
         relaxed.integer.iter_mut().for_each(|b| *b = false);
+        relaxed.sos.clear();
         let conic = oa.conic.session(&relaxed)?;
         Ok(Run {
             oa,
@@ -330,7 +353,9 @@ impl<'a> Run<'a> {
         self.improvements = 0;
         let mut status = self.relaxation_cuts()?;
         // whether the next master may stop at its first improving point
-        let mut early = true;
+        // (a form without cones learns no cuts: its first master is the
+        // problem itself, solved to the gap at once)
+        let mut early = !self.cones.is_empty();
         for _ in 0..self.oa.max_iterations {
             if status.is_some() {
                 break;
@@ -362,7 +387,11 @@ impl<'a> Run<'a> {
                 master_options.solution_limit = Some(1);
             }
             let improvements_before = self.improvements;
-            let master = self.oa.master.solve(&self.master_form(), &master_options)?;
+            let master_form = self.master_form();
+            let master = self
+                .oa
+                .master_for(&master_form)
+                .solve(&master_form, &master_options)?;
             self.iterations += 1;
             self.nodes += master.nodes;
             let master_bound = match master.status {
@@ -420,9 +449,16 @@ impl<'a> Run<'a> {
                     (lower[j], upper[j]) = (v, v);
                 }
             }
+            for set in &self.form.sos {
+                for p in set.outside_best_window(&point) {
+                    let j = set.columns[p];
+                    (lower[j], upper[j]) = (lower[j].max(0.0), upper[j].min(0.0));
+                }
+            }
             // rows that force continuous columns to a point (the weights
             // the fixed binaries exclude) would leave the subproblem no interior
-            let refuted = !self.propagator.tighten(&mut lower, &mut upper);
+            let refuted = lower.iter().zip(&upper).any(|(l, u)| l > u)
+                || !self.propagator.tighten(&mut lower, &mut upper);
             let options = self.remaining();
             let s = if refuted {
                 Solution::with_status(Status::Infeasible)
@@ -460,8 +496,9 @@ impl<'a> Run<'a> {
                 status = Some(Status::Optimal);
                 break;
             }
-            if !separated && self.cuts.len() == before {
-                // nothing new: the master would repeat itself
+            if !separated && self.cuts.len() == before && self.improvements == improvements_before {
+                // nothing new (no cut, no better incumbent to cut off by):
+                // the master would repeat itself
                 status = Some(Status::NumericalError);
                 break;
             }

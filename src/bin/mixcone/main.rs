@@ -34,8 +34,9 @@ enum Command {
         /// Which backend solves it.
         #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
         backend: BackendChoice,
-        /// How SOS sets, grids and piecewise-linear functions become binaries.
-        #[arg(long, value_enum, default_value_t = EncodingChoice::Log)]
+        /// How SOS sets, grids and piecewise-linear functions become binaries
+        /// (or stay sets, branched on natively).
+        #[arg(long, value_enum, default_value_t = EncodingChoice::Auto)]
         sos_encoding: EncodingChoice,
         /// Wall-clock limit in seconds.
         #[arg(long)]
@@ -72,7 +73,7 @@ enum Command {
         /// The model.
         file: PathBuf,
         /// The encoding whose result is counted.
-        #[arg(long, value_enum, default_value_t = EncodingChoice::Log)]
+        #[arg(long, value_enum, default_value_t = EncodingChoice::Auto)]
         sos_encoding: EncodingChoice,
         /// Print one JSON object instead of text.
         #[arg(long)]
@@ -98,21 +99,42 @@ enum BackendChoice {
     GoodLp,
 }
 
+/// The values of `--sos-encoding` (see `mixcone::SosEncoding`).
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug)]
 enum EncodingChoice {
-    /// Logarithmic (Gray-code) encodings.
+    /// Logarithmic independent branching (binary and Gray codes).
     Log,
     /// One binary per member or segment.
     Linear,
+    /// Binary zig-zag codes (convex weights only).
+    Zigzag,
+    /// Integer zig-zag codes (convex weights only).
+    ZigzagInteger,
+    /// Logarithmic independent branching, under Huchette and Vielma's name: as `log`.
+    LogIb,
+    /// Multiple choice: a binary and a copy of the members per segment.
+    Mc,
+    /// Convex combination: one binary per segment, as `linear`.
+    Cc,
+    /// Incremental fill variables (convex weights only).
+    Incremental,
+    /// Disaggregated logarithmic (convex weights only).
+    Dlog,
+    /// No binaries: branch on the sets (bnb, oa); no bounds needed.
+    Native,
+    /// `log`, or `native` for sets whose members have no finite bounds.
+    Auto,
 }
 
 impl EncodingChoice {
     fn options(self) -> EncodingOptions {
+        let name = self
+            .to_possible_value()
+            .expect("every choice has a name")
+            .get_name()
+            .to_string();
         EncodingOptions {
-            sos: match self {
-                EncodingChoice::Log => SosEncoding::Logarithmic,
-                EncodingChoice::Linear => SosEncoding::Linear,
-            },
+            sos: SosEncoding::from_name(&name).expect("the choices are the encodings' names"),
             ..Default::default()
         }
     }
