@@ -262,3 +262,20 @@ fn a_tiny_cbf_file_cannot_declare_millions_of_entries() {
     assert_eq!(cbf_err("VER\n3\nVAR\n1 3\nF 1\nF 1\nF 1\n"), (K::Count, 4));
     assert_eq!(cbf_err("VER\n3\nVAR\n2 2\nF 2\nF 1\n"), (K::Count, 6));
 }
+
+#[test]
+fn malformed_indicators_name_kind_and_line() {
+    let with = |section: &str| MPS.replace("ENDATA", &format!("INDICATORS\n{section}\nENDATA"));
+    let bin = MPS
+        .replace("    x obj 1 c1 2", "    x obj 1 c1 2\n    b obj 1")
+        .replace(" UP bnd x 3", " UP bnd x 3\n BV bnd b");
+    let bin_with = |section: &str| bin.replace("ENDATA", &format!("INDICATORS\n{section}\nENDATA"));
+    assert!(parse(&bin_with(" IF c1 b 0"), Format::Mps).is_ok());
+    assert_eq!(mps_err(&bin_with(" IF c1 b")), (K::Syntax, 14));
+    assert_eq!(mps_err(&bin_with(" IF c9 b 1")), (K::Name, 14));
+    assert_eq!(mps_err(&bin_with(" IF obj b 1")), (K::Model, 14));
+    assert_eq!(mps_err(&bin_with(" IF c1 b 2")), (K::BadNumber, 14));
+    assert_eq!(mps_err(&bin_with(" IF c1 b 1\n IF c1 b 0")), (K::Name, 15));
+    // x is continuous in [0, 3]: no indicator's switch
+    assert_eq!(mps_err(&with(" IF c1 x 1")), (K::Model, 12));
+}

@@ -12,6 +12,8 @@ struct Recipe {
     vars: Vec<(u8, f64, f64, u8)>,
     rows: Vec<(Terms, f64, f64, u8)>,
     sos: Vec<(bool, Vec<usize>)>,
+    /// Per row: switched by the first binary (on at 1 or at 0), where the format holds it.
+    switches: Vec<Option<bool>>,
     cones: Vec<(Terms, f64, bool)>,
     objective: Vec<(usize, f64)>,
     constant: f64,
@@ -28,16 +30,18 @@ fn recipe() -> impl Strategy<Value = Recipe> {
         prop::collection::vec(var, 2..10),
         prop::collection::vec(row, 0..8),
         prop::collection::vec(sos, 0..3),
+        prop::collection::vec(prop::option::of(any::<bool>()), 0..8),
         prop::collection::vec(cone, 0..3),
         terms,
         -5.0..5.0f64,
         any::<bool>(),
     )
         .prop_map(
-            |(vars, rows, sos, cones, objective, constant, maximize)| Recipe {
+            |(vars, rows, sos, switches, cones, objective, constant, maximize)| Recipe {
                 vars,
                 rows,
                 sos,
+                switches,
                 cones,
                 objective,
                 constant,
@@ -46,7 +50,8 @@ fn recipe() -> impl Strategy<Value = Recipe> {
         )
 }
 
-/// A model from a recipe; `with_sos` and `with_cones` choose what the format can hold.
+/// A model from a recipe; `with_sos` (SOS sets and indicators) and
+/// `with_cones` choose what the format can hold.
 fn build(r: &Recipe, with_sos: bool, with_cones: bool) -> Model {
     let mut m = Model::new();
     let mut vs: Vec<Var> = Vec::new();
@@ -69,6 +74,7 @@ fn build(r: &Recipe, with_sos: bool, with_cones: bool) -> Model {
     }
     let n = vs.len();
     let expr = |t: &[(usize, f64)]| -> LinExpr { t.iter().map(|&(i, a)| (vs[i % n], a)).collect() };
+    let switch = r.vars.iter().position(|v| v.0 >= 2).map(|i| vs[i]);
     for (k, (t, rhs, w, sense)) in r.rows.iter().enumerate() {
         let e = expr(t);
         let row = match sense {
@@ -78,7 +84,11 @@ fn build(r: &Recipe, with_sos: bool, with_cones: bool) -> Model {
             3 => e.between(*rhs, rhs + w),
             _ => e.between(*rhs - w, *rhs),
         };
-        m.add_named(format!("r{k}"), row).unwrap();
+        let c = match (with_sos, switch, r.switches.get(k).copied().flatten()) {
+            (true, Some(b), Some(active)) => Constraint::indicator(b, active, row),
+            _ => row.into(),
+        };
+        m.add_named(format!("r{k}"), c).unwrap();
     }
     if with_sos {
         for (k, (two, members)) in r.sos.iter().enumerate() {
@@ -232,4 +242,58 @@ fn mps_refuses_cones_and_cbf_encodes_sos() {
         "ceil(log2 4) binaries"
     );
     assert_eq!(back.stats().all_sos(), 0);
+}
+
+/// An INDICATORS section as Gurobi and CPLEX write it reads as indicators,
+/// and a write and read keeps the optimum: pick at most the items whose
+/// switches are on, each switch forcing its item's row.
+#[test]
+fn mps_indicators_read_as_gurobi_writes_them_and_keep_the_optimum() {
+    let text = "NAME ind
+ROWS
+ N obj
+ L cap
+ G need1
+ G need2
+COLUMNS
+    MARKER 'MARKER' 'INTORG'
+    b1 obj -3
+    b2 obj -2
+    MARKER 'MARKER' 'INTEND'
+    x1 obj 1 cap 1
+    x1 need1 1
+    x2 obj 1 cap 1
+    x2 need2 1
+RHS
+    rhs cap 5 need1 3
+    rhs need2 4
+BOUNDS
+ UP bnd b1 1
+ UP bnd b2 1
+ UP bnd x1 10
+ UP bnd x2 10
+INDICATORS
+ IF need1 b1 1
+ IF need2 b2 1
+ENDATA
+";
+    let m = parse(text, Format::Mps).unwrap();
+    assert_eq!(m.stats().indicators, 2);
+    // both on needs x1 + x2 >= 7 > 5; b1 alone costs -3 + 3 = 0, b2 alone -2 + 4 = 2: b1
+    let s = m.solve().unwrap();
+    assert_eq!(s.status, mixcone::Status::Optimal);
+    assert!(
+        (s.objective.unwrap() - 0.0).abs() < 1e-6,
+        "{:?}",
+        s.objective
+    );
+    let written = to_text(&m, Format::Mps, &EncodingOptions::default()).unwrap();
+    assert!(
+        written.contains("INDICATORS\n IF need1 b1 1\n IF need2 b2 1\n"),
+        "{written}"
+    );
+    let back = parse(&written, Format::Mps).unwrap();
+    assert_eq!(back.stats(), m.stats());
+    let s2 = back.solve().unwrap();
+    assert!((s2.objective.unwrap() - s.objective.unwrap()).abs() < 1e-9);
 }

@@ -194,6 +194,9 @@ pub struct EncodingOptions {
     /// functions with SOS2 sets) instead of binaries, whatever the choices
     /// above: for formats that take SOS natively (MPS).
     pub keep_sos: bool,
+    /// Keep indicators as indicators instead of big-M rows: for formats that
+    /// take them (MPS `INDICATORS`).
+    pub keep_indicators: bool,
 }
 
 impl EncodingOptions {
@@ -413,6 +416,13 @@ impl Model {
                 }
                 Constraint::Grid(g) => encode_grid(&mut enc, &g, encoding)?,
                 Constraint::PiecewiseLinear(p) => encode_piecewise(&mut enc, &p, encoding)?,
+                Constraint::Indicator(_) if options.keep_indicators => {
+                    match name {
+                        Some(n) => enc.out.add_named(n, c)?,
+                        None => enc.out.add(c)?,
+                    };
+                    enc.origin.push(index);
+                }
                 Constraint::Indicator(i) => indicator::encode_indicator(&mut enc, &i)?,
             }
         }

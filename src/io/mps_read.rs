@@ -1,5 +1,7 @@
 //! Free-format MPS reader: ROWS, COLUMNS (with INTORG / INTEND markers), RHS,
-//! RANGES, BOUNDS (UP LO FX FR MI PL BV LI UI), OBJSENSE, SOS (S1 / S2).
+//! RANGES, BOUNDS (UP LO FX FR MI PL BV LI UI), OBJSENSE, SOS (S1 / S2),
+//! INDICATORS (`IF row column value`, as Gurobi and CPLEX write them: the row
+//! holds only when the binary column takes the value).
 //!
 //! SOS set headers are accepted as ` S1 SOS name priority`, ` S1 SOS name` and
 //! ` S1 name`; member lines as `column weight` or `set column weight`.
@@ -43,6 +45,13 @@ struct ColData {
     bound_line: usize,
 }
 
+struct IndicatorData {
+    line: usize,
+    row: usize,
+    col: usize,
+    active: bool,
+}
+
 struct SosData {
     line: usize,
     name: String,
@@ -61,6 +70,7 @@ enum Section {
     Ranges,
     Bounds,
     Sos,
+    Indicators,
     End,
 }
 
@@ -76,6 +86,7 @@ struct Reader {
     objective_constant: f64,
     integer_block: bool,
     sos: Vec<SosData>,
+    indicators: Vec<IndicatorData>,
 }
 
 /// Reads a free MPS document.
@@ -103,6 +114,7 @@ pub fn read_mps(text: &str) -> Result<Model, ParseError> {
             Section::Ranges => r.range(&line)?,
             Section::Bounds => r.bound(&line)?,
             Section::Sos => r.sos_line(&line)?,
+            Section::Indicators => r.indicator(&line)?,
             Section::End => unreachable!("checked above"),
         }
     }
@@ -136,6 +148,7 @@ impl Reader {
             "RANGES" => Section::Ranges,
             "BOUNDS" => Section::Bounds,
             "SOS" => Section::Sos,
+            "INDICATORS" => Section::Indicators,
             "ENDATA" => Section::End,
             other => {
                 return Err(err(
@@ -420,6 +433,63 @@ impl Reader {
         Ok(())
     }
 
+    fn indicator(&mut self, line: &Line<'_>) -> Result<(), ParseError> {
+        let ["IF", row, col, value] = line.fields[..] else {
+            return Err(err(
+                line,
+                K::Syntax,
+                "an INDICATORS line is `IF row column value`",
+            ));
+        };
+        let row = self.row_of(line, row)?;
+        if matches!(self.rows[row].kind, RowType::Objective | RowType::Free) {
+            return Err(err(
+                line,
+                K::Model,
+                format!("indicator row `{}` is an N row", self.rows[row].name),
+            ));
+        }
+        if let Some(earlier) = self.indicators.iter().find(|i| i.row == row) {
+            return Err(err(
+                line,
+                K::Name,
+                format!(
+                    "row `{}` already has an indicator (line {})",
+                    self.rows[row].name, earlier.line
+                ),
+            ));
+        }
+        let col = self.col_of(line, col)?;
+        let active = match value {
+            "1" => true,
+            "0" => false,
+            other => {
+                return Err(err(
+                    line,
+                    K::BadNumber,
+                    format!("an indicator value is 0 or 1, not `{other}`"),
+                ))
+            }
+        };
+        let c = &mut self.cols[col];
+        let in_unit_interval = c.lower.unwrap_or(0.0) >= 0.0 && c.upper.is_some_and(|u| u <= 1.0);
+        if !(c.binary || c.integer && in_unit_interval) {
+            return Err(err(
+                line,
+                K::Model,
+                format!("indicator column `{}` is not binary", c.name),
+            ));
+        }
+        c.binary = true;
+        self.indicators.push(IndicatorData {
+            line: line.number,
+            row,
+            col,
+            active,
+        });
+        Ok(())
+    }
+
     fn build(self, last_line: usize) -> Result<Model, ParseError> {
         let model_error =
             |e: crate::ModelError| ParseError::new(last_line, K::Model, e.to_string());
@@ -446,7 +516,8 @@ impl Reader {
         }
         let handles: Vec<crate::Var> = m.vars().collect();
         let var = |i: usize| handles[i];
-        for row in &self.rows {
+        let indicator_of = |r: usize| self.indicators.iter().find(|i| i.row == r);
+        for (r, row) in self.rows.iter().enumerate() {
             let expr: LinExpr = row.terms.iter().map(|&(c, a)| (var(c), a)).collect();
             let (lo, up) = match (row.kind, row.range) {
                 (RowType::Objective, _) => continue,
@@ -459,8 +530,13 @@ impl Reader {
                 (RowType::Greater, None) => (row.rhs, f64::INFINITY),
                 (RowType::Greater, Some(r)) => (row.rhs, row.rhs + r.abs()),
             };
-            m.add_named(row.name.clone(), expr.between(lo, up))
-                .map_err(model_error)?;
+            let c = match indicator_of(r) {
+                Some(i) => Constraint::indicator(var(i.col), i.active, expr.between(lo, up)),
+                None => expr.between(lo, up).into(),
+            };
+            let line = indicator_of(r).map_or(last_line, |i| i.line);
+            m.add_named(row.name.clone(), c)
+                .map_err(|e| ParseError::new(line, K::Model, e.to_string()))?;
         }
         for set in &self.sos {
             let vars = set.members.iter().map(|&(c, _)| var(c)).collect::<Vec<_>>();

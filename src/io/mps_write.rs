@@ -1,6 +1,7 @@
-//! Free-format MPS writer. SOS sets are written as SOS sets; indicators, grids
-//! and piecewise-linear functions are encoded first (grids and functions as
-//! SOS2 sets, indicators as big-M rows); cones cannot be written to MPS.
+//! Free-format MPS writer. SOS sets are written as SOS sets and indicators
+//! as an `INDICATORS` section (`IF row column value`, as Gurobi and CPLEX
+//! write them); grids and piecewise-linear functions are encoded first, as
+//! SOS2 sets; cones cannot be written to MPS.
 
 use std::fmt::Write;
 
@@ -28,9 +29,10 @@ pub fn write_mps(model: &Model) -> Result<String, MpsWriteError> {
         return Err(MpsWriteError::Cone);
     }
     let encoded;
-    let m = if stats.indicators + stats.grids + stats.piecewise_linear > 0 {
+    let m = if stats.grids + stats.piecewise_linear > 0 {
         let opts = EncodingOptions {
             keep_sos: true,
+            keep_indicators: true,
             ..Default::default()
         };
         encoded = model.encode(&opts).map_err(MpsWriteError::Encode)?.model;
@@ -40,6 +42,8 @@ pub fn write_mps(model: &Model) -> Result<String, MpsWriteError> {
     };
     let mut rows: Vec<(String, LinearRow)> = Vec::new();
     let mut sos: Vec<(String, u8, &crate::SosSet)> = Vec::new();
+    // (row position, binary, active) of every indicator row
+    let mut indicators: Vec<(usize, crate::Var, bool)> = Vec::new();
     let mut names = NameTable::default();
     let obj_name = names.claim(Some("obj"), "obj");
     for (i, c) in m.constraints().iter().enumerate() {
@@ -59,7 +63,13 @@ pub fn write_mps(model: &Model) -> Result<String, MpsWriteError> {
             }
             Constraint::Sos1(s) => sos.push((names.claim(name, &format!("s{i}")), 1, s)),
             Constraint::Sos2(s) => sos.push((names.claim(name, &format!("s{i}")), 2, s)),
-            _ => unreachable!("encoded above: only rows, big-M rows and SOS sets remain"),
+            Constraint::Indicator(ind) => {
+                indicators.push((rows.len(), ind.binary, ind.active));
+                rows.push((names.claim(name, &format!("c{i}")), ind.row.clone()));
+            }
+            _ => {
+                unreachable!("encoded above: only rows, big-M rows, SOS sets and indicators remain")
+            }
         }
     }
     let mut col_names = NameTable::default();
@@ -178,6 +188,13 @@ pub fn write_mps(model: &Model) -> Result<String, MpsWriteError> {
             for (v, wt) in set.vars.iter().zip(&set.weights) {
                 let _ = writeln!(w, "    {} {}", cols[v.index()], num(*wt));
             }
+        }
+    }
+    if !indicators.is_empty() {
+        let _ = writeln!(w, "INDICATORS");
+        for (r, binary, active) in indicators {
+            let value = u8::from(active);
+            let _ = writeln!(w, " IF {} {} {value}", rows[r].0, cols[binary.index()]);
         }
     }
     let _ = writeln!(w, "ENDATA");
