@@ -242,6 +242,38 @@ impl Model {
         }
     }
 
+    /// The general form of the solve calls above: with `backend`, or the
+    /// default registry's choice when `None`; with the given encodings;
+    /// from `start` when given (see [`Model::solve_from`]).
+    ///
+    /// ```
+    /// use mixcone::{EncodingOptions, Model, SolveOptions, SosEncoding, Status};
+    /// let mut m = Model::new();
+    /// let w = m.add_vars(3, mixcone::VarDef::continuous().bounds(0.0, 1.0)).unwrap();
+    /// m.add(w.iter().sum::<mixcone::LinExpr>().equals(1.0)).unwrap();
+    /// m.add(mixcone::Constraint::sos1(w.clone(), vec![1.0, 2.0, 3.0])).unwrap();
+    /// m.maximize(w[0] + 2.0 * w[1] + 3.0 * w[2]).unwrap();
+    /// let zigzag = EncodingOptions { sos: SosEncoding::ZigZag, ..Default::default() };
+    /// let s = m.solve_configured(None, &SolveOptions::default(), &zigzag, None).unwrap();
+    /// assert_eq!(s.status, Status::Optimal);
+    /// assert!((s.objective.unwrap() - 3.0).abs() < 1e-6);
+    /// ```
+    pub fn solve_configured(
+        &self,
+        backend: Option<&dyn Backend>,
+        options: &SolveOptions,
+        encoding: &EncodingOptions,
+        start: Option<&[f64]>,
+    ) -> Result<ModelSolution, SolveError> {
+        match backend {
+            Some(b) => self.solve_encoded(|_| Ok(b), options, encoding, start),
+            None => {
+                let registry = Registry::default();
+                self.solve_encoded(|form| registry.choose(form), options, encoding, start)
+            }
+        }
+    }
+
     /// Whether a cheap check refutes the backend's claim: `infeasible` (or
     /// `cutoff`) while the start is a feasible point (better than the
     /// cutoff), or an `optimal` answer whose bound lies beyond its own

@@ -15,7 +15,7 @@
 
 use std::f64::consts::PI;
 
-use mixcone::{Constraint, Grid, LinExpr, Model, ModelSolution, Status, Var, VarDef};
+use mixcone::{Constraint, Grid, LinExpr, Model, ModelSolution, SosEncoding, Status, Var, VarDef};
 use nalgebra::{Point3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -118,6 +118,10 @@ pub struct IkOptions {
     pub node_limit: Option<u64>,
     /// Progress of each solve on stderr (default false).
     pub progress: bool,
+    /// How the rotation grid's and the joints' SOS2 sets are encoded
+    /// (default: [`SosEncoding::Auto`], the logarithmic encoding; see
+    /// `docs/results/ik-encodings.md`).
+    pub encoding: SosEncoding,
 }
 
 impl Default for IkOptions {
@@ -129,6 +133,7 @@ impl Default for IkOptions {
             time_limit: None,
             node_limit: None,
             progress: false,
+            encoding: SosEncoding::Auto,
         }
     }
 }
@@ -529,13 +534,25 @@ pub(crate) fn answer_at(
 
 /// Binaries of `model` once encoded (logarithmic SOS encodings).
 pub(crate) fn encoded_binaries(model: &Model, what: &str) -> Result<usize, GraspError> {
-    let encoded = model
-        .encode(&mixcone::EncodingOptions::default())
-        .map_err(|e| GraspError::Solve {
-            what: what.into(),
-            message: e.to_string(),
-        })?;
-    Ok(encoded.model.stats().binaries)
+    Ok(encoded_integers(model, SosEncoding::Auto, what)?.0)
+}
+
+/// Binaries and general integers of `model` once encoded with `encoding`.
+pub(crate) fn encoded_integers(
+    model: &Model,
+    encoding: SosEncoding,
+    what: &str,
+) -> Result<(usize, usize), GraspError> {
+    let options = mixcone::EncodingOptions {
+        sos: encoding,
+        ..Default::default()
+    };
+    let encoded = model.encode(&options).map_err(|e| GraspError::Solve {
+        what: what.into(),
+        message: e.to_string(),
+    })?;
+    let stats = encoded.model.stats();
+    Ok((stats.binaries, stats.integers))
 }
 
 /// Solves a feasibility model with `options`' algorithm and time limit
@@ -558,14 +575,13 @@ pub(crate) fn solve_model(
         ..Default::default()
     };
     let backend = options.algorithm.backend(small);
-    let s = match start {
-        Some(x) => model.solve_from(backend.as_deref(), &solve_options, x),
-        None => match &backend {
-            Some(b) => model.solve_with(b.as_ref(), &solve_options),
-            None => model.solve_in(&mixcone::Registry::default(), &solve_options),
-        },
-    }
-    .map_err(|e| fail(e.to_string()))?;
+    let encoding = mixcone::EncodingOptions {
+        sos: options.encoding,
+        ..Default::default()
+    };
+    let s = model
+        .solve_configured(backend.as_deref(), &solve_options, &encoding, start)
+        .map_err(|e| fail(e.to_string()))?;
     match s.status {
         Status::Optimal => {
             let values = s
@@ -601,6 +617,11 @@ impl IkModel {
     /// Binaries of the model once encoded (logarithmic SOS encodings).
     pub fn binaries(&self) -> Result<usize, GraspError> {
         encoded_binaries(&self.model, "IK model")
+    }
+
+    /// Binaries and general integers of the model once encoded with `encoding`.
+    pub fn integers_under(&self, encoding: SosEncoding) -> Result<(usize, usize), GraspError> {
+        encoded_integers(&self.model, encoding, "IK model")
     }
 
     /// [`IkModel::solve_from`] with default options and no start.

@@ -614,6 +614,7 @@ fn check_candidates(
             time_limit: options.micp_time_limit,
             node_limit: None,
             progress: false,
+            ..Default::default()
         },
         local: options.local.then(LocalOptions::default),
         directions: options.directions,

@@ -819,6 +819,7 @@ pub fn plan(
                 time_limit: options.micp_time_limit,
                 node_limit: None,
                 progress: false,
+                ..Default::default()
             },
             local: options.local.then(LocalOptions::default),
             directions: options.directions,

@@ -6,6 +6,7 @@
 //! mixcone-grasp-bench table3 [--points 100 --cells 8 --time-limit 600] [--objects a.obj,...] [--grippers three-finger,barrett] [--size 0.06]
 //! mixcone-grasp-bench scale  [--points 100 --cells 8 --time-limit 600] [--object duck_vhacd.obj] [--factors 1,2,4,8]
 //! mixcone-grasp-bench anneal [--points 100 --cells 8 --time-limit 600] [--objects a.obj,...] [--grippers ...] [--factor 10] [--iterations 45000]
+//! mixcone-grasp-bench ik-encodings [--trials 3] [--cells 4,8,16] [--time-limit 30] [--encodings log,linear,...] [--export DIR]
 //! ```
 //! `ik-table2` is Table II of Liu et al.: random IK trials with the
 //! 3-finger gripper (targets by forward kinematics of a random collision-free
@@ -14,6 +15,7 @@
 //! conic algorithm and for Dai et al.'s with the default one.
 
 mod anneal_table;
+mod ik_encodings;
 
 use std::fmt::Write as _;
 use std::process::ExitCode;
@@ -60,6 +62,34 @@ enum Command {
         variants: Vec<String>,
         /// Where the table goes.
         #[arg(long, default_value = "docs/results/ik-table2.md")]
+        out: String,
+    },
+    /// The IK MICP under each SOS2 encoding and native branching, both algorithms; models exported as CBF.
+    IkEncodings {
+        /// Trials per N.
+        #[arg(long, default_value_t = 3)]
+        trials: usize,
+        /// The grid sizes N, comma-separated.
+        #[arg(long, default_value = "4,8,16", value_delimiter = ',')]
+        cells: Vec<usize>,
+        /// Seconds per solve; a solve stopped by it counts at the limit.
+        #[arg(long, default_value_t = 30.0)]
+        time_limit: f64,
+        /// The gripper.
+        #[arg(long, default_value = "three-finger")]
+        gripper: String,
+        /// The encodings, comma-separated (`--sos-encoding` names).
+        #[arg(
+            long,
+            default_value = "log,linear,zigzag,zigzag-integer,mc,incremental,dlog,native",
+            value_delimiter = ','
+        )]
+        encodings: Vec<String>,
+        /// Where the first trial's models go as CBF, for SCIP.
+        #[arg(long, default_value = "target/ik-encodings")]
+        export: String,
+        /// Where the table goes.
+        #[arg(long, default_value = "docs/results/ik-encodings.md")]
         out: String,
     },
     /// Table III: the planner on every object (scaled to the gripper) with each gripper.
@@ -510,6 +540,23 @@ fn main() -> ExitCode {
             variants,
             out,
         } => ik_table2(trials, &cells, time_limit, &gripper, &variants, &out),
+        Command::IkEncodings {
+            trials,
+            cells,
+            time_limit,
+            gripper,
+            encodings,
+            export,
+            out,
+        } => ik_encodings::ik_encodings(&ik_encodings::EncodingBench {
+            trials,
+            cells: &cells,
+            time_limit,
+            gripper: &gripper,
+            encodings: &encodings,
+            export: Some(&export),
+            out: &out,
+        }),
         Command::Table3 { plan, set, out } => table3(&plan, &set, &out),
         Command::Scale {
             plan,

@@ -78,6 +78,7 @@ pub fn ik(args: &IkArgs) -> Result<(String, IkStatus), GraspError> {
         ),
         node_limit: None,
         progress: !args.quiet,
+        ..Default::default()
     };
     let clock = std::time::Instant::now();
     let export = |model: &mixcone::Model| -> Result<(), GraspError> {
