@@ -298,3 +298,58 @@ fn native() {
     assert_eq!(s.status, Status::Optimal);
     assert!((s.objective.unwrap() - 2.0).abs() < 1e-6);
 }
+
+/// `log-ib` on a grid of one 2 x 2 cell: no axis binaries (one segment
+/// per axis), the marginal rows, and one binary choosing the triangle on
+/// either side of the diagonal from (0, 0) to (1, 1). Points in row-major
+/// order: w0 = (0, 0), w1 = (0, 1), w2 = (1, 0), w3 = (1, 1).
+#[test]
+fn logarithmic_independent_branching_triangulates_a_grid_cell() {
+    let mut m = Model::new();
+    let g = m.add_grid(vec![vec![0.0, 1.0], vec![0.0, 1.0]]).unwrap();
+    let opts = EncodingOptions {
+        sos: SosEncoding::LogarithmicIb,
+        ..Default::default()
+    };
+    let enc = m.encode(&opts).unwrap();
+    let names: Vec<&str> = g.weights().iter().map(|&w| m.var_name(w)).collect();
+    let aux = auxiliaries(&enc);
+    assert_eq!(
+        aux.last().map(String::as_str),
+        Some(
+            format!(
+                "{}.t0_1 binary [0, 1]",
+                m.constraint_name(0).unwrap_or("c0")
+            )
+            .as_str()
+        )
+    );
+    // the last two rows: (even, odd) = w1 off unless t = 1, (odd, even) = w2 off unless t = 0
+    let rows: Vec<String> = enc
+        .model
+        .constraints()
+        .iter()
+        .rev()
+        .take(2)
+        .map(|c| {
+            let Constraint::Linear(r) = c else {
+                panic!("rows only")
+            };
+            let terms: Vec<String> = r
+                .expr
+                .merged_terms()
+                .into_iter()
+                .map(|(v, a)| format!("{a}*{}", enc.model.var_name(v)))
+                .collect();
+            format!("{} <= {}", terms.join(" + "), r.upper - r.expr.constant())
+        })
+        .collect();
+    let t = aux.last().unwrap().split(' ').next().unwrap().to_string();
+    assert_eq!(
+        rows,
+        vec![
+            format!("1*{} + 1*{t} <= 1", names[2]),
+            format!("1*{} + -1*{t} <= 0", names[1]),
+        ]
+    );
+}

@@ -204,3 +204,84 @@ fn indicator_over_an_unbounded_variable_is_an_error_naming_the_row() {
     let enc = m.encode(&EncodingOptions::default()).unwrap();
     assert_eq!(enc.model.num_constraints(), 1);
 }
+
+/// `log-ib` on a grid: with every binary fixed, the weights an LP can make
+/// positive are corners of one simplex of the J1 triangulation of one cell
+/// (corners whose index parities form a chain: all `d + 1`, or in three
+/// dimensions and more, where the pairwise choices can be intransitive, a
+/// face of simplices), each able to carry all the weight; every simplex of
+/// every cell is reached whole.
+#[test]
+fn log_ib_grids_free_exactly_one_simplex_of_the_j1_triangulation() {
+    for (d, cells) in [(2, 1), (2, 2), (2, 3), (2, 4), (3, 1), (3, 2)] {
+        let (m, g) = grid_model(d, cells);
+        let opts = EncodingOptions {
+            sos: SosEncoding::LogarithmicIb,
+            ..Default::default()
+        };
+        let enc = m.encode(&opts).unwrap();
+        let bins = aux_binaries(&enc);
+        assert_eq!(
+            bins.len(),
+            d * bits_for(cells) + d * (d - 1) / 2,
+            "d = {d}, N = {cells}"
+        );
+        let mut simplices = std::collections::HashSet::new();
+        for a in assignments(bins.len()) {
+            let fixed = with_binaries_fixed(&enc, &bins, &a);
+            let maxima: Vec<Option<f64>> = g
+                .weights()
+                .iter()
+                .map(|&w| lp_max(&fixed, enc.var(w).unwrap()))
+                .collect();
+            if maxima.iter().any(Option::is_none) {
+                assert!(maxima.iter().all(Option::is_none));
+                continue;
+            }
+            let free: Vec<Vec<usize>> = g
+                .points()
+                .zip(&maxima)
+                .filter(|(_, mx)| mx.unwrap() > 1e-7)
+                .map(|((idx, _), _)| idx)
+                .collect();
+            assert!(
+                free.len() <= d + 1,
+                "d = {d}, N = {cells}, {a:?} frees {free:?}"
+            );
+            if d == 2 {
+                assert_eq!(free.len(), 3, "N = {cells}, {a:?} frees {free:?}");
+            }
+            let low: Vec<usize> = (0..d)
+                .map(|k| free.iter().map(|p| p[k]).min().unwrap())
+                .collect();
+            for p in &free {
+                assert!(
+                    (0..d).all(|k| p[k] == low[k] || p[k] == low[k] + 1),
+                    "{free:?} spans cells"
+                );
+            }
+            // parity vectors pairwise comparable: a chain
+            for p in &free {
+                for q in &free {
+                    let le = (0..d).all(|k| p[k] % 2 <= q[k] % 2);
+                    let ge = (0..d).all(|k| p[k] % 2 >= q[k] % 2);
+                    assert!(le || ge, "{p:?} and {q:?} are no chain");
+                }
+            }
+            for mx in maxima.iter().flatten().filter(|&&mx| mx > 1e-7) {
+                assert!((mx - 1.0).abs() < 1e-6);
+            }
+            if free.len() == d + 1 {
+                let mut key = free.clone();
+                key.sort();
+                simplices.insert(key);
+            }
+        }
+        let factorial: usize = (1..=d).product();
+        assert_eq!(
+            simplices.len(),
+            cells.pow(d as u32) * factorial,
+            "d = {d}, N = {cells}"
+        );
+    }
+}

@@ -297,3 +297,23 @@ ENDATA
     let s2 = back.solve().unwrap();
     assert!((s2.objective.unwrap() - s.objective.unwrap()).abs() < 1e-9);
 }
+
+/// CBF has no SOS sets: a set the encoding leaves native (`native`, or
+/// `auto` on members without finite bounds) is refused, never dropped.
+#[test]
+fn cbf_refuses_sets_left_native() {
+    let mut m = Model::new();
+    let x = m.continuous(f64::NEG_INFINITY, f64::INFINITY).unwrap();
+    let z = m.continuous(0.0, 1.0).unwrap();
+    m.add(Constraint::sos1(vec![x, z], vec![1.0, 2.0])).unwrap();
+    for options in [
+        EncodingOptions::default(),
+        EncodingOptions {
+            sos: mixcone::SosEncoding::Native,
+            ..Default::default()
+        },
+    ] {
+        let e = to_text(&m, Format::Cbf, &options).unwrap_err();
+        assert!(e.to_string().contains("CBF cannot hold SOS sets"), "{e}");
+    }
+}

@@ -27,6 +27,7 @@ mod log;
 mod members;
 mod multiple_choice;
 mod sos;
+mod triangulation;
 mod zigzag;
 
 use std::collections::{BTreeMap, HashSet};
@@ -58,7 +59,7 @@ use members::MemberBounds;
 /// | [`Linear`](Self::Linear) | `linear` | `d` | bounded or convex weights |
 /// | [`ZigZag`](Self::ZigZag) | `zigzag` | `ceil(log2 d)` | convex weights |
 /// | [`ZigZagInteger`](Self::ZigZagInteger) | `zigzag-integer` | `ceil(log2 d)` general integers | convex weights |
-/// | [`LogarithmicIb`](Self::LogarithmicIb) | `log-ib` | `ceil(log2 d)` | bounded or convex weights |
+/// | [`LogarithmicIb`](Self::LogarithmicIb) | `log-ib` | `ceil(log2 d)`; on a grid also one per pair of axes | bounded or convex weights |
 /// | [`MultipleChoice`](Self::MultipleChoice) | `mc` | `d` | bounded or convex weights |
 /// | [`ConvexCombination`](Self::ConvexCombination) | `cc` | `d` | bounded or convex weights |
 /// | [`Incremental`](Self::Incremental) | `incremental` | `d - 1` | convex weights |
@@ -86,8 +87,11 @@ pub enum SosEncoding {
     /// variables, bit `i` in `[0, 2^(k-i)]`, and unit-vector rows.
     ZigZagInteger,
     /// Logarithmic independent branching under its name in Huchette and
-    /// Vielma: the same rows as [`Logarithmic`](Self::Logarithmic) (whose
-    /// formulation it is).
+    /// Vielma: on SOS sets and one-axis grids the rows of
+    /// [`Logarithmic`](Self::Logarithmic) (whose formulation it is); on grids
+    /// of two axes or more, also the independent-branching selection of one
+    /// simplex of each cell's J1 (in two dimensions union-jack)
+    /// triangulation, one binary per pair of axes.
     LogarithmicIb,
     /// Multiple choice: every segment owns a binary and its own copy of
     /// its two members, bounded by the binary.
@@ -457,7 +461,9 @@ fn convex_sets(model: &Model) -> HashSet<Vec<usize>> {
 }
 
 /// A grid: `sum w = 1`, explicit marginal variables per axis (one row each),
-/// and one SOS2 of convex weights per axis marginal.
+/// and one SOS2 of convex weights per axis marginal; under `log-ib`, with
+/// two axes or more, also the selection of one simplex of the cell's J1
+/// triangulation ([`triangulation`]).
 fn encode_grid(
     enc: &mut Encoder<'_>,
     g: &GridSos2,
@@ -482,6 +488,9 @@ fn encode_grid(
             marginal.push(mu);
         }
         sos::encode_sos2(enc, &marginal, &MemberBounds::Convex, encoding)?;
+    }
+    if encoding == SosEncoding::LogarithmicIb {
+        triangulation::select_simplices(enc, g)?;
     }
     Ok(())
 }

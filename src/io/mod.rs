@@ -71,7 +71,8 @@ pub fn parse(text: &str, format: Format) -> Result<Model, ParseError> {
 }
 
 /// The model as text in the given format. CBF encodes SOS sets and indicators
-/// with `encoding`; MPS keeps SOS sets as they are and refuses cones.
+/// with `encoding` (and refuses sets left native); MPS keeps SOS sets and
+/// indicators as they are and refuses cones.
 pub fn to_text(
     model: &Model,
     format: Format,
@@ -113,6 +114,13 @@ fn to_text_for(
                 path: path.to_string(),
                 error,
             })?;
+            if lowered.form.has_sos() {
+                // natively branched sets (`native`, or `auto` on unbounded members)
+                return Err(FileError::Unsupported {
+                    path: path.to_string(),
+                    message: "CBF cannot hold SOS sets: choose an encoding that makes binaries (log, linear, ...); sets whose members have no finite bounds have none".to_string(),
+                });
+            }
             Ok(write_cbf(&lowered.form))
         }
     }

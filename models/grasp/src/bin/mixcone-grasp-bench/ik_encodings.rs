@@ -31,8 +31,12 @@ struct Tally {
 }
 
 impl Tally {
+    fn mean(&self) -> f64 {
+        self.seconds.iter().sum::<f64>() / self.seconds.len().max(1) as f64
+    }
+
     fn row(&self) -> String {
-        let mean = self.seconds.iter().sum::<f64>() / self.seconds.len().max(1) as f64;
+        let mean = self.mean();
         let bound = if self.limit > 0 { ">= " } else { "" };
         format!(
             "{bound}{:.3} | {bound}{mean:.3} | {} | {} | {}",
@@ -98,6 +102,7 @@ pub(crate) fn ik_encodings(bench: &EncodingBench<'_>) -> Result<(), String> {
     .unwrap();
     writeln!(table, "| N | encoding | integers | algorithm | median s | mean s | feasible | infeasible | time limit |").unwrap();
     writeln!(table, "|---|---|---|---|---|---|---|---|---|").unwrap();
+    let mut fastest = Vec::new();
     for &n in bench.cells {
         let mut tallies: Vec<Vec<Tally>> = encodings
             .iter()
@@ -154,7 +159,25 @@ pub(crate) fn ik_encodings(bench: &EncodingBench<'_>) -> Result<(), String> {
                 .unwrap();
             }
         }
+        for (a, (name, _)) in algorithms.iter().enumerate() {
+            let best = (0..encodings.len())
+                .min_by(|&x, &y| tallies[x][a].mean().total_cmp(&tallies[y][a].mean()));
+            if let Some(e) = best {
+                fastest.push(format!(
+                    "- N = {n}, {name}: `{}`, {:.3} s mean",
+                    encodings[e].name(),
+                    tallies[e][a].mean()
+                ));
+            }
+        }
     }
+    writeln!(
+        table,
+        "\nFastest encoding by mean time:\n\n{}\n\nThe IK's default encoding (`IkOptions::encoding`) is `{}`.",
+        fastest.join("\n"),
+        IkOptions::default().encoding.name()
+    )
+    .unwrap();
     write_table(bench.out, &table)
 }
 
