@@ -89,6 +89,14 @@ fn box_of(form: &StandardForm, changes: &[Change]) -> (Vec<f64>, Vec<f64>) {
     (lower, upper)
 }
 
+/// `form` with its column box replaced by `[lower, upper]`.
+fn within(form: &StandardForm, lower: &[f64], upper: &[f64]) -> StandardForm {
+    let mut f = form.clone();
+    f.col_lower = lower.to_vec();
+    f.col_upper = upper.to_vec();
+    f
+}
+
 fn close(a: Option<f64>, b: Option<f64>) -> bool {
     match (a, b) {
         (Some(a), Some(b)) => (a - b).abs() <= 1e-5 * (1.0 + a.abs().max(b.abs())),
@@ -118,9 +126,7 @@ proptest! {
         for changes in &boxes {
             let (lower, upper) = box_of(&form, &changes[..form.num_cols()]);
             let reused = session.solve_within(&lower, &upper, &options).unwrap();
-            let mut fresh_form = form.clone();
-            fresh_form.col_lower.clone_from(&lower);
-            fresh_form.col_upper.clone_from(&upper);
+            let fresh_form = within(&form, &lower, &upper);
             let fresh = clarabel.solve(&fresh_form, &options).unwrap();
             prop_assert_eq!(reused.status, fresh.status, "{:?} {:?}", lower, upper);
             if reused.status == Status::Optimal {
@@ -163,9 +169,7 @@ proptest! {
         for changes in &boxes {
             let (lower, upper) = box_of(&form, &changes[..form.num_cols()]);
             let reused = session.solve_within(&lower, &upper, &options).unwrap();
-            let mut fresh_form = form.clone();
-            fresh_form.col_lower.clone_from(&lower);
-            fresh_form.col_upper.clone_from(&upper);
+            let fresh_form = within(&form, &lower, &upper);
             let fresh = highs.solve(&fresh_form, &options).unwrap();
             prop_assert_eq!(reused.status, fresh.status, "{:?} {:?}", lower, upper);
             if reused.status == Status::Optimal {

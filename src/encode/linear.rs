@@ -12,7 +12,7 @@ use crate::error::ModelError;
 use crate::{LinExpr, Var};
 
 use super::members::{switch_off, MemberBounds};
-use super::sos::{binaries, sum};
+use super::sos::one_hot;
 use super::Encoder;
 
 /// SOS2 over `members`, in weight order.
@@ -22,8 +22,7 @@ pub(crate) fn encode_sos2(
     bounds: &MemberBounds,
 ) -> Result<(), ModelError> {
     let n = members.len();
-    let z = binaries(enc, n - 1, "z")?;
-    enc.push(sum(&z).equals(1.0))?;
+    let z = one_hot(enc, n - 1)?;
     for i in 0..n {
         let mut on = LinExpr::new();
         if i > 0 {
@@ -43,8 +42,7 @@ pub(crate) fn encode_sos1(
     members: &[Var],
     bounds: &MemberBounds,
 ) -> Result<(), ModelError> {
-    let z = binaries(enc, members.len(), "z")?;
-    enc.push(sum(&z).equals(1.0))?;
+    let z = one_hot(enc, members.len())?;
     for (i, &zi) in z.iter().enumerate() {
         switch_off(enc, members, &[i], &LinExpr::from(zi), bounds)?;
     }

@@ -117,21 +117,6 @@ pub enum SosEncoding {
 }
 
 impl SosEncoding {
-    /// Every encoding, in the order of the table above.
-    pub const ALL: [SosEncoding; 11] = [
-        SosEncoding::Logarithmic,
-        SosEncoding::Linear,
-        SosEncoding::ZigZag,
-        SosEncoding::ZigZagInteger,
-        SosEncoding::LogarithmicIb,
-        SosEncoding::MultipleChoice,
-        SosEncoding::ConvexCombination,
-        SosEncoding::Incremental,
-        SosEncoding::DisaggregatedLogarithmic,
-        SosEncoding::Native,
-        SosEncoding::Auto,
-    ];
-
     /// The encodings that produce binaries (all but `native` and `auto`).
     pub const BINARY: [SosEncoding; 9] = [
         SosEncoding::Logarithmic,
@@ -145,11 +130,18 @@ impl SosEncoding {
         SosEncoding::DisaggregatedLogarithmic,
     ];
 
+    /// Every encoding, in the order of the table above.
+    pub fn all() -> impl Iterator<Item = SosEncoding> {
+        SosEncoding::BINARY
+            .into_iter()
+            .chain([SosEncoding::Native, SosEncoding::Auto])
+    }
+
     /// The name on the command line (`--sos-encoding`).
     ///
     /// ```
     /// use mixcone::SosEncoding;
-    /// for e in SosEncoding::ALL {
+    /// for e in SosEncoding::all() {
     ///     assert_eq!(SosEncoding::from_name(e.name()), Some(e));
     /// }
     /// ```
@@ -171,7 +163,7 @@ impl SosEncoding {
 
     /// The encoding of a command-line name.
     pub fn from_name(name: &str) -> Option<SosEncoding> {
-        SosEncoding::ALL.into_iter().find(|e| e.name() == name)
+        SosEncoding::all().find(|e| e.name() == name)
     }
 
     /// Whether the encoding needs the members to be convex weights.

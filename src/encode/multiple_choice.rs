@@ -16,7 +16,7 @@ use crate::var::VarDef;
 use crate::{LinExpr, Var};
 
 use super::members::MemberBounds;
-use super::sos::{binaries, sum};
+use super::sos::{one_hot, sum};
 use super::Encoder;
 
 /// SOS2 over `members`, in weight order.
@@ -29,8 +29,7 @@ pub(crate) fn encode_sos2(
     if n <= 2 {
         return Ok(()); // one segment: every point is in the set
     }
-    let z = binaries(enc, n - 1, "z")?;
-    enc.push(sum(&z).equals(1.0))?;
+    let z = one_hot(enc, n - 1)?;
     // copies[v]: the copies of member v, one per segment next to it
     let mut copies: Vec<LinExpr> = vec![LinExpr::new(); n];
     for (s, &zs) in z.iter().enumerate() {

@@ -94,6 +94,13 @@ pub(crate) fn binaries(
         .collect()
 }
 
+/// `count` new binaries named `z0`, `z1`, ... with `sum z = 1`: one chosen.
+pub(crate) fn one_hot(enc: &mut Encoder<'_>, count: usize) -> Result<Vec<Var>, ModelError> {
+    let z = binaries(enc, count, "z")?;
+    enc.push(sum(&z).equals(1.0))?;
+    Ok(z)
+}
+
 /// `count` new continuous variables in `[0, 1]` named `prefix[0]`, `prefix[1]`, ...
 pub(crate) fn fractions(
     enc: &mut Encoder<'_>,

@@ -23,6 +23,12 @@
 //!   anyway, a node whose every column is fixed is decided by evaluating its
 //!   one point, and any other leaf that stays unresolved keeps its bound and
 //!   makes the answer no proof.
+//! - Special ordered sets ([`StandardForm::sos`]) are branched on natively,
+//!   with no bounds needed on their members: once the integers of a
+//!   relaxation point are integral, a set it violates is split where the
+//!   cumulative `|x|` of its nonzero members passes half, one child fixing
+//!   the members after the split to zero and the other those before it.
+//!   Node boxes also go through SOS propagation.
 //! - [`SolveOptions::cutoff`] prunes from the start: with nothing better found
 //!   the answer is [`mixcone_api::Status::Cutoff`].
 //!   [`SolveOptions::solution_limit`] stops after that many improving incumbents.

@@ -18,6 +18,11 @@
 //! reports a valid dual bound. [`OuterApproximation::early_masters`] turns
 //! early termination off.
 //!
+//! Forms with special ordered sets need a master that branches on them
+//! ([`OuterApproximation::with_sos_master`]); each subproblem then fixes the
+//! members outside the master point's SOS pattern to zero, as it fixes the
+//! integers.
+//!
 //! ```
 //! use mixcone_api::{Backend, ConeBlock, ConeKind, ConeRows, CscMatrix, Sense, SolveOptions, StandardForm, Status};
 //! use mixcone_oa::OuterApproximation;

@@ -103,6 +103,8 @@ pub(crate) fn ik_encodings(bench: &EncodingBench<'_>) -> Result<(), String> {
     writeln!(table, "| N | encoding | integers | algorithm | median s | mean s | feasible | infeasible | time limit |").unwrap();
     writeln!(table, "|---|---|---|---|---|---|---|---|---|").unwrap();
     let mut fastest = Vec::new();
+    // per N where some solve finished: the fastest encoding of each algorithm
+    let mut winners: Vec<Vec<SosEncoding>> = Vec::new();
     for &n in bench.cells {
         let mut tallies: Vec<Vec<Tally>> = encodings
             .iter()
@@ -159,26 +161,66 @@ pub(crate) fn ik_encodings(bench: &EncodingBench<'_>) -> Result<(), String> {
                 .unwrap();
             }
         }
+        let mut best_of_n = Vec::new();
         for (a, (name, _)) in algorithms.iter().enumerate() {
-            let best = (0..encodings.len())
-                .min_by(|&x, &y| tallies[x][a].mean().total_cmp(&tallies[y][a].mean()));
+            // fewest solves stopped by the limit first (their times are only
+            // lower bounds), then the lowest mean
+            let rank = |e: usize| (tallies[e][a].limit, tallies[e][a].mean());
+            let best = (0..encodings.len()).min_by(|&x, &y| {
+                let (lx, mx) = rank(x);
+                let (ly, my) = rank(y);
+                lx.cmp(&ly).then(mx.total_cmp(&my))
+            });
             if let Some(e) = best {
                 fastest.push(format!(
-                    "- N = {n}, {name}: `{}`, {:.3} s mean",
+                    "- N = {n}, {name}: `{}`, {:.3} s mean, {} stopped by the limit",
                     encodings[e].name(),
-                    tallies[e][a].mean()
+                    tallies[e][a].mean(),
+                    tallies[e][a].limit
                 ));
+                best_of_n.push(encodings[e]);
             }
+        }
+        let finished = tallies
+            .iter()
+            .flatten()
+            .any(|t| t.feasible + t.infeasible > 0);
+        if finished {
+            winners.push(best_of_n);
         }
     }
     writeln!(
         table,
-        "\nFastest encoding by mean time:\n\n{}\n\nThe IK's default encoding (`IkOptions::encoding`) is `{}`.",
+        "\nFastest encoding (fewest solves stopped by the limit, then the lowest mean):\n\n{}\n\n{}",
         fastest.join("\n"),
-        IkOptions::default().encoding.name()
+        verdict(&winners)
     )
     .unwrap();
     write_table(bench.out, &table)
+}
+
+/// Whether one encoding wins clearly (fastest for both algorithms at every
+/// N where a solve finished), and what the IK's default is.
+fn verdict(winners: &[Vec<SosEncoding>]) -> String {
+    let default = IkOptions::default().encoding;
+    let first = winners.first().and_then(|w| w.first()).copied();
+    let clear = first.filter(|&e| winners.iter().flatten().all(|&w| w == e));
+    match clear {
+        Some(e) if e == default || (default == SosEncoding::Auto && e == SosEncoding::Logarithmic) => format!(
+            "`{}` is fastest for both algorithms at every N where a solve finished, and is the IK's default (`IkOptions::encoding` = `{}`).",
+            e.name(),
+            default.name()
+        ),
+        Some(e) => format!(
+            "`{}` is fastest for both algorithms at every N where a solve finished, but the IK's default is `{}`.",
+            e.name(),
+            default.name()
+        ),
+        None => format!(
+            "No encoding is fastest for both algorithms at every N where a solve finished, so none wins clearly and the IK's default stays `{}` (the logarithmic encoding).",
+            default.name()
+        ),
+    }
 }
 
 fn join(values: &[usize]) -> String {
