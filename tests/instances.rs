@@ -1,5 +1,7 @@
 //! The external instances in tests/data/instances: every file reads unchanged,
-//! and the SOS instances solve to their reference optima with both encodings.
+//! and the SOS instances solve to their reference optima with both encodings
+//! and with their sets branched on natively (sparse2, which no encoding can
+//! take, among them).
 
 use std::path::PathBuf;
 
