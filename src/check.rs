@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use mixcone_api::ConeKind;
+use mixcone_api::{window_excess, ConeKind};
 
 use crate::constraint::{Constraint, SosSet};
 use crate::error::ModelError;
@@ -346,13 +346,4 @@ fn nan_is_inf(v: f64) -> f64 {
 fn sos_excess(s: &SosSet, x: &[f64], width: usize) -> f64 {
     let values: Vec<f64> = s.ordered().iter().map(|v| x[v.index()]).collect();
     nan_is_inf(window_excess(&values, width))
-}
-
-fn window_excess(values: &[f64], width: usize) -> f64 {
-    let total: f64 = values.iter().map(|v| v.abs()).sum();
-    let best = values
-        .windows(width.min(values.len()))
-        .map(|w| w.iter().map(|v| v.abs()).sum::<f64>())
-        .fold(0.0, f64::max);
-    (total - best).max(0.0)
 }

@@ -283,6 +283,16 @@ impl<'a> Encoder<'a> {
         Ok(())
     }
 
+    /// Adds the current original constraint itself, under its name.
+    fn keep(&mut self, name: Option<String>, c: Constraint) -> Result<(), ModelError> {
+        match name {
+            Some(n) => self.out.add_named(n, c)?,
+            None => self.out.add(c)?,
+        };
+        self.origin.push(self.current.0);
+        Ok(())
+    }
+
     /// Adds an auxiliary variable named after the current constraint when the name is free.
     pub(crate) fn aux(&mut self, def: VarDef, suffix: &str) -> Result<Var, ModelError> {
         let name = format!("{}.{suffix}", self.current.1);
@@ -383,27 +393,17 @@ impl Model {
                 Constraint::Linear(_)
                 | Constraint::BigM(_)
                 | Constraint::SecondOrderCone(_)
-                | Constraint::RotatedCone(_) => {
-                    match name {
-                        Some(n) => enc.out.add_named(n, c)?,
-                        None => enc.out.add(c)?,
-                    };
-                    enc.origin.push(index);
-                }
+                | Constraint::RotatedCone(_) => enc.keep(name, c)?,
                 Constraint::Sos1(ref s) | Constraint::Sos2(ref s) => {
                     let members = s.ordered();
-                    let bounds = match (encoding, enc.member_bounds(&members)) {
-                        (SosEncoding::Native, _) | (SosEncoding::Auto, Err(_)) => None,
-                        (_, bounds) => Some(bounds?),
+                    // native sets need no bounds: none are looked for (that may take an LP)
+                    let bounds = match encoding {
+                        SosEncoding::Native => None,
+                        SosEncoding::Auto => enc.member_bounds(&members).ok(),
+                        _ => Some(enc.member_bounds(&members)?),
                     };
                     match (bounds, &c) {
-                        (None, _) => {
-                            match name {
-                                Some(n) => enc.out.add_named(n, c)?,
-                                None => enc.out.add(c)?,
-                            };
-                            enc.origin.push(index);
-                        }
+                        (None, _) => enc.keep(name, c)?,
                         (Some(b), Constraint::Sos1(_)) => {
                             sos::encode_sos1(&mut enc, &members, &b, encoding)?
                         }
@@ -412,13 +412,7 @@ impl Model {
                 }
                 Constraint::Grid(g) => encode_grid(&mut enc, &g, encoding)?,
                 Constraint::PiecewiseLinear(p) => encode_piecewise(&mut enc, &p, encoding)?,
-                Constraint::Indicator(_) if options.keep_indicators => {
-                    match name {
-                        Some(n) => enc.out.add_named(n, c)?,
-                        None => enc.out.add(c)?,
-                    };
-                    enc.origin.push(index);
-                }
+                Constraint::Indicator(_) if options.keep_indicators => enc.keep(name, c)?,
                 Constraint::Indicator(i) => indicator::encode_indicator(&mut enc, &i)?,
             }
         }

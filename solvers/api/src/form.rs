@@ -134,6 +134,47 @@ impl StandardForm {
         }
     }
 
+    /// Fixes, in the box `[lower, upper]`, the discrete choices `point`
+    /// makes: its integer columns at their (rounded) values and, for every
+    /// SOS set, the members outside the point's best window at zero. Returns
+    /// false when that leaves the box empty. The continuous problem left is
+    /// what both mixed-integer algorithms re-solve to polish a point.
+    ///
+    /// ```
+    /// use mixcone_api::{SosKind, SosSet, StandardForm};
+    /// let form = StandardForm {
+    ///     objective: vec![0.0; 3],
+    ///     col_lower: vec![0.0; 3],
+    ///     col_upper: vec![1.0, 1.0, 5.0],
+    ///     integer: vec![false, false, true],
+    ///     sos: vec![SosSet { kind: SosKind::One, columns: vec![0, 1] }],
+    ///     ..Default::default()
+    /// };
+    /// let (mut lower, mut upper) = (form.col_lower.clone(), form.col_upper.clone());
+    /// assert!(form.pin_discrete_choices(&[0.1, 0.7, 2.2], &mut lower, &mut upper));
+    /// assert_eq!((lower, upper), (vec![0.0, 0.0, 2.0], vec![0.0, 1.0, 2.0]));
+    /// ```
+    pub fn pin_discrete_choices(
+        &self,
+        point: &[f64],
+        lower: &mut [f64],
+        upper: &mut [f64],
+    ) -> bool {
+        for (j, &v) in point.iter().enumerate() {
+            if self.integer[j] {
+                let v = v.round();
+                (lower[j], upper[j]) = (v, v);
+            }
+        }
+        for set in &self.sos {
+            for p in set.outside_best_window(point) {
+                let j = set.columns[p];
+                (lower[j], upper[j]) = (lower[j].max(0.0), upper[j].min(0.0));
+            }
+        }
+        lower.iter().zip(upper.iter()).all(|(l, u)| l <= u)
+    }
+
     /// Number of columns (variables).
     pub fn num_cols(&self) -> usize {
         self.objective.len()

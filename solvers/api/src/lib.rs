@@ -47,4 +47,4 @@ pub use progress::progress_line;
 pub use propagate::BoundPropagator;
 pub use session::{empty_box, BoundSession, FreshSolves};
 pub use solution::{Solution, Status};
-pub use sos::{SosKind, SosSet, SosSplit};
+pub use sos::{window_excess, SosKind, SosSet, SosSplit};

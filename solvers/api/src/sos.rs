@@ -16,6 +16,29 @@ pub enum SosKind {
     Two,
 }
 
+/// The sum of `|values|` outside the window of `width` consecutive values
+/// with the largest sum of `|values|`: how far an ordered set is from
+/// letting only `width` neighbours be nonzero (0 when it does; NaN in, NaN out).
+///
+/// ```
+/// assert_eq!(mixcone_api::window_excess(&[1.0, 0.0, -2.0, 0.5], 2), 1.0);
+/// assert!(mixcone_api::window_excess(&[1.0, f64::NAN], 1).is_nan());
+/// ```
+pub fn window_excess(values: &[f64], width: usize) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    let total: f64 = values.iter().map(|v| v.abs()).sum();
+    if total.is_nan() {
+        return f64::NAN;
+    }
+    let best = values
+        .windows(width.clamp(1, values.len()))
+        .map(|w| w.iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    (total - best).max(0.0)
+}
+
 /// One special ordered set: its kind and its columns in the set's order.
 ///
 /// ```
@@ -87,13 +110,8 @@ impl SosSet {
     /// The sum of `|x|` over the members outside the best window: 0 exactly
     /// when `x` satisfies the set.
     pub fn violation(&self, x: &[f64]) -> f64 {
-        if self.columns.is_empty() {
-            return 0.0;
-        }
-        self.outside_best_window(x)
-            .into_iter()
-            .map(|p| x[self.columns[p]].abs())
-            .sum()
+        let values: Vec<f64> = self.columns.iter().map(|&j| x[j]).collect();
+        window_excess(&values, self.width())
     }
 
     /// The largest `|x|` over the members, the size the violation is relative to.

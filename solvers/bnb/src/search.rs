@@ -187,18 +187,10 @@ impl<'a> Search<'a> {
                 self.relaxed.col_lower.clone(),
                 self.relaxed.col_upper.clone(),
             );
-            for (j, &v) in point.iter().enumerate() {
-                if self.form.integer[j] {
-                    (lower[j], upper[j]) = (v, v);
-                }
-            }
-            for set in &self.form.sos {
-                for p in set.outside_best_window(&point) {
-                    let j = set.columns[p];
-                    (lower[j], upper[j]) = (lower[j].max(0.0), upper[j].min(0.0));
-                }
-            }
-            if lower.iter().zip(&upper).any(|(l, u)| l > u) {
+            if !self
+                .form
+                .pin_discrete_choices(&point, &mut lower, &mut upper)
+            {
                 return Ok(false);
             }
             let s = self.relaxation_solve(&lower, &upper)?;

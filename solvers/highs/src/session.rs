@@ -38,25 +38,21 @@ impl<'a> LpSession<'a> {
             if lower[j] == self.form.col_lower[j] && upper[j] == self.form.col_upper[j] {
                 continue;
             }
-            let col = c_int::try_from(j).map_err(|_| self.error("column index beyond HiGHS's"))?;
+            let col = c_int::try_from(j)
+                .map_err(|_| self.backend.error("column index beyond HiGHS's".into()))?;
             // SAFETY: `model` owns a live HiGHS instance with `num_cols` columns.
             let status = unsafe {
                 highs_sys::Highs_changeColBounds(model.as_mut_ptr(), col, lower[j], upper[j])
             };
             if status == highs_sys::STATUS_ERROR {
-                return Err(self.error("HiGHS refused a column bound change"));
+                return Err(self
+                    .backend
+                    .error("HiGHS refused a column bound change".into()));
             }
             self.form.col_lower[j] = lower[j];
             self.form.col_upper[j] = upper[j];
         }
         Ok(())
-    }
-
-    fn error(&self, message: &str) -> BackendError {
-        BackendError::Solver {
-            backend: "highs".to_string(),
-            message: message.to_string(),
-        }
     }
 }
 

@@ -447,23 +447,14 @@ impl<'a> Run<'a> {
                     break;
                 }
             }
-            // the conic subproblem with the integers fixed
+            // the conic subproblem with the integers (and SOS patterns) fixed
             let (mut lower, mut upper) = (self.form.col_lower.clone(), self.form.col_upper.clone());
-            for (j, &v) in point.iter().enumerate() {
-                if self.form.integer[j] {
-                    (lower[j], upper[j]) = (v, v);
-                }
-            }
-            for set in &self.form.sos {
-                for p in set.outside_best_window(&point) {
-                    let j = set.columns[p];
-                    (lower[j], upper[j]) = (lower[j].max(0.0), upper[j].min(0.0));
-                }
-            }
+            let pinned = self
+                .form
+                .pin_discrete_choices(&point, &mut lower, &mut upper);
             // rows that force continuous columns to a point (the weights
             // the fixed binaries exclude) would leave the subproblem no interior
-            let refuted = lower.iter().zip(&upper).any(|(l, u)| l > u)
-                || !self.propagator.tighten(&mut lower, &mut upper);
+            let refuted = !pinned || !self.propagator.tighten(&mut lower, &mut upper);
             let options = self.remaining();
             let s = if refuted {
                 Solution::with_status(Status::Infeasible)
