@@ -89,6 +89,24 @@ fn link_shape(shape: &Shape) -> Option<Box<dyn ParryShape>> {
     }
 }
 
+/// The finger each link belongs to: the one finger whose chain holds it.
+/// A link in no chain, or in several (the palm and the links fixed to it),
+/// belongs to the palm: `None`.
+fn finger_of_links(gripper: &Gripper) -> Vec<Option<usize>> {
+    let chains: Vec<Vec<usize>> = (0..gripper.fingertips.len())
+        .map(|f| gripper.finger_chain(f))
+        .collect();
+    (0..gripper.links.len())
+        .map(|l| {
+            let mut holders = (0..chains.len()).filter(|&f| chains[f].contains(&l));
+            match (holders.next(), holders.next()) {
+                (Some(f), None) => Some(f),
+                _ => None,
+            }
+        })
+        .collect()
+}
+
 /// A rigid motion for parry.
 fn parry_pose(rotation: &Rotation3<f64>, translation: &Vector3<f64>) -> Pose {
     let t = to_parry(&Point3::from(*translation));
@@ -147,12 +165,7 @@ impl LinkShapes {
         LinkShapes {
             shapes,
             spheres,
-            finger_of: (0..gripper.links.len())
-                .map(|l| {
-                    (0..gripper.fingertips.len())
-                        .find(|&f| l != 0 && gripper.finger_chain(f).contains(&l))
-                })
-                .collect(),
+            finger_of: finger_of_links(gripper),
             tips: gripper.tip_links().to_vec(),
         }
     }

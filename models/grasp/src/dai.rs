@@ -29,6 +29,7 @@ use std::f64::consts::PI;
 use mixcone::{Constraint, LinExpr, Model, ModelSolution, Var, VarDef};
 use nalgebra::{Matrix3, Rotation3, Unit, UnitQuaternion, Vector3};
 
+use crate::gripper::JointKind;
 use crate::ik::{answer_at, IkOptions};
 use crate::{Contact, GraspError, Gripper, IkAnswer};
 
@@ -196,6 +197,17 @@ impl DaiModel {
         options: &IkOptions,
     ) -> Result<DaiModel, GraspError> {
         options.check(gripper, targets.len())?;
+        if let Some(l) =
+            (0..gripper.links.len()).find(|&l| gripper.links[l].joint.kind != JointKind::Revolute)
+        {
+            return Err(GraspError::input(
+                "formulation",
+                format!(
+                    "the Dai et al. formulation models turning joints only; link {} of {} slides",
+                    gripper.links[l].name, gripper.name
+                ),
+            ));
+        }
         let dofs = gripper.link_dofs();
         for (d, _) in gripper.dofs.iter().enumerate() {
             let driven: Vec<usize> = (0..gripper.links.len())

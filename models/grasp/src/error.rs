@@ -29,6 +29,16 @@ pub enum GraspError {
         /// What is wrong with it.
         message: String,
     },
+    /// A URDF hand or its fingertip file is malformed or inconsistent.
+    #[error("{path}: {element}: {message}")]
+    Urdf {
+        /// The file.
+        path: String,
+        /// The element at fault (a link, joint, collision or fingertip).
+        element: String,
+        /// What is wrong with it.
+        message: String,
+    },
     /// An argument or input value is out of range or inconsistent.
     #[error("{what}: {message}")]
     Input {

@@ -50,10 +50,25 @@ impl Pose {
     }
 }
 
-/// How a link hangs from its parent: `origin * R(axis, q) * after`, with
-/// `q = multiplier * dof + offset` (a fixed joint has no dof: `q = offset`).
+/// What a joint's value does: turn about its axis, or slide along it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JointKind {
+    /// A turn by `q` radians about the axis (URDF `revolute`, `continuous`).
+    #[default]
+    Revolute,
+    /// A slide by `q` metres along the axis (URDF `prismatic`).
+    Prismatic,
+}
+
+/// How a link hangs from its parent: `origin * M(axis, q) * after`, with
+/// `q = multiplier * dof + offset` (a fixed joint has no dof: `q = offset`)
+/// and `M` the turn or slide of its [`JointKind`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Joint {
+    /// Turn or slide (default: turn).
+    #[serde(default)]
+    pub kind: JointKind,
     /// Transform from the parent's frame to the joint.
     #[serde(default)]
     pub origin: Pose,
@@ -127,6 +142,7 @@ pub struct Link {
 
 fn fixed() -> Joint {
     Joint {
+        kind: JointKind::Revolute,
         origin: Pose::default(),
         axis: z_axis(),
         dof: None,
@@ -236,6 +252,20 @@ impl Kinematics {
     }
 }
 
+/// The motion of a joint of `kind` about or along the unit `axis` by `q`.
+pub fn joint_motion(kind: JointKind, axis: &Unit<Vector3<f64>>, q: f64) -> Isometry3<f64> {
+    match kind {
+        JointKind::Revolute => Isometry3::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(axis, q),
+        ),
+        JointKind::Prismatic => Isometry3::from_parts(
+            Translation3::from(axis.into_inner() * q),
+            UnitQuaternion::identity(),
+        ),
+    }
+}
+
 const BUILTIN: &[(&str, &str)] = &[
     (
         "three-finger",
@@ -283,6 +313,34 @@ impl Gripper {
             return Gripper::builtin(name_or_path);
         }
         Gripper::load(name_or_path)
+    }
+
+    /// A built-in name, a gripper file, or a URDF file (`.urdf`) with its
+    /// fingertip file and `package://` search folders ([`crate::urdf`]).
+    pub fn from_source(
+        name_or_path: &str,
+        fingertips: Option<&Path>,
+        packages: &crate::PackagePath,
+    ) -> Result<Gripper, GraspError> {
+        let is_urdf = Path::new(name_or_path)
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+        match (is_urdf, fingertips) {
+            (true, Some(tips)) => crate::load_urdf(name_or_path, tips, packages),
+            (true, None) => Err(GraspError::input(
+                "fingertips",
+                format!(
+                    "the URDF hand {name_or_path} needs a fingertip file (--fingertips tips.json)"
+                ),
+            )),
+            (false, Some(_)) => Err(GraspError::input(
+                "fingertips",
+                format!(
+                    "{name_or_path} is not a URDF file; only a URDF hand takes a fingertip file"
+                ),
+            )),
+            (false, None) => Gripper::named_or_file(name_or_path),
+        }
     }
 
     /// Reads a gripper file.
@@ -509,11 +567,8 @@ impl Gripper {
         let mut poses: Vec<Isometry3<f64>> = Vec::with_capacity(self.links.len());
         for (i, l) in self.links.iter().enumerate() {
             let parent = self.resolved.parent[i].map_or(Isometry3::identity(), |p| poses[p]);
-            let rotation = Isometry3::from_parts(
-                Translation3::identity(),
-                UnitQuaternion::from_axis_angle(&self.resolved.axis[i], angles[i]),
-            );
-            poses.push(parent * l.joint.origin.isometry() * rotation * l.joint.after.isometry());
+            let motion = joint_motion(l.joint.kind, &self.resolved.axis[i], angles[i]);
+            poses.push(parent * l.joint.origin.isometry() * motion * l.joint.after.isometry());
         }
         let tip_points = self
             .fingertips
@@ -582,9 +637,26 @@ impl Gripper {
                 let j = &self.links[l].joint;
                 Vector3::from(j.origin.translation).norm()
                     + Vector3::from(j.after.translation).norm()
+                    + self.slide_reach(l)
             })
             .sum();
         links + Vector3::from(self.fingertips[f].point).norm()
+    }
+
+    /// How far link `l`'s own joint can slide it: the largest `|q|` of a
+    /// prismatic joint over its dof's limits, 0 for a turning joint.
+    pub fn slide_reach(&self, l: usize) -> f64 {
+        let j = &self.links[l].joint;
+        if j.kind == JointKind::Revolute {
+            return 0.0;
+        }
+        match self.resolved.dof[l] {
+            None => j.offset.abs(),
+            Some(d) => {
+                let at = |v: f64| (j.offset + j.multiplier * v).abs();
+                at(self.dofs[d].lower).max(at(self.dofs[d].upper))
+            }
+        }
     }
 
     /// Each link's joint axis (unit, in the joint frame).

@@ -31,8 +31,9 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{Isometry3, Point3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Unit, Vector3};
 
+use crate::gripper::{joint_motion, JointKind};
 use crate::reach::{angle, lipschitz, Invariants};
 use crate::{Contact, GraspError, Gripper};
 
@@ -178,11 +179,12 @@ pub struct JointReach {
     tips_per_radian: Vec<f64>,
 }
 
-/// One joint of a finger's chain: a turn about `axis` by
+/// One joint of a finger's chain: a turn about or a slide along `axis` by
 /// `offset + multiplier * q[dof]` (`dof` indexes the box), between fixed
 /// transforms.
 #[derive(Clone, Debug)]
 struct Turn {
+    kind: JointKind,
     axis: Unit<Vector3<f64>>,
     dof: usize,
     multiplier: f64,
@@ -214,6 +216,7 @@ impl TipChain {
             match gripper.link_dofs()[l] {
                 Some(d) => {
                     turns.push(Turn {
+                        kind: joint.kind,
                         axis: axes[l],
                         dof: dofs.binary_search(&d).expect("a finger's dof"),
                         multiplier: joint.multiplier,
@@ -222,8 +225,7 @@ impl TipChain {
                     fixed.push(joint.after.isometry());
                 }
                 None => {
-                    let turn = UnitQuaternion::from_axis_angle(&axes[l], joint.offset);
-                    *last *= Isometry3::from_parts(nalgebra::Translation3::identity(), turn);
+                    *last *= joint_motion(joint.kind, &axes[l], joint.offset);
                     *last *= joint.after.isometry();
                 }
             }
@@ -242,7 +244,7 @@ impl TipChain {
         let mut pose = self.fixed[0];
         for (turn, after) in self.turns.iter().zip(&self.fixed[1..]) {
             let angle = turn.offset + turn.multiplier * q[turn.dof];
-            pose *= UnitQuaternion::from_axis_angle(&turn.axis, angle);
+            pose *= joint_motion(turn.kind, &turn.axis, angle);
             pose *= after;
         }
         (pose * self.point, (pose * self.normal).normalize())

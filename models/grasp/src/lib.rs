@@ -55,13 +55,14 @@ pub mod sampling;
 pub mod surface;
 mod symmetry;
 pub mod tree_bounds;
+pub mod urdf;
 pub mod verify;
 
 pub use anneal::{anneal, AnnealContacts, AnnealOptions, AnnealResult};
 pub use bounds::{bounding_sphere, eps_prime, normal_cone, NormalCone, Sphere};
 pub use dai::{solve_dai_ik, DaiModel};
 pub use error::GraspError;
-pub use gripper::{Fingertip, Gripper, Kinematics};
+pub use gripper::{Fingertip, Gripper, JointKind, Kinematics};
 pub use ik::{node_feasible, solve_ik, FingerTarget, IkAnswer, IkModel, IkOptions, MicpAlgorithm};
 pub use ik_solve::{solve_grasp_ik, solve_node_ik, IkOutcome, IkRequest};
 pub use joint_reach::{ContactRegion, JointReach, JointReachOptions};
@@ -75,4 +76,5 @@ pub use planner::{plan, Grasp, PlanObserver, PlanOptions, PlanResult, PlanStatus
 pub use reach::{PairReach, ReachOptions, SampleReach};
 pub use sampling::{sample_surface, SampleOptions, SurfaceSamples};
 pub use tree_bounds::NodeBounds;
+pub use urdf::{load_urdf, FingertipFile, PackagePath};
 pub use verify::{Acceptance, GraspCheck};

@@ -38,6 +38,7 @@ use std::sync::{Arc, Mutex};
 use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 
+use crate::gripper::JointKind;
 use crate::{Contact, GraspError, Gripper};
 
 /// How finely [`PairReach`] covers the joints and bins the four numbers.
@@ -419,17 +420,23 @@ impl SampleReach {
 }
 
 /// Per dof, how far a finger's tip can move and its normal turn per radian
-/// of that dof (the Lipschitz bounds of the module doc).
+/// (per metre for a sliding joint) of that dof (the Lipschitz bounds of the
+/// module doc).
 pub(crate) fn lipschitz(gripper: &Gripper, f: usize) -> (Vec<f64>, Vec<f64>) {
     let dofs = gripper.dofs.len();
     let (mut position, mut normal) = (vec![0.0; dofs], vec![0.0; dofs]);
     let mut below = Vector3::from(gripper.fingertips[f].point).norm();
     for &l in &gripper.finger_chain(f) {
         let joint = &gripper.links[l].joint;
-        let pivot = Vector3::from(joint.after.translation).norm() + below;
+        let pivot = Vector3::from(joint.after.translation).norm() + below + gripper.slide_reach(l);
         if let Some(k) = gripper.link_dofs()[l] {
-            position[k] += joint.multiplier.abs() * pivot;
-            normal[k] += joint.multiplier.abs();
+            match joint.kind {
+                JointKind::Revolute => {
+                    position[k] += joint.multiplier.abs() * pivot;
+                    normal[k] += joint.multiplier.abs();
+                }
+                JointKind::Prismatic => position[k] += joint.multiplier.abs(),
+            }
         }
         below = pivot + Vector3::from(joint.origin.translation).norm();
     }

@@ -5,14 +5,14 @@ use mixcone_grasp::{anneal, AnnealOptions, AnnealResult, GraspError, Gripper, Ob
 use serde_json::{json, Value};
 
 use crate::commands::pretty;
-use crate::output::{contacts, gripper_pose, load_scene, residuals, write_files};
+use crate::output::{contacts, gripper_pose, load_scene, residuals, write_files, HandSource};
 use crate::render;
 
 /// The `anneal` command's settings.
 pub struct AnnealArgs {
     pub object: Option<String>,
     pub scale: f64,
-    pub gripper: String,
+    pub gripper: HandSource,
     pub options: AnnealOptions,
     pub out: Option<String>,
     pub json: bool,

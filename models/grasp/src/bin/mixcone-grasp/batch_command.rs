@@ -21,6 +21,7 @@ use rayon::prelude::*;
 use serde::Deserialize;
 use serde_json::{json, Value};
 
+use crate::output::HandSource;
 use crate::plan_command::result_json;
 
 #[derive(Deserialize)]
@@ -40,6 +41,12 @@ struct Job {
     scale: f64,
     #[serde(default = "three_finger")]
     gripper: String,
+    /// A URDF hand's fingertip file (relative to the manifest).
+    #[serde(default)]
+    fingertips: Option<String>,
+    /// Folders of ROS packages for `package://` meshes (relative to the manifest).
+    #[serde(default)]
+    package_path: Vec<String>,
     #[serde(default)]
     options: PlanOptions,
 }
@@ -89,6 +96,23 @@ fn done_ids(out: &Path) -> Result<HashSet<String>, GraspError> {
         .collect())
 }
 
+/// A job's gripper: its fingertip file and package folders are taken
+/// relative to the manifest's folder, and so is a gripper file found there
+/// (a built-in name stays a name, and any other path is taken as given).
+fn hand_of(job: &Job, base: &Path) -> HandSource {
+    let beside = base.join(&job.gripper);
+    let builtin = Gripper::builtin_names().contains(&job.gripper.as_str());
+    HandSource {
+        gripper: if !builtin && beside.is_file() {
+            beside.display().to_string()
+        } else {
+            job.gripper.clone()
+        },
+        fingertips: job.fingertips.as_ref().map(|t| base.join(t)),
+        package_path: job.package_path.iter().map(|p| base.join(p)).collect(),
+    }
+}
+
 fn run_job(job: &Job, base: &Path) -> Result<Value, GraspError> {
     let (object, name) = match &job.object {
         Some(p) => {
@@ -100,7 +124,7 @@ fn run_job(job: &Job, base: &Path) -> Result<Value, GraspError> {
             "prism.obj (embedded)".into(),
         ),
     };
-    let gripper = Gripper::named_or_file(&job.gripper)?;
+    let gripper = hand_of(job, base).load()?;
     // the jobs are the batch's parallelism: a plan checks one BBNode at a
     // time unless its options ask for more (the plan is the same either way)
     let options = PlanOptions {

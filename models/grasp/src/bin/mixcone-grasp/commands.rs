@@ -7,7 +7,7 @@ use mixcone_grasp::{
 use nalgebra::{Point3, Vector3};
 use serde_json::{json, Value};
 
-use crate::output::{point, points, read_triple, vector, vectors};
+use crate::output::{point, points, read_triple, vector, vectors, HandSource};
 use crate::{ObjectArgs, SampleArgs};
 
 fn load(object: &ObjectArgs) -> Result<Object, GraspError> {
@@ -206,8 +206,8 @@ fn parse_joints(g: &Gripper, spec: &str) -> Result<Vec<f64>, GraspError> {
         .collect()
 }
 
-pub fn fk(gripper: &str, joints: &str, json_out: bool) -> Result<String, GraspError> {
-    let g = Gripper::named_or_file(gripper)?;
+pub fn fk(gripper: &HandSource, joints: &str, json_out: bool) -> Result<String, GraspError> {
+    let g = gripper.load()?;
     let q = parse_joints(&g, joints)?;
     let k = g.forward(&q)?;
     let links: Vec<Value> = g
@@ -234,6 +234,7 @@ pub fn fk(gripper: &str, joints: &str, json_out: bool) -> Result<String, GraspEr
         return Ok(pretty(&json!({
             "gripper": g.name,
             "joints": q,
+            "joint_names": g.dofs.iter().map(|d| d.name.as_str()).collect::<Vec<_>>(),
             "joint_limits": g.limits().iter().map(|(a, b)| vec![*a, *b]).collect::<Vec<_>>(),
             "links": links,
             "fingertips": tips,

@@ -7,11 +7,11 @@ use mixcone_grasp::{
 use serde_json::{json, Value};
 
 use crate::commands::{pretty, read_contacts};
-use crate::output::vector;
+use crate::output::{vector, HandSource};
 
 /// The `ik` command's settings.
 pub struct IkArgs {
-    pub gripper: String,
+    pub gripper: HandSource,
     pub targets: String,
     pub object: Option<(String, f64)>,
     pub cells: usize,
@@ -61,7 +61,7 @@ pub fn ik(args: &IkArgs) -> Result<(String, IkStatus), GraspError> {
             ),
         });
     }
-    let g = Gripper::named_or_file(&args.gripper)?;
+    let g = args.gripper.load()?;
     let targets = read_contacts(&args.targets)?;
     let object = match &args.object {
         Some((path, scale)) => Some(Object::load(path, *scale)?),

@@ -71,9 +71,35 @@ struct SceneArgs {
     /// Multiplies the object's coordinates.
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     scale: f64,
-    /// A built-in gripper (three-finger, three-finger-small, barrett) or a gripper file.
+    /// A built-in gripper (three-finger, three-finger-small, barrett), a
+    /// gripper file, or a URDF hand (`.urdf`, with `--fingertips`).
     #[arg(long, default_value = "three-finger")]
     gripper: String,
+    #[command(flatten)]
+    hand: HandFiles,
+}
+
+/// What a URDF hand needs besides its file.
+#[derive(Args, Clone, Default)]
+struct HandFiles {
+    /// A URDF hand's fingertip file: {"fingertips": [{"link", "point", "normal"}, ...]},
+    /// one per finger, in the fingertip link's frame.
+    #[arg(long)]
+    fingertips: Option<std::path::PathBuf>,
+    /// A folder holding ROS packages, for `package://` meshes (repeatable;
+    /// searched before ROS_PACKAGE_PATH).
+    #[arg(long = "package-path")]
+    package_path: Vec<std::path::PathBuf>,
+}
+
+impl HandFiles {
+    fn source(self, gripper: String) -> output::HandSource {
+        output::HandSource {
+            gripper,
+            fingertips: self.fingertips,
+            package_path: self.package_path,
+        }
+    }
 }
 
 /// The planner's restricted space and its kinematics check.
@@ -236,9 +262,12 @@ enum Command {
     },
     /// Forward kinematics of a gripper in the palm frame.
     Fk {
-        /// A built-in gripper (three-finger, three-finger-small, barrett) or a gripper file.
+        /// A built-in gripper (three-finger, three-finger-small, barrett), a
+        /// gripper file, or a URDF hand (`.urdf`, with `--fingertips`).
         #[arg(long)]
         gripper: String,
+        #[command(flatten)]
+        hand: HandFiles,
         /// The independent joint values in file order, or `mid`, or `random:SEED`.
         #[arg(long, allow_hyphen_values = true)]
         joints: String,
@@ -329,9 +358,12 @@ enum Command {
     /// Inverse kinematics: the gripper's fingertips on given object points
     /// (a local exact solve first, then the MICP with lazy collision rows).
     Ik {
-        /// A built-in gripper (three-finger, three-finger-small, barrett) or a gripper file.
+        /// A built-in gripper (three-finger, three-finger-small, barrett), a
+        /// gripper file, or a URDF hand (`.urdf`, with `--fingertips`).
         #[arg(long)]
         gripper: String,
+        #[command(flatten)]
+        hand: HandFiles,
         /// JSON file with "points" and "inward_normals", one per finger in finger order, object coordinates.
         #[arg(long)]
         targets: String,
@@ -431,9 +463,10 @@ fn main() -> ExitCode {
         } => commands::metric(&object, &contacts, mu, directions, json),
         Command::Fk {
             gripper,
+            hand,
             joints,
             json,
-        } => commands::fk(&gripper, &joints, json),
+        } => commands::fk(&hand.source(gripper), &joints, json),
         Command::Plan {
             scene,
             space,
@@ -448,7 +481,7 @@ fn main() -> ExitCode {
         } => plan_command::plan_command(&plan_command::PlanArgs {
             object: scene.object,
             scale: scene.scale,
-            gripper: scene.gripper,
+            gripper: scene.hand.source(scene.gripper),
             options: mixcone_grasp::PlanOptions {
                 time_limit,
                 node_limit,
@@ -474,7 +507,7 @@ fn main() -> ExitCode {
         } => anneal_command::anneal_command(&anneal_command::AnnealArgs {
             object: scene.object,
             scale: scene.scale,
-            gripper: scene.gripper,
+            gripper: scene.hand.source(scene.gripper),
             options: mixcone_grasp::AnnealOptions {
                 iterations,
                 walk_seed,
@@ -498,6 +531,7 @@ fn main() -> ExitCode {
         } => batch_command::batch(&manifest, &shard, out.as_deref(), threads),
         Command::Ik {
             gripper,
+            hand,
             targets,
             cells,
             formulation,
@@ -513,7 +547,7 @@ fn main() -> ExitCode {
             quiet,
             json,
         } => ik_command::ik(&ik_command::IkArgs {
-            gripper,
+            gripper: hand.source(gripper),
             targets,
             object: object.map(|o| (o, scale)),
             cells,

@@ -78,7 +78,7 @@ pub fn write_files(dir: &str, files: &[(&str, String)]) -> Result<(), GraspError
 pub fn load_scene(
     object: Option<&str>,
     scale: f64,
-    gripper: &str,
+    gripper: &HandSource,
 ) -> Result<(Object, String, Gripper), GraspError> {
     let (object, name) = match object {
         Some(path) => (Object::load(path, scale)?, path.to_string()),
@@ -87,5 +87,22 @@ pub fn load_scene(
             "prism.obj (embedded)".to_string(),
         ),
     };
-    Ok((object, name, Gripper::named_or_file(gripper)?))
+    Ok((object, name, gripper.load()?))
+}
+
+/// Where a gripper comes from: a built-in name, a gripper file, or a URDF
+/// file with its fingertip file and `package://` search folders.
+#[derive(Clone, Debug, Default)]
+pub struct HandSource {
+    pub gripper: String,
+    pub fingertips: Option<std::path::PathBuf>,
+    pub package_path: Vec<std::path::PathBuf>,
+}
+
+impl HandSource {
+    /// The gripper.
+    pub fn load(&self) -> Result<Gripper, GraspError> {
+        let packages = mixcone_grasp::PackagePath::with_environment(&self.package_path);
+        Gripper::from_source(&self.gripper, self.fingertips.as_deref(), &packages)
+    }
 }

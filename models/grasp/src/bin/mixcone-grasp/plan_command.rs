@@ -8,14 +8,14 @@ use mixcone_grasp::{plan, GraspError, Gripper, Object, PlanObserver, PlanOptions
 use serde_json::{json, Value};
 
 use crate::commands::pretty;
-use crate::output::{contacts, gripper_pose, load_scene, residuals, write_files};
+use crate::output::{contacts, gripper_pose, load_scene, residuals, write_files, HandSource};
 use crate::render;
 
 /// The `plan` command's settings.
 pub struct PlanArgs {
     pub object: Option<String>,
     pub scale: f64,
-    pub gripper: String,
+    pub gripper: HandSource,
     pub options: PlanOptions,
     pub out: Option<String>,
     pub json: bool,
