@@ -310,6 +310,15 @@ impl Dofs {
         for j in &robot.joints {
             if movable(j)? && j.mimic.is_none() {
                 let (lower, upper) = limits(j)?;
+                if lower == upper {
+                    return Err((
+                        format!("joint {}", j.name),
+                        format!(
+                            "has the empty range [{lower}, {upper}] (URDF's default when <limit> \
+                             gives no lower and upper); make it fixed or give its limits"
+                        ),
+                    ));
+                }
                 follows.insert(j.name.clone(), (list.len(), 1.0, 0.0));
                 list.push(Dof {
                     name: j.name.clone(),
@@ -421,8 +430,8 @@ fn movable(j: &urdf_rs::Joint) -> Result<bool, Refusal> {
         Floating | Planar | Spherical => Err((
             format!("joint {}", j.name),
             format!(
-                "is of type {:?}; a hand's joints are revolute, continuous, prismatic or fixed",
-                j.joint_type
+                "is of type {}; a hand's joints are revolute, continuous, prismatic or fixed",
+                format!("{:?}", j.joint_type).to_lowercase()
             ),
         )),
     }

@@ -609,3 +609,75 @@ fn batch_shards_cover_every_job_once_and_resume() {
     assert_eq!(code, 2);
     assert!(err.contains("pointz"), "{err}");
 }
+
+fn bh282_args() -> [String; 4] {
+    let hands = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hands");
+    [
+        "--gripper".into(),
+        hands
+            .join("barrett_hand_description/urdf/bh282.urdf")
+            .display()
+            .to_string(),
+        "--fingertips".into(),
+        hands.join("bh282.fingertips.json").display().to_string(),
+    ]
+}
+
+#[test]
+fn fk_takes_a_urdf_hand_and_lists_its_independent_joints_in_file_order() {
+    let hand = bh282_args();
+    let mut args: Vec<&str> = vec!["fk"];
+    args.extend(hand.iter().map(String::as_str));
+    args.extend(["--joints", "0.1,0.2,0.3,0.4", "--json"]);
+    let v = json(&args);
+    assert_eq!(v["joints"], serde_json::json!([0.1, 0.2, 0.3, 0.4]));
+    assert_eq!(
+        v["joint_names"],
+        serde_json::json!([
+            "bh_j32_joint",
+            "bh_j11_joint",
+            "bh_j12_joint",
+            "bh_j22_joint"
+        ])
+    );
+    assert_eq!(v["joint_limits"][1], serde_json::json!([0.0, 3.1416]));
+    assert_eq!(v["fingertips"].as_array().unwrap().len(), 3);
+    // without its fingertip file a URDF hand is refused in one line
+    let (code, _, err) = run(&["fk", "--gripper", &hand[1], "--joints", "mid"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--fingertips"), "{err}");
+}
+
+#[test]
+fn plan_runs_with_the_urdf_barrett_hand_and_finds_the_built_in_hands_optimum() {
+    // the ROS description and GraspIt's numbers describe one hand: on the
+    // cylinder at the paper's settings both prove the same certified optimum
+    let hand = bh282_args();
+    let cylinder = object("cylinder.obj");
+    let plan_with = |gripper: &[&str]| {
+        let mut args = vec![
+            "plan",
+            "--object",
+            &cylinder,
+            "--scale",
+            "1.092",
+            "--time-limit",
+            "600",
+            "--quiet",
+            "--json",
+        ];
+        args.extend_from_slice(gripper);
+        json(&args)
+    };
+    let urdf = plan_with(&hand.iter().map(String::as_str).collect::<Vec<_>>());
+    let builtin = plan_with(&["--gripper", "barrett"]);
+    assert_eq!(urdf["status"], "optimal", "{urdf}");
+    assert_eq!(builtin["status"], "optimal");
+    let (a, b) = (
+        urdf["q1"].as_f64().unwrap(),
+        builtin["q1"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() <= 1e-3 * b, "{a} against {b}");
+    assert_eq!(urdf["joints"].as_array().unwrap().len(), 4);
+    assert!(urdf["residuals"].is_object(), "{}", urdf["residuals"]);
+}
