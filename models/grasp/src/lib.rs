@@ -48,6 +48,7 @@ pub mod metric;
 pub mod object;
 pub mod objects;
 pub mod planner;
+pub mod progress;
 pub mod reach;
 pub mod rng;
 pub mod rotation;
@@ -58,7 +59,10 @@ pub mod tree_bounds;
 pub mod urdf;
 pub mod verify;
 
-pub use anneal::{anneal, AnnealContacts, AnnealOptions, AnnealResult};
+pub use anneal::{
+    anneal, anneal_observed, AnnealContacts, AnnealObserver, AnnealOptions, AnnealPoint,
+    AnnealResult,
+};
 pub use bounds::{bounding_sphere, eps_prime, normal_cone, NormalCone, Sphere};
 pub use dai::{solve_dai_ik, DaiModel};
 pub use error::GraspError;

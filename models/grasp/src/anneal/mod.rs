@@ -185,6 +185,9 @@ pub struct AnnealResult {
     pub samples: SurfaceSamples,
     /// Where the contacts were.
     pub contacts: AnnealContacts,
+    /// The energy along the walk (current and lowest), about
+    /// [`HISTORY_POINTS`] points.
+    pub history: Vec<AnnealPoint>,
 }
 
 /// Where the contacts of the baseline are.
@@ -481,6 +484,42 @@ pub fn anneal(
     gripper: &Gripper,
     options: &AnnealOptions,
 ) -> Result<AnnealResult, GraspError> {
+    anneal_observed(object, gripper, options, &mut ())
+}
+
+/// Watches an annealing run ([`anneal_observed`]).
+pub trait AnnealObserver {
+    /// Called after every step with the steps so far, the current energy
+    /// and the lowest energy reached.
+    fn step(&mut self, _steps: usize, _energy: f64, _best_energy: f64) {}
+    /// Called after each candidate's kinematics check.
+    fn checked(&mut self, _checked: usize, _of: usize) {}
+}
+
+impl AnnealObserver for () {}
+
+/// One point of an annealing run's history.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct AnnealPoint {
+    /// Steps run.
+    pub step: usize,
+    /// The current state's energy.
+    pub energy: f64,
+    /// The lowest energy so far.
+    pub best_energy: f64,
+}
+
+/// Points kept in [`AnnealResult::history`] (about; one every
+/// `iterations / HISTORY_POINTS` steps, and every new lowest energy).
+const HISTORY_POINTS: usize = 500;
+
+/// [`anneal`], reporting each step and check to `observer`.
+pub fn anneal_observed(
+    object: &Object,
+    gripper: &Gripper,
+    options: &AnnealOptions,
+    observer: &mut dyn AnnealObserver,
+) -> Result<AnnealResult, GraspError> {
     check_options(options, gripper)?;
     let clock = Instant::now();
     let samples = sample_surface(
@@ -535,6 +574,8 @@ pub fn anneal(
     let mut energy = current.as_ref().map_or(f64::INFINITY, |c| c.energy);
     let mut best_energy = energy;
     let (mut steps, mut accepted, mut grasping_steps) = (0, 0, 0);
+    let every = (options.iterations / HISTORY_POINTS).max(1);
+    let mut history = Vec::new();
     if let Some(Evaluation {
         energy,
         touch: Some(touch),
@@ -569,16 +610,26 @@ pub fn anneal(
             grasping_steps += 1;
             candidates.offer(e.energy, touch, &e.at);
         }
+        let lowest = best_energy;
         if accept(energy, e.energy, t, rng.uniform()) {
             x = y;
             energy = e.energy;
             accepted += 1;
             best_energy = best_energy.min(energy);
         }
+        if steps % every == 0 || best_energy < lowest {
+            history.push(AnnealPoint {
+                step: steps,
+                energy,
+                best_energy,
+            });
+        }
+        observer.step(steps, energy, best_energy);
     }
     let anneal_seconds = clock.elapsed().as_secs_f64();
     let kept = candidates.seen.len();
-    let (grasp, checked, unresolved, micp_solves) = check_candidates(&a, options, candidates)?;
+    let (grasp, checked, unresolved, micp_solves) =
+        check_candidates(&a, options, candidates, observer)?;
     Ok(AnnealResult {
         grasp,
         best_energy,
@@ -593,6 +644,7 @@ pub fn anneal(
         check_seconds: clock.elapsed().as_secs_f64() - anneal_seconds,
         samples,
         contacts: options.contacts,
+        history,
     })
 }
 
@@ -604,6 +656,7 @@ fn check_candidates(
     a: &Annealer,
     options: &AnnealOptions,
     candidates: Candidates,
+    observer: &mut dyn AnnealObserver,
 ) -> Result<(Option<Grasp>, usize, usize, usize), GraspError> {
     let clock = Instant::now();
     let mut request = IkRequest {
@@ -649,6 +702,7 @@ fn check_candidates(
             .then_with(|| p.key.cmp(&q.key))
     });
     scored.truncate(options.candidates);
+    let of = scored.len();
     if a.surface.is_some() {
         return settle_surface_candidates(a, options, scored);
     }
@@ -695,6 +749,7 @@ fn check_candidates(
         let targets: Vec<FingerTarget> = contacts.iter().map(|&c| FingerTarget::Point(c)).collect();
         let outcome = solve_node_ik(a.gripper, Some(a.object), &targets, &request, Some(&at))?;
         checked += 1;
+        observer.checked(checked, of);
         micp_solves += outcome.micp_solves;
         match outcome.feasible() {
             Some(true) => {

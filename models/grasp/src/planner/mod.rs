@@ -748,6 +748,17 @@ pub fn plan(
         options.metric_directions,
         options.directions,
     )?;
+    for (name, limit) in [
+        ("time_limit", options.time_limit),
+        ("micp_time_limit", options.micp_time_limit),
+    ] {
+        if let Some(t) = limit.filter(|t| !(t.is_finite() && *t > 0.0)) {
+            return Err(GraspError::input(
+                name,
+                format!("must be a positive number of seconds, got {t}"),
+            ));
+        }
+    }
     if !(options.q1_tolerance.is_finite() && options.q1_tolerance >= 0.0) {
         return Err(GraspError::input(
             "q1_tolerance",

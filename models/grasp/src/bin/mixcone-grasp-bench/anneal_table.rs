@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 
 use mixcone_grasp::{anneal, plan, AnnealContacts, AnnealOptions};
 
-use crate::{object_at, write_table, ObjectSet, PlanArgs};
+use crate::{object_at, rows_progress, write_table, ObjectSet, PlanArgs};
 
 /// One row per object and gripper: the plan, then annealing at equal time,
 /// at `factor` times the plan's time (when `factor > 1`) and for
@@ -69,8 +69,12 @@ pub fn anneal_table(
     );
     let q =
         |g: Option<&mixcone_grasp::Grasp>| g.map_or("-".to_string(), |g| format!("{:.4}", g.q1));
+    let mut progress = rows_progress(set.objects.len() * grippers.len());
+    let mut done = 0;
     for o in &set.objects {
         for (g, gripper) in set.grippers.iter().zip(&grippers) {
+            progress.update(done, || format!("{o} with {g}: plan, then the baselines"));
+            done += 1;
             let object = object_at(o, set.size_for(gripper))?;
             let options = plan_args.options();
             let p = plan(&object, gripper, &options, &mut ()).map_err(|e| e.to_string())?;
@@ -133,9 +137,10 @@ pub fn anneal_table(
                 ))
             )
             .unwrap();
-            eprintln!("{row}");
+            progress.println(&row);
             writeln!(t, "{row}").unwrap();
         }
     }
+    progress.finish();
     write_table(out, &t)
 }

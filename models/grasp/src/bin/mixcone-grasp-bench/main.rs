@@ -23,6 +23,7 @@ use std::time::Instant;
 
 use clap::{Parser, Subcommand};
 use mixcone_grasp::collision::random_free_configuration;
+use mixcone_grasp::progress::Progress;
 use mixcone_grasp::rng::SplitMix64;
 use mixcone_grasp::{
     plan, rotation, Contact, DaiModel, Gripper, IkModel, IkOptions, MicpAlgorithm, Object,
@@ -36,8 +37,21 @@ use nalgebra::Vector3;
     about = "The grasp planner's experiments as tables"
 )]
 struct Cli {
+    /// No progress bar or lines.
+    #[arg(long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
+}
+
+/// Set once from `--quiet` before any table runs.
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// The progress of a table's `rows` rows: a bar on a terminal, each
+/// finished row as a line.
+fn rows_progress(rows: usize) -> Progress {
+    let quiet = QUIET.load(std::sync::atomic::Ordering::Relaxed);
+    Progress::new(quiet, Some(rows as u64), "rows")
 }
 
 #[derive(Subcommand)]
@@ -313,14 +327,19 @@ fn table3(plan_args: &PlanArgs, set: &ObjectSet, out: &str) -> Result<(), String
         plan_args.describe(),
         machine()
     );
+    let mut progress = rows_progress(set.objects.len() * grippers.len());
+    let mut done = 0;
     for o in &set.objects {
         for (g, gripper) in set.grippers.iter().zip(&grippers) {
+            progress.update(done, || format!("planning {o} with {g}"));
             let object = object_at(o, set.size_for(gripper))?;
             let row = plan_row(&object, gripper, &plan_args.options())?;
-            eprintln!("{o} {g}: {row}");
+            progress.println(&format!("{o} {g}: {row}"));
             writeln!(t, "| {o} | {g} | {row}").unwrap();
+            done += 1;
         }
     }
+    progress.finish();
     write_table(out, &t)
 }
 
@@ -337,12 +356,15 @@ fn scale_table(
         "# One object scaled (Fig. 6 of Liu et al.)\n\nWritten by `mixcone-grasp-bench scale {} --object {object} --gripper {gripper} --size {size}` (release build). r_max at factor 1: {size} m.\n\n| factor | r_max m | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         plan_args.describe()
     );
-    for &f in factors {
+    let mut progress = rows_progress(factors.len());
+    for (done, &f) in factors.iter().enumerate() {
+        progress.update(done as u64, || format!("planning at factor {f}"));
         let o = object_at(object, size * f)?;
         let row = plan_row(&o, &g, &plan_args.options())?;
-        eprintln!("x{f}: {row}");
+        progress.println(&format!("x{f}: {row}"));
         writeln!(t, "| {f} | {:.3} | {row}", o.r_max).unwrap();
     }
+    progress.finish();
     write_table(out, &t)
 }
 
@@ -531,6 +553,7 @@ fn ik_table2(
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
     let result = match cli.command {
         Command::IkTable2 {
             trials,

@@ -1,7 +1,10 @@
 //! `mixcone-grasp anneal`: the annealing baseline with the plan command's
 //! outputs (result JSON, grasp picture, scene).
 
-use mixcone_grasp::{anneal, AnnealOptions, AnnealResult, GraspError, Gripper, Object};
+use mixcone_grasp::progress::Progress;
+use mixcone_grasp::{
+    anneal_observed, AnnealObserver, AnnealOptions, AnnealResult, GraspError, Gripper, Object,
+};
 use serde_json::{json, Value};
 
 use crate::commands::pretty;
@@ -15,7 +18,28 @@ pub struct AnnealArgs {
     pub gripper: HandSource,
     pub options: AnnealOptions,
     pub out: Option<String>,
+    pub quiet: bool,
     pub json: bool,
+}
+
+/// The walk's progress (a bar over the steps), then the checks'.
+struct AnnealProgress {
+    shown: Progress,
+    iterations: u64,
+}
+
+impl AnnealObserver for AnnealProgress {
+    fn step(&mut self, steps: usize, energy: f64, best_energy: f64) {
+        self.shown.update(steps as u64, || {
+            format!("step {steps} | energy {energy:.2} | lowest {best_energy:.2}")
+        });
+    }
+
+    fn checked(&mut self, checked: usize, of: usize) {
+        self.shown.update(self.iterations, || {
+            format!("checked {checked} of {of} candidates")
+        });
+    }
 }
 
 /// The result JSON: the plan command's grasp keys (`q1`, `q1_search`,
@@ -58,7 +82,13 @@ pub fn result_json(r: &AnnealResult, object: &str, gripper: &str) -> Value {
 pub fn anneal_command(args: &AnnealArgs) -> Result<String, GraspError> {
     let (object, object_name, gripper) =
         load_scene(args.object.as_deref(), args.scale, &args.gripper)?;
-    let result = anneal(&object, &gripper, &args.options)?;
+    let iterations = args.options.iterations as u64;
+    let mut progress = AnnealProgress {
+        shown: Progress::new(args.quiet, Some(iterations), "steps"),
+        iterations,
+    };
+    let result = anneal_observed(&object, &gripper, &args.options, &mut progress)?;
+    progress.shown.finish();
     let v = result_json(&result, &object_name, &gripper.name);
     if let Some(dir) = &args.out {
         write_outputs(dir, &v, &result, &object, &gripper)?;

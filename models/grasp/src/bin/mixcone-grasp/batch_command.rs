@@ -21,6 +21,8 @@ use rayon::prelude::*;
 use serde::Deserialize;
 use serde_json::{json, Value};
 
+use mixcone_grasp::progress::Progress;
+
 use crate::output::HandSource;
 use crate::plan_command::result_json;
 
@@ -113,7 +115,7 @@ fn hand_of(job: &Job, base: &Path) -> HandSource {
     }
 }
 
-fn run_job(job: &Job, base: &Path) -> Result<Value, GraspError> {
+fn run_job(job: &Job, base: &Path, time_limit: f64) -> Result<Value, GraspError> {
     let (object, name) = match &job.object {
         Some(p) => {
             let path = base.join(p);
@@ -129,10 +131,19 @@ fn run_job(job: &Job, base: &Path) -> Result<Value, GraspError> {
     // time unless its options ask for more (the plan is the same either way)
     let options = PlanOptions {
         threads: job.options.threads.max(1),
+        time_limit: job.options.time_limit.or(Some(time_limit)),
         ..job.options.clone()
     };
     let result = plan(&object, &gripper, &options, &mut ())?;
     Ok(result_json(&result, &name, &gripper.name))
+}
+
+/// The batch's limits and progress.
+pub struct BatchLimits {
+    /// Seconds per job whose options give no `time_limit`.
+    pub job_time_limit: f64,
+    /// No progress bar or lines.
+    pub quiet: bool,
 }
 
 pub fn batch(
@@ -140,6 +151,7 @@ pub fn batch(
     shard: &str,
     out: Option<&str>,
     threads: Option<usize>,
+    limits: &BatchLimits,
 ) -> Result<String, GraspError> {
     let (i, n) = parse_shard(shard)?;
     let text = std::fs::read_to_string(manifest).map_err(|source| GraspError::Io {
@@ -183,9 +195,13 @@ pub fn batch(
             message: e.to_string(),
         })?;
     let failures = Mutex::new(0usize);
+    let progress = Mutex::new((
+        Progress::new(limits.quiet, Some(pending.len() as u64), "jobs"),
+        0u64,
+    ));
     pool.install(|| {
         pending.par_iter().for_each(|(id, job)| {
-            let line = match run_job(job, &base) {
+            let line = match run_job(job, &base, limits.job_time_limit) {
                 Ok(mut v) => {
                     v["id"] = json!(id);
                     v
@@ -202,8 +218,17 @@ pub fn batch(
                 serde_json::to_string(&line).expect("JSON values serialise")
             );
             let _ = f.flush();
+            drop(f);
+            let mut p = progress.lock().expect("not poisoned");
+            p.1 += 1;
+            let (done, status) = (p.1, line["status"].as_str().unwrap_or("error").to_string());
+            let total = pending.len();
+            p.0.update(done, || {
+                format!("job {id}: {status} ({done} of {total} done)")
+            });
         });
     });
+    progress.into_inner().expect("not poisoned").0.finish();
     let failures = *failures.lock().expect("not poisoned");
     Ok(format!(
         "shard {i}/{n}: {} jobs, {} already done, {} run ({} failed) -> {}",

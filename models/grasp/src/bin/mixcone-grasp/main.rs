@@ -284,9 +284,9 @@ enum Command {
         space: SpaceArgs,
         #[command(flatten)]
         search: SearchArgs,
-        /// Wall-clock limit in seconds.
-        #[arg(long)]
-        time_limit: Option<f64>,
+        /// Wall-clock limit in seconds (a plan stopped by it reports `limit`).
+        #[arg(long, default_value_t = 600.0)]
+        time_limit: f64,
         /// Most BBNodes.
         #[arg(long)]
         node_limit: Option<u64>,
@@ -299,7 +299,7 @@ enum Command {
         /// Writes result.json, grasp.svg, convergence.svg and scene.obj here.
         #[arg(long)]
         out: Option<String>,
-        /// No progress line.
+        /// No progress bar or lines.
         #[arg(long)]
         quiet: bool,
         /// Print JSON.
@@ -327,8 +327,8 @@ enum Command {
         #[arg(long, default_value_t = 20)]
         candidates: usize,
         /// Wall-clock budget in seconds for checking the candidates.
-        #[arg(long, allow_hyphen_values = true)]
-        check_time_limit: Option<f64>,
+        #[arg(long, allow_hyphen_values = true, default_value_t = 600.0)]
+        check_time_limit: f64,
         /// Where the contacts are: snapped to the samples (the planner's
         /// restricted space) or where the fingers close (GraspIt's setting).
         #[arg(long, value_enum, default_value_t = ContactsArg::Samples)]
@@ -336,6 +336,9 @@ enum Command {
         /// Writes result.json, grasp.svg and scene.obj here.
         #[arg(long)]
         out: Option<String>,
+        /// No progress bar or lines.
+        #[arg(long)]
+        quiet: bool,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -354,6 +357,12 @@ enum Command {
         /// Jobs run in parallel (default: one per core).
         #[arg(long)]
         threads: Option<usize>,
+        /// Seconds per job whose options give no `time_limit`.
+        #[arg(long, default_value_t = 600.0)]
+        job_time_limit: f64,
+        /// No progress bar or lines.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Inverse kinematics: the gripper's fingertips on given object points
     /// (a local exact solve first, then the MICP with lazy collision rows).
@@ -483,7 +492,7 @@ fn main() -> ExitCode {
             scale: scene.scale,
             gripper: scene.hand.source(scene.gripper),
             options: mixcone_grasp::PlanOptions {
-                time_limit,
+                time_limit: Some(time_limit),
                 node_limit,
                 q_threshold,
                 best,
@@ -503,6 +512,7 @@ fn main() -> ExitCode {
             check_time_limit,
             contacts,
             out,
+            quiet,
             json,
         } => anneal_command::anneal_command(&anneal_command::AnnealArgs {
             object: scene.object,
@@ -513,7 +523,7 @@ fn main() -> ExitCode {
                 walk_seed,
                 time_limit,
                 candidates,
-                check_time_limit,
+                check_time_limit: Some(check_time_limit),
                 contacts: match contacts {
                     ContactsArg::Samples => mixcone_grasp::AnnealContacts::Samples,
                     ContactsArg::Surface => mixcone_grasp::AnnealContacts::Surface,
@@ -521,6 +531,7 @@ fn main() -> ExitCode {
                 ..mixcone_grasp::AnnealOptions::matching(&space.plan_options())
             },
             out,
+            quiet,
             json,
         }),
         Command::Batch {
@@ -528,7 +539,18 @@ fn main() -> ExitCode {
             shard,
             out,
             threads,
-        } => batch_command::batch(&manifest, &shard, out.as_deref(), threads),
+            job_time_limit,
+            quiet,
+        } => batch_command::batch(
+            &manifest,
+            &shard,
+            out.as_deref(),
+            threads,
+            &batch_command::BatchLimits {
+                job_time_limit,
+                quiet,
+            },
+        ),
         Command::Ik {
             gripper,
             hand,

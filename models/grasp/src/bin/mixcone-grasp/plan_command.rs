@@ -1,9 +1,9 @@
 //! `mixcone-grasp plan`: the planner with a progress line, a result JSON,
 //! pictures and the scene.
 
-use std::io::{IsTerminal, Write as _};
 use std::time::Instant;
 
+use mixcone_grasp::progress::Progress;
 use mixcone_grasp::{plan, GraspError, Gripper, Object, PlanObserver, PlanOptions, PlanResult};
 use serde_json::{json, Value};
 
@@ -22,37 +22,26 @@ pub struct PlanArgs {
     pub quiet: bool,
 }
 
-/// The progress line on stderr: redrawn in place on a terminal, one line a second otherwise.
-struct ProgressLine {
+/// The plan's progress: a bar over its time limit (seconds) on a
+/// terminal, one line a second otherwise.
+struct PlanProgress {
     clock: Instant,
-    last: f64,
-    terminal: bool,
-    quiet: bool,
+    shown: Progress,
 }
 
-impl PlanObserver for ProgressLine {
+impl PlanObserver for PlanProgress {
     fn update(&mut self, nodes: u64, incumbent: f64, bound: f64, micp_solves: u64) {
         let now = self.clock.elapsed().as_secs_f64();
-        let every = if self.terminal { 0.2 } else { 1.0 };
-        if self.quiet || now - self.last < every {
-            return;
-        }
-        self.last = now;
-        let gap = if incumbent > 0.0 {
-            format!("{:.2}%", 100.0 * (bound - incumbent) / incumbent)
-        } else {
-            "inf".to_string()
-        };
-        let line = format!(
-            "nodes {nodes} | incumbent Q1 {incumbent:.5} | bound {bound:.5} | gap {gap} | MICP solves {micp_solves} | {now:.1} s"
-        );
-        let mut err = std::io::stderr();
-        if self.terminal {
-            let _ = write!(err, "\r\x1b[2K{line}");
-        } else {
-            let _ = writeln!(err, "{line}");
-        }
-        let _ = err.flush();
+        self.shown.update(now as u64, || {
+            let gap = if incumbent > 0.0 {
+                format!("{:.2}%", 100.0 * (bound - incumbent) / incumbent)
+            } else {
+                "inf".to_string()
+            };
+            format!(
+                "nodes {nodes} | incumbent Q1 {incumbent:.5} | bound {bound:.5} | gap {gap} | MICP solves {micp_solves} | {now:.1} s"
+            )
+        });
     }
 }
 
@@ -115,16 +104,16 @@ pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
 pub fn plan_command(args: &PlanArgs) -> Result<String, GraspError> {
     let (object, object_name, gripper) =
         load_scene(args.object.as_deref(), args.scale, &args.gripper)?;
-    let mut progress = ProgressLine {
+    let mut progress = PlanProgress {
         clock: Instant::now(),
-        last: 0.0,
-        terminal: std::io::stderr().is_terminal(),
-        quiet: args.quiet,
+        shown: Progress::new(
+            args.quiet,
+            args.options.time_limit.map(|t| t.ceil() as u64),
+            "s",
+        ),
     };
     let result = plan(&object, &gripper, &args.options, &mut progress)?;
-    if progress.terminal && !args.quiet {
-        eprintln!();
-    }
+    progress.shown.finish();
     let v = result_json(&result, &object_name, &gripper.name);
     if let Some(dir) = &args.out {
         write_outputs(dir, &v, &result, &object, &gripper)?;
