@@ -92,7 +92,7 @@ fn link_shape(shape: &Shape) -> Option<Box<dyn ParryShape>> {
 /// The finger each link belongs to: the one finger whose chain holds it.
 /// A link in no chain, or in several (the palm and the links fixed to it),
 /// belongs to the palm: `None`.
-fn finger_of_links(gripper: &Gripper) -> Vec<Option<usize>> {
+pub(crate) fn finger_of_links(gripper: &Gripper) -> Vec<Option<usize>> {
     let chains: Vec<Vec<usize>> = (0..gripper.fingertips.len())
         .map(|f| gripper.finger_chain(f))
         .collect();

@@ -452,7 +452,9 @@ fn plan_prints_the_contract_keys_and_writes_its_files() {
             .unwrap();
     assert_eq!(written["status"], "infeasible");
     let svg = std::fs::read_to_string(format!("{out}/convergence.svg")).unwrap();
-    assert!(svg.starts_with("<svg") && svg.contains("polyline"));
+    assert!(svg.contains("<svg") && svg.contains("polyline") && svg.contains("BBNodes"));
+    let png = std::fs::read(format!("{out}/convergence.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
     // bad options are one-line errors
     let (code, _, err) = run(&["plan", "--points", "2"]);
     assert_eq!(code, 2);

@@ -91,7 +91,7 @@ pub fn anneal_command(args: &AnnealArgs) -> Result<String, GraspError> {
     progress.shown.finish();
     let v = result_json(&result, &object_name, &gripper.name);
     if let Some(dir) = &args.out {
-        write_outputs(dir, &v, &result, &object, &gripper)?;
+        write_outputs(dir, &v, &result, &object, &gripper, args.options.mu)?;
     }
     Ok(if args.json {
         pretty(&v)
@@ -118,11 +118,19 @@ fn write_outputs(
     result: &AnnealResult,
     object: &Object,
     gripper: &Gripper,
+    mu: f64,
 ) -> Result<(), GraspError> {
     let mut files = vec![("result.json", pretty(v))];
     if let Some(g) = &result.grasp {
         files.push(("grasp.svg", render::grasp_svg(object, gripper, g)));
         files.push(("scene.obj", render::scene_obj(object, gripper, g)));
     }
-    write_files(dir, &files)
+    write_files(dir, &files)?;
+    let dir = std::path::Path::new(dir);
+    mixcone_grasp::plots::anneal_energy(&result.history, &dir.join("anneal"))?;
+    if let Some(g) = &result.grasp {
+        render::grasp_views_png(object, gripper, g, mu, &dir.join("grasp.png"))?;
+        render::scene_glb(object, gripper, g, mu, &dir.join("scene.glb"))?;
+    }
+    Ok(())
 }

@@ -116,7 +116,7 @@ pub fn plan_command(args: &PlanArgs) -> Result<String, GraspError> {
     progress.shown.finish();
     let v = result_json(&result, &object_name, &gripper.name);
     if let Some(dir) = &args.out {
-        write_outputs(dir, &v, &result, &object, &gripper)?;
+        write_outputs(dir, &v, &result, &object, &gripper, args.options.mu)?;
     }
     Ok(if args.json {
         pretty(&v)
@@ -145,14 +145,19 @@ fn write_outputs(
     result: &PlanResult,
     object: &Object,
     gripper: &Gripper,
+    mu: f64,
 ) -> Result<(), GraspError> {
-    let mut files = vec![
-        ("result.json", pretty(v)),
-        ("convergence.svg", render::convergence_svg(&result.history)),
-    ];
+    let mut files = vec![("result.json", pretty(v))];
     if let Some(best) = result.grasps.first() {
         files.push(("grasp.svg", render::grasp_svg(object, gripper, best)));
         files.push(("scene.obj", render::scene_obj(object, gripper, best)));
     }
-    write_files(dir, &files)
+    write_files(dir, &files)?;
+    let dir = std::path::Path::new(dir);
+    mixcone_grasp::plots::convergence(&result.history, &dir.join("convergence"))?;
+    if let Some(best) = result.grasps.first() {
+        render::grasp_views_png(object, gripper, best, mu, &dir.join("grasp.png"))?;
+        render::scene_glb(object, gripper, best, mu, &dir.join("scene.glb"))?;
+    }
+    Ok(())
 }

@@ -1,12 +1,14 @@
 //! Pictures and scenes of a grasp: an SVG with three orthographic views
-//! (object, links, contacts), the convergence plot as SVG, the scene as OBJ.
+//! (object, links, contacts), the scene as OBJ and as glTF, and three
+//! shaded views as PNG.
 
 use std::fmt::Write as _;
 
-use mixcone_grasp::gripper::Shape;
-use mixcone_grasp::planner::Progress;
-use mixcone_grasp::{Grasp, Gripper, Object};
-use nalgebra::{Isometry3, Point3};
+use std::path::Path;
+
+use mixcone_grasp::scene::{self, Scene};
+use mixcone_grasp::{Grasp, GraspError, Gripper, Object};
+use nalgebra::Point3;
 
 /// Every link shape of the grasp's configuration as triangles in object coordinates.
 fn gripper_triangles(g: &Gripper, grasp: &Grasp) -> Vec<[Point3<f64>; 3]> {
@@ -20,74 +22,11 @@ fn gripper_triangles(g: &Gripper, grasp: &Grasp) -> Vec<[Point3<f64>; 3]> {
     let mut tris = Vec::new();
     for (link, pose) in g.links.iter().zip(&kin.links) {
         for shape in &link.shapes {
-            let pts = shape_points(shape, pose);
-            let hull: Vec<_> = pts
-                .iter()
-                .map(|p| parry3d_f64::math::Vector::new(p.x, p.y, p.z))
-                .collect();
-            let (vs, faces) = parry3d_f64::transformation::convex_hull(&hull);
-            for f in faces {
-                let v = |i: u32| {
-                    to_object(Point3::new(
-                        vs[i as usize].x,
-                        vs[i as usize].y,
-                        vs[i as usize].z,
-                    ))
-                };
-                tris.push([v(f[0]), v(f[1]), v(f[2])]);
-            }
+            let hull = scene::hull_triangles(&scene::shape_points(shape, pose));
+            tris.extend(hull.into_iter().map(|t| t.map(to_object)));
         }
     }
     tris
-}
-
-/// Points whose hull approximates a shape, in the palm frame.
-fn shape_points(shape: &Shape, pose: &Isometry3<f64>) -> Vec<Point3<f64>> {
-    match shape {
-        Shape::Capsule { a, b, radius } => {
-            let (a, b) = (Point3::from(*a), Point3::from(*b));
-            let axis = (b - a)
-                .try_normalize(1e-12)
-                .unwrap_or(nalgebra::Vector3::z());
-            let u = axis
-                .cross(&if axis.x.abs() < 0.9 {
-                    nalgebra::Vector3::x()
-                } else {
-                    nalgebra::Vector3::y()
-                })
-                .normalize();
-            let w = axis.cross(&u);
-            let mut pts = Vec::new();
-            for k in 0..8 {
-                let ang = k as f64 * std::f64::consts::PI / 4.0;
-                let off = (u * ang.cos() + w * ang.sin()) * *radius;
-                pts.push(pose * (a + off - axis * *radius * 0.5));
-                pts.push(pose * (b + off + axis * *radius * 0.5));
-            }
-            pts
-        }
-        Shape::Box {
-            center,
-            half_extents,
-        } => {
-            let mut pts = Vec::new();
-            for sx in [-1.0, 1.0] {
-                for sy in [-1.0, 1.0] {
-                    for sz in [-1.0, 1.0] {
-                        pts.push(
-                            pose * Point3::new(
-                                center[0] + sx * half_extents[0],
-                                center[1] + sy * half_extents[1],
-                                center[2] + sz * half_extents[2],
-                            ),
-                        );
-                    }
-                }
-            }
-            pts
-        }
-        Shape::Hull { points } => points.iter().map(|p| pose * Point3::from(*p)).collect(),
-    }
 }
 
 /// The scene as OBJ: the object (group `object`) and the gripper (group `gripper`).
@@ -180,52 +119,32 @@ pub fn grasp_svg(object: &Object, g: &Gripper, grasp: &Grasp) -> String {
     out
 }
 
-/// What a convergence panel puts on its x axis.
-type XAxis = fn(&Progress) -> f64;
+/// The grasp's scene as binary glTF at `path` (friction cones of `mu`).
+pub fn scene_glb(
+    object: &Object,
+    g: &Gripper,
+    grasp: &Grasp,
+    mu: f64,
+    path: &Path,
+) -> Result<(), GraspError> {
+    let bytes = scene::gltf::to_glb(&Scene::of(object, g, grasp, mu)?)?;
+    std::fs::write(path, bytes).map_err(|source| GraspError::Io {
+        path: path.display().to_string(),
+        source,
+    })
+}
 
-/// Incumbent and bound over BBNodes (left) and seconds (right), as in the paper's Fig. 5.
-pub fn convergence_svg(history: &[Progress]) -> String {
-    let (w, h, pad) = (360.0, 240.0, 40.0);
-    let top = history
-        .iter()
-        .map(|p| p.bound.max(p.incumbent))
-        .fold(1e-12, f64::max);
-    let mut out = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" font-size=\"11\">\n",
-        2.0 * w,
-        h
+/// Three shaded views of the grasp as PNG at `path`.
+pub fn grasp_views_png(
+    object: &Object,
+    g: &Gripper,
+    grasp: &Grasp,
+    mu: f64,
+    path: &Path,
+) -> Result<(), GraspError> {
+    let title = format!(
+        "{} on the object: certified Q1 {:.4} (upper bound {:.4})",
+        g.name, grasp.q1, grasp.q1_upper
     );
-    let panels: [(&str, XAxis); 2] = [("BBNodes", |p| p.nodes as f64), ("seconds", |p| p.seconds)];
-    for (k, (label, x_of)) in panels.iter().enumerate() {
-        let ox = k as f64 * w;
-        let xmax = history.iter().map(x_of).fold(1e-12, f64::max);
-        let map = |x: f64, y: f64| {
-            (
-                ox + pad + x / xmax * (w - 1.5 * pad),
-                h - pad - y / top * (h - 1.5 * pad),
-            )
-        };
-        writeln!(
-            out,
-            "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#888\"/>",
-            ox + pad,
-            pad / 2.0,
-            w - 1.5 * pad,
-            h - 1.5 * pad
-        )
-        .unwrap();
-        writeln!(out, "<text x=\"{}\" y=\"{}\">{label} (max {xmax:.3})</text><text x=\"{}\" y=\"{}\">Q1 (max {top:.4})</text>", ox + w / 2.0 - 30.0, h - 8.0, ox + 4.0, pad / 2.0 - 4.0).unwrap();
-        for (series, colour, name) in [(true, "#c00", "incumbent"), (false, "#06c", "bound")] {
-            let pts: Vec<String> = history
-                .iter()
-                .map(|p| {
-                    let (x, y) = map(x_of(p), if series { p.incumbent } else { p.bound });
-                    format!("{x:.1},{y:.1}")
-                })
-                .collect();
-            writeln!(out, "<polyline points=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"1.5\"><title>{name}</title></polyline>", pts.join(" ")).unwrap();
-        }
-    }
-    out += "<text x=\"50\" y=\"32\" fill=\"#c00\">incumbent</text><text x=\"120\" y=\"32\" fill=\"#06c\">bound</text>\n</svg>\n";
-    out
+    scene::views::write_png(&Scene::of(object, g, grasp, mu)?, &title, path)
 }
