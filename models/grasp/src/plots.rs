@@ -25,6 +25,9 @@ use plotters::prelude::*;
 use crate::planner::Progress;
 use crate::{AnnealPoint, GraspError};
 
+/// An RGB colour (plotters' own, re-exported for figures' callers).
+pub use plotters::style::RGBColor as Colour;
+
 /// The font every figure uses, registered once as "sans-serif".
 static FONT: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
 
@@ -197,6 +200,8 @@ fn draw_bars<DB: DrawingBackend>(
 ) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
+    // the whole canvas, for text placed at the chart's pixel coordinates
+    let canvas = root.clone();
     let root = root.titled(title, ("sans-serif", 22)).map_err(e)?;
     let (legend, chart_area) = root.split_vertically(36);
     let names: Vec<(&str, RGBColor)> = series
@@ -222,15 +227,25 @@ fn draw_bars<DB: DrawingBackend>(
     chart
         .configure_mesh()
         .disable_x_mesh()
-        .x_labels(groups)
-        .x_label_formatter(&|x| {
-            let k = x.floor() as usize;
-            labels.get(k).cloned().unwrap_or_default()
-        })
+        .x_labels(0)
         .y_desc(y)
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(e)?;
+    // each group's label under its centre
+    let below =
+        ("sans-serif", 14)
+            .into_text_style(&canvas)
+            .pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Center,
+                plotters::style::text_anchor::VPos::Top,
+            ));
+    for (g, label) in labels.iter().enumerate() {
+        let (px, py) = chart.backend_coord(&(g as f64 + 0.5, 0.0));
+        canvas
+            .draw(&Text::new(label.clone(), (px, py + 8), below.clone()))
+            .map_err(e)?;
+    }
     let width = 0.8 / series.len().max(1) as f64;
     for (s, ((_, values), colour)) in series.iter().zip(PALETTE.iter().cycle()).enumerate() {
         let bars = values.iter().enumerate().filter_map(|(g, v)| {

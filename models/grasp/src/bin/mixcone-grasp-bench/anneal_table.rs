@@ -71,6 +71,7 @@ pub fn anneal_table(
         |g: Option<&mixcone_grasp::Grasp>| g.map_or("-".to_string(), |g| format!("{:.4}", g.q1));
     let mut progress = rows_progress(set.objects.len() * grippers.len());
     let mut done = 0;
+    let mut figure = Figure::default();
     for o in &set.objects {
         for (g, gripper) in set.grippers.iter().zip(&grippers) {
             progress.update(done, || format!("{o} with {g}: plan, then the baselines"));
@@ -105,6 +106,7 @@ pub fn anneal_table(
                 });
             }
             let mut surface_best: Option<f64> = None;
+            let mut samples_best: Option<f64> = None;
             for setting in settings {
                 for contacts in [AnnealContacts::Samples, AnnealContacts::Surface] {
                     let run = AnnealOptions {
@@ -112,10 +114,12 @@ pub fn anneal_table(
                         ..setting.clone()
                     };
                     let a = anneal(&object, gripper, &run).map_err(|e| e.to_string())?;
-                    if contacts == AnnealContacts::Surface {
-                        if let Some(found) = &a.grasp {
-                            surface_best = Some(surface_best.map_or(found.q1, |b| b.max(found.q1)));
-                        }
+                    if let Some(found) = &a.grasp {
+                        let best = match contacts {
+                            AnnealContacts::Surface => &mut surface_best,
+                            AnnealContacts::Samples => &mut samples_best,
+                        };
+                        *best = Some(best.map_or(found.q1, |b: f64| b.max(found.q1)));
                     }
                     write!(
                         row,
@@ -127,6 +131,10 @@ pub fn anneal_table(
                     .unwrap();
                 }
             }
+            figure.labels.push(format!("{} {g}", crate::short_name(o)));
+            figure.plan.push(best.map(|g| g.q1));
+            figure.samples.push(samples_best);
+            figure.surface.push(surface_best);
             let planned = best.map_or(0.0, |g| g.q1);
             write!(
                 row,
@@ -142,5 +150,26 @@ pub fn anneal_table(
         }
     }
     progress.finish();
-    write_table(out, &t)
+    write_table(out, &t)?;
+    mixcone_grasp::plots::bar_figure(
+        &crate::figure_stem(out, ""),
+        "Certified Q1: the planner against the annealing baselines (Figs. 7-8 of Liu et al.)",
+        "Q1 (certified lower bound)",
+        &figure.labels,
+        &[
+            ("plan", figure.plan),
+            ("anneal, samples (best run)", figure.samples),
+            ("anneal, surface (best run)", figure.surface),
+        ],
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// The anneal table's figure: per row, the plan's and the best baselines' Q1.
+#[derive(Default)]
+struct Figure {
+    labels: Vec<String>,
+    plan: Vec<Option<f64>>,
+    samples: Vec<Option<f64>>,
+    surface: Vec<Option<f64>>,
 }

@@ -274,10 +274,25 @@ fn object_at(name: &str, size: f64) -> Result<Object, String> {
     Object::load(&path, size / unit.r_max).map_err(|e| e.to_string())
 }
 
-fn plan_row(object: &Object, gripper: &Gripper, options: &PlanOptions) -> Result<String, String> {
+/// What a figure takes from a plan: its certified Q1 (if any) and seconds.
+#[derive(Clone, Copy)]
+struct PlanPoint {
+    q1: Option<f64>,
+    seconds: f64,
+}
+
+fn plan_row(
+    object: &Object,
+    gripper: &Gripper,
+    options: &PlanOptions,
+) -> Result<(String, PlanPoint), String> {
     let r = plan(object, gripper, options, &mut ()).map_err(|e| e.to_string())?;
     let best = r.grasps.first();
-    Ok(format!(
+    let point = PlanPoint {
+        q1: best.map(|g| g.q1),
+        seconds: r.seconds.total,
+    };
+    let row = format!(
         "{} | {} | {} | {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.0}% |",
         r.status.as_str(),
         best.map_or("-".into(), |g| format!("{:.4}", g.q1)),
@@ -290,7 +305,18 @@ fn plan_row(object: &Object, gripper: &Gripper, options: &PlanOptions) -> Result
         r.seconds.micp,
         r.seconds.total,
         100.0 * r.seconds.micp / r.seconds.total.max(1e-9),
-    ))
+    );
+    Ok((row, point))
+}
+
+/// A figure's path stem beside a table's file: `docs/results/x.md` and
+/// `-q1` give `docs/results/x-q1`.
+fn figure_stem(out: &str, suffix: &str) -> std::path::PathBuf {
+    let path = std::path::Path::new(out);
+    let stem = path
+        .file_stem()
+        .map_or("figure".into(), |s| s.to_string_lossy().into_owned());
+    path.with_file_name(format!("{stem}{suffix}"))
 }
 
 const PLAN_HEADER: &str = "status | Q1 (certified) | gap | Q1 (search) | nodes | MICP solves | unresolved | unverified | MICP s | total s | share in MICP |";
@@ -302,6 +328,13 @@ fn write_table(out: &str, table: &str) -> Result<(), String> {
     std::fs::write(out, table).map_err(|e| format!("{out}: {e}"))?;
     print!("{table}");
     Ok(())
+}
+
+/// An object file's name without its extension, for a figure's labels.
+fn short_name(file: &str) -> String {
+    std::path::Path::new(file)
+        .file_stem()
+        .map_or_else(|| file.to_string(), |s| s.to_string_lossy().into_owned())
 }
 
 /// The machine a table ran on: its cores and, where Linux says, the CPU.
@@ -329,18 +362,44 @@ fn table3(plan_args: &PlanArgs, set: &ObjectSet, out: &str) -> Result<(), String
     );
     let mut progress = rows_progress(set.objects.len() * grippers.len());
     let mut done = 0;
+    let mut points: Vec<Vec<PlanPoint>> = vec![Vec::new(); grippers.len()];
     for o in &set.objects {
-        for (g, gripper) in set.grippers.iter().zip(&grippers) {
+        for (k, (g, gripper)) in set.grippers.iter().zip(&grippers).enumerate() {
             progress.update(done, || format!("planning {o} with {g}"));
             let object = object_at(o, set.size_for(gripper))?;
-            let row = plan_row(&object, gripper, &plan_args.options())?;
+            let (row, point) = plan_row(&object, gripper, &plan_args.options())?;
             progress.println(&format!("{o} {g}: {row}"));
             writeln!(t, "| {o} | {g} | {row}").unwrap();
+            points[k].push(point);
             done += 1;
         }
     }
     progress.finish();
-    write_table(out, &t)
+    write_table(out, &t)?;
+    let labels: Vec<String> = set.objects.iter().map(|o| short_name(o)).collect();
+    let series = |f: fn(&PlanPoint) -> Option<f64>| -> Vec<(&str, Vec<Option<f64>>)> {
+        set.grippers
+            .iter()
+            .zip(&points)
+            .map(|(g, p)| (g.as_str(), p.iter().map(f).collect()))
+            .collect()
+    };
+    mixcone_grasp::plots::bar_figure(
+        &figure_stem(out, "-q1"),
+        "Certified Q1 of the planned grasp (Table III of Liu et al.)",
+        "Q1 (certified lower bound)",
+        &labels,
+        &series(|p| p.q1),
+    )
+    .map_err(|e| e.to_string())?;
+    mixcone_grasp::plots::bar_figure(
+        &figure_stem(out, "-seconds"),
+        "Planning time per object",
+        "seconds",
+        &labels,
+        &series(|p| Some(p.seconds)),
+    )
+    .map_err(|e| e.to_string())
 }
 
 fn scale_table(
@@ -357,15 +416,33 @@ fn scale_table(
         plan_args.describe()
     );
     let mut progress = rows_progress(factors.len());
+    let mut seconds = Vec::new();
     for (done, &f) in factors.iter().enumerate() {
         progress.update(done as u64, || format!("planning at factor {f}"));
         let o = object_at(object, size * f)?;
-        let row = plan_row(&o, &g, &plan_args.options())?;
+        let (row, point) = plan_row(&o, &g, &plan_args.options())?;
         progress.println(&format!("x{f}: {row}"));
         writeln!(t, "| {f} | {:.3} | {row}", o.r_max).unwrap();
+        seconds.push((f, point.seconds));
     }
     progress.finish();
-    write_table(out, &t)
+    write_table(out, &t)?;
+    mixcone_grasp::plots::line_figure(
+        &figure_stem(out, ""),
+        &format!(
+            "Planning time against the object's scale ({object}, {gripper}; Fig. 6 of Liu et al.)"
+        ),
+        &[mixcone_grasp::plots::Panel {
+            x: "scale factor",
+            y: "seconds",
+            curves: vec![mixcone_grasp::plots::Curve {
+                name: "total seconds",
+                points: seconds,
+                colour: mixcone_grasp::plots::Colour(200, 30, 30),
+            }],
+        }],
+    )
+    .map_err(|e| e.to_string())
 }
 
 /// One column of the table: a formulation with an algorithm.
