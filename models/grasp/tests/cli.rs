@@ -642,7 +642,9 @@ fn fk_takes_a_urdf_hand_and_lists_its_independent_joints_in_file_order() {
             "bh_j22_joint"
         ])
     );
-    assert_eq!(v["joint_limits"][1], serde_json::json!([0.0, 3.1416]));
+    // the file's own rounding of pi
+    let spread_upper: f64 = "3.1416".parse().unwrap();
+    assert_eq!(v["joint_limits"][1], serde_json::json!([0.0, spread_upper]));
     assert_eq!(v["fingertips"].as_array().unwrap().len(), 3);
     // without its fingertip file a URDF hand is refused in one line
     let (code, _, err) = run(&["fk", "--gripper", &hand[1], "--joints", "mid"]);
@@ -682,4 +684,69 @@ fn plan_runs_with_the_urdf_barrett_hand_and_finds_the_built_in_hands_optimum() {
     assert!((a - b).abs() <= 1e-3 * b, "{a} against {b}");
     assert_eq!(urdf["joints"].as_array().unwrap().len(), 4);
     assert!(urdf["residuals"].is_object(), "{}", urdf["residuals"]);
+}
+
+#[test]
+fn ik_reaches_fk_targets_of_the_urdf_hand_through_its_micp_with_the_mimic_joints_coupled() {
+    let hand = bh282_args();
+    let mut fk: Vec<&str> = vec!["fk"];
+    fk.extend(hand.iter().map(String::as_str));
+    fk.extend(["--joints", "0.9,0.6,1.1,0.8", "--json"]);
+    let tips = json(&fk);
+    let tips = tips["fingertips"].as_array().unwrap();
+    let targets = serde_json::json!({
+        "points": tips.iter().map(|t| t["point"].clone()).collect::<Vec<_>>(),
+        "inward_normals": tips.iter().map(|t| t["normal"].clone()).collect::<Vec<_>>(),
+    });
+    let path = temp("urdf-ik-targets.json");
+    std::fs::write(&path, targets.to_string()).unwrap();
+    // straight to the MICP: its grid interpolates the URDF's chains, the
+    // distal joints following their proximal ones
+    let mut args: Vec<&str> = vec!["ik"];
+    args.extend(hand.iter().map(String::as_str));
+    let path = path.display().to_string();
+    args.extend(["--targets", &path, "--cells", "4", "--no-local", "--json"]);
+    let v = json(&args);
+    assert_eq!(v["status"], "feasible", "{v}");
+    assert_eq!(v["joints"].as_array().unwrap().len(), 4);
+    assert!(
+        v["residuals"]["position"].as_f64().unwrap() < 1e-4,
+        "{}",
+        v["residuals"]
+    );
+}
+
+#[test]
+fn batch_jobs_take_a_urdf_hand_relative_to_the_manifest() {
+    let dir = temp("urdf-batch");
+    std::fs::create_dir_all(&dir).unwrap();
+    let hands = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hands");
+    let manifest = serde_json::json!({"jobs": [{
+        "id": "bh282",
+        "gripper": hands.join("barrett_hand_description/urdf/bh282.urdf"),
+        "fingertips": hands.join("bh282.fingertips.json"),
+        "scale": 20.0,
+        "options": {"points": 12, "cells": 2}
+    }]});
+    let file = dir.join("manifest.json");
+    std::fs::write(&file, manifest.to_string()).unwrap();
+    let out = dir.join("out.jsonl");
+    let (code, _, err) = run(&[
+        "batch",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let line: Value = serde_json::from_str(
+        std::fs::read_to_string(&out)
+            .unwrap()
+            .lines()
+            .next()
+            .unwrap(),
+    )
+    .unwrap();
+    assert_eq!(line["gripper"], "bhand", "{line}");
+    assert!(line["status"].is_string(), "{line}");
 }

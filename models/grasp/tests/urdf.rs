@@ -2,6 +2,9 @@
 //! kinematics written here from the URDF's own numbers, mimic and prismatic
 //! joints, `package://` look-ups, and a typed error for every broken file.
 
+// the URDF's numbers as the file writes them (1.5708 for a right angle)
+#![allow(clippy::approx_constant)]
+
 use std::path::{Path, PathBuf};
 
 use mixcone_grasp::urdf::gripper_from_urdf;

@@ -4,16 +4,21 @@
 //! mixcone-grasp sample --object PATH [--scale S] [--points P] [--seed K] [--json]
 //! mixcone-grasp tree   --object PATH [--scale S] [--points P] [--seed K] [--eps E] [--json]
 //! mixcone-grasp metric --object PATH [--scale S] --contacts FILE [--mu M] [--json]
-//! mixcone-grasp fk     --gripper NAME|PATH --joints a,b,c,...|mid|random:SEED [--json]
-//! mixcone-grasp ik     --gripper NAME|PATH --targets FILE [--cells N] [--formulation ours|dai]
-//!                      [--backend bnb|oa] [--json] [--export FILE.cbf] [--object PATH [--scale S]]
-//!                      [--time-limit T] [--total-time-limit T] [--quiet]
-//! mixcone-grasp plan   [--object PATH] [--scale S] [--gripper NAME|PATH] [--points P] [--cells N]
-//!                      [--directions S] [--eps E] [--time-limit T] [--node-limit K] [--q-threshold Q]
-//!                      [--best K] [--seed K] [--out DIR] [--json]
-//! mixcone-grasp anneal [--object PATH] [--scale S] [--gripper NAME|PATH] [--points P] [--cells N]
-//!                      [--iterations K] [--walk-seed K] [--time-limit T] [--out DIR] [--json]
-//! mixcone-grasp batch  MANIFEST --shard i/n [--out FILE.jsonl] [--threads T]
+//! mixcone-grasp fk     --gripper NAME|PATH [--fingertips FILE] --joints a,b,c,...|mid|random:SEED [--json]
+//! mixcone-grasp ik     --gripper NAME|PATH [--fingertips FILE] --targets FILE [--cells N]
+//!                      [--formulation ours|dai] [--backend bnb|oa] [--json] [--export FILE.cbf]
+//!                      [--object PATH [--scale S]] [--time-limit T] [--total-time-limit T] [--quiet]
+//! mixcone-grasp plan   [--object PATH] [--scale S] [--gripper NAME|PATH [--fingertips FILE]]
+//!                      [--points P] [--cells N] [--directions S] [--eps E] [--time-limit 600]
+//!                      [--node-limit K] [--q-threshold Q] [--best K] [--seed K] [--out DIR] [--quiet] [--json]
+//! mixcone-grasp anneal [--object PATH] [--scale S] [--gripper NAME|PATH [--fingertips FILE]]
+//!                      [--points P] [--cells N] [--iterations K] [--walk-seed K] [--time-limit T]
+//!                      [--check-time-limit 600] [--out DIR] [--quiet] [--json]
+//! mixcone-grasp batch  MANIFEST --shard i/n [--out FILE.jsonl] [--threads T] [--job-time-limit 600] [--quiet]
+//! ```
+//! A URDF hand (`--gripper hand.urdf`) needs `--fingertips`, and finds its
+//! `package://` meshes through `--package-path DIR` (repeatable) and
+//! `ROS_PACKAGE_PATH` (`docs/hands.md`).
 //! ```
 //! Bad files or arguments: a one-line error and exit code 2. An `ik` that
 //! ends at its limits without a proof either way: `status` `limit`, exit code 1.
