@@ -185,8 +185,8 @@ pub struct AnnealResult {
     pub samples: SurfaceSamples,
     /// Where the contacts were.
     pub contacts: AnnealContacts,
-    /// The energy along the walk (current and lowest), about
-    /// [`HISTORY_POINTS`] points.
+    /// The energy along the walk (current and lowest), about 500 points:
+    /// one every `iterations / 500` steps, and every new lowest energy.
     pub history: Vec<AnnealPoint>,
 }
 
