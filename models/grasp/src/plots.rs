@@ -1,6 +1,7 @@
 //! Figures with `plotters`, each written as SVG and PNG side by side: the
 //! planner's convergence (certified incumbent and bound against BBNodes
-//! and against seconds), the annealing baseline's energy against steps, and
+//! and against seconds), the annealing baseline's Q1 and energy against
+//! steps, and
 //! grouped bars for the benches' tables. Axes carry values and names; the
 //! legend sits in a strip of its own above the charts, so it never covers
 //! a curve. Text is set in DejaVu Sans, shipped in `fonts/` with its
@@ -122,31 +123,53 @@ pub fn convergence(history: &[Progress], stem: &Path) -> Result<(), GraspError> 
     )
 }
 
-/// The annealing baseline's energy against steps: the current state's and
-/// the lowest so far (`stem.svg`, `stem.png`).
+/// The annealing baseline against steps: Q1 over the fixed directions
+/// (the current state's and the best of a state with every contact) and
+/// the energy (the current state's and the lowest), side by side
+/// (`stem.svg`, `stem.png`).
 pub fn anneal_energy(history: &[AnnealPoint], stem: &Path) -> Result<(), GraspError> {
     let of = |y: fn(&AnnealPoint) -> f64| -> Vec<(f64, f64)> {
         history.iter().map(|p| (p.step as f64, y(p))).collect()
     };
+    let grey = RGBColor(150, 150, 150);
+    let red = RGBColor(200, 30, 30);
     line_figure(
         stem,
-        "Simulated annealing: energy -(30 Q_VEW + 100 Q1) plus distance terms",
-        &[Panel {
-            x: "steps",
-            y: "energy",
-            curves: vec![
-                Curve {
-                    name: "current state",
-                    points: of(|p| p.energy),
-                    colour: RGBColor(150, 150, 150),
-                },
-                Curve {
-                    name: "lowest so far",
-                    points: of(|p| p.best_energy),
-                    colour: RGBColor(200, 30, 30),
-                },
-            ],
-        }],
+        "Simulated annealing: Q1 and energy -(30 Q_VEW + 100 Q1) + distance terms",
+        &[
+            Panel {
+                x: "steps",
+                y: "Q1 (fixed directions)",
+                curves: vec![
+                    Curve {
+                        name: "current state",
+                        points: of(|p| p.q1),
+                        colour: grey,
+                    },
+                    Curve {
+                        name: "best so far",
+                        points: of(|p| p.best_q1),
+                        colour: red,
+                    },
+                ],
+            },
+            Panel {
+                x: "steps",
+                y: "energy",
+                curves: vec![
+                    Curve {
+                        name: "current state",
+                        points: of(|p| p.energy),
+                        colour: grey,
+                    },
+                    Curve {
+                        name: "best so far",
+                        points: of(|p| p.best_energy),
+                        colour: red,
+                    },
+                ],
+            },
+        ],
     )
 }
 

@@ -515,6 +515,16 @@ fn anneal_prints_the_plan_keys_and_writes_its_files() {
     assert!(std::fs::read_to_string(format!("{out}/scene.obj"))
         .unwrap()
         .contains("\nf "));
+    // the walk's figure (Q1 and energy against steps), the views, the glb
+    let figure = std::fs::read_to_string(format!("{out}/anneal.svg")).unwrap();
+    assert!(figure.contains("steps") && figure.contains("energy"));
+    for png in ["anneal.png", "grasp.png"] {
+        assert_eq!(
+            &std::fs::read(format!("{out}/{png}")).unwrap()[1..4],
+            b"PNG"
+        );
+    }
+    gltf::import(format!("{out}/scene.glb")).expect("a valid glb");
     // a spent check budget checks nothing and claims nothing
     let v = json(&[
         "anneal",

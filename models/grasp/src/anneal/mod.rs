@@ -219,6 +219,8 @@ struct Touch {
 /// A state's evaluation.
 struct Evaluation {
     energy: f64,
+    /// Q1 over the fixed directions of the contacts (0 without every contact).
+    q1: f64,
     /// The contacts, when every fingertip touches (at distinct samples).
     touch: Option<Touch>,
     /// The closed hand's configuration (a warm start for the check).
@@ -296,6 +298,7 @@ impl Annealer<'_> {
             let distance: f64 = tips.iter().map(|p| self.distance_to_contacts(p)).sum();
             return Ok(Some(Evaluation {
                 energy: INCOMPLETE + 200.0 * missing + 1000.0 * distance,
+                q1: 0.0,
                 touch: None,
                 at,
             }));
@@ -329,6 +332,7 @@ impl Annealer<'_> {
         });
         Ok(Some(Evaluation {
             energy: -(30.0 * volume) - 100.0 * q1 + off,
+            q1,
             touch,
             at,
         }))
@@ -380,6 +384,7 @@ impl Annealer<'_> {
             .collect();
         Evaluation {
             energy: -(30.0 * volume) - 100.0 * q1 + off,
+            q1,
             touch: Some(Touch {
                 key,
                 samples: Vec::new(),
@@ -507,6 +512,11 @@ pub struct AnnealPoint {
     pub energy: f64,
     /// The lowest energy so far.
     pub best_energy: f64,
+    /// The current state's Q1 over the fixed directions (0 unless every
+    /// fingertip touches).
+    pub q1: f64,
+    /// The best such Q1 of a state with every fingertip in contact so far.
+    pub best_q1: f64,
 }
 
 /// Points kept in [`AnnealResult::history`] (about; one every
@@ -572,6 +582,8 @@ pub fn anneal_observed(
         current = a.evaluate(&x)?;
     }
     let mut energy = current.as_ref().map_or(f64::INFINITY, |c| c.energy);
+    let mut q1 = current.as_ref().map_or(0.0, |c| c.q1);
+    let mut best_q1 = q1;
     let mut best_energy = energy;
     let (mut steps, mut accepted, mut grasping_steps) = (0, 0, 0);
     let every = (options.iterations / HISTORY_POINTS).max(1);
@@ -580,6 +592,7 @@ pub fn anneal_observed(
         energy,
         touch: Some(touch),
         at,
+        ..
     }) = &current
     {
         candidates.offer(*energy, touch, at);
@@ -609,11 +622,13 @@ pub fn anneal_observed(
         if let Some(touch) = &e.touch {
             grasping_steps += 1;
             candidates.offer(e.energy, touch, &e.at);
+            best_q1 = best_q1.max(e.q1);
         }
         let lowest = best_energy;
         if accept(energy, e.energy, t, rng.uniform()) {
             x = y;
             energy = e.energy;
+            q1 = e.q1;
             accepted += 1;
             best_energy = best_energy.min(energy);
         }
@@ -622,6 +637,8 @@ pub fn anneal_observed(
                 step: steps,
                 energy,
                 best_energy,
+                q1,
+                best_q1,
             });
         }
         observer.step(steps, energy, best_energy);
