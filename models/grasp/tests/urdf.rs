@@ -409,3 +409,42 @@ fn the_reach_bounds_hold_for_sliding_joints() {
         }
     }
 }
+
+#[test]
+fn mangled_copies_of_the_barrett_description_never_panic() {
+    // truncations, and numbers made non-finite or huge, at many places:
+    // each is refused with a typed error, or (where the change is harmless)
+    // read; never a panic
+    let text = std::fs::read_to_string(bh282_path()).unwrap();
+    let tips = FingertipFile::load(hands().join("bh282.fingertips.json")).unwrap();
+    let path = bh282_path();
+    let read = |t: &str| gripper_from_urdf(t, &path, &tips, &PackagePath::default());
+    for k in 1..=60 {
+        let cut = text.len() * k / 61;
+        let cut = (0..=cut).rev().find(|&c| text.is_char_boundary(c)).unwrap();
+        assert!(
+            read(&text[..cut]).is_err(),
+            "a file cut at byte {cut} was read"
+        );
+    }
+    let numbers: Vec<usize> = text
+        .match_indices(|c: char| c.is_ascii_digit())
+        .map(|(i, _)| i)
+        .filter(|&i| i == 0 || !text.as_bytes()[i - 1].is_ascii_digit())
+        .collect();
+    for (n, &at) in numbers.iter().enumerate().step_by(7) {
+        for bad in ["nan", "inf", "-1e400", "1e308"] {
+            let mangled = format!("{}{bad}{}", &text[..at], &text[at + 1..]);
+            if let Ok(g) = read(&mangled) {
+                // whatever was read is a checked hand with finite numbers
+                let k = g.forward(&g.mid()).unwrap();
+                assert!(
+                    k.tip_points
+                        .iter()
+                        .all(|p| p.coords.iter().all(|x| x.is_finite())),
+                    "number {n} as {bad}"
+                );
+            }
+        }
+    }
+}
