@@ -6,4 +6,6 @@ cd "$(dirname "$0")/.."
 . scripts/setup.sh
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
+# the modelling layer with Clarabel alone builds without CMake (no HiGHS)
+cargo build -p mixcone --no-default-features --features clarabel --locked
 cargo test --workspace --locked

@@ -4,7 +4,6 @@
 use mixcone_api::{Backend, BackendError, SolveOptions, Status};
 use thiserror::Error;
 
-use crate::backends;
 use crate::check::CheckReport;
 use crate::encode::{EncodeError, EncodingOptions};
 use crate::error::{LowerError, ModelError};
@@ -85,14 +84,19 @@ impl Default for Registry {
     /// The default registry, in this order: Clarabel for LP and SOCP, HiGHS for
     /// MILP, outer approximation (HiGHS master, Clarabel subproblems) for
     /// MISOCP — the faster of our two algorithms on the CBLIB benchmark set
-    /// (`docs/results/cblib.md`) — then branch-and-bound over Clarabel.
+    /// (`docs/results/cblib.md`) — then branch-and-bound over Clarabel;
+    /// each as far as its Cargo features are on.
     fn default() -> Self {
         Registry {
             backends: vec![
-                backends::clarabel(),
-                backends::highs(),
-                backends::outer_approximation(),
-                backends::branch_and_bound(),
+                #[cfg(feature = "clarabel")]
+                crate::backends::clarabel(),
+                #[cfg(feature = "highs")]
+                crate::backends::highs(),
+                #[cfg(all(feature = "highs", feature = "clarabel"))]
+                crate::backends::outer_approximation(),
+                #[cfg(feature = "clarabel")]
+                crate::backends::branch_and_bound(),
             ],
         }
     }

@@ -153,15 +153,16 @@ impl LpRelaxation {
     /// gives no proof. An infeasible relaxation gives `(0, 0)`: no point exists
     /// for any encoding to cut.
     pub(crate) fn bounds(&mut self, index: usize) -> (f64, f64) {
-        use mixcone_api::{Backend, Sense, SolveOptions, Status};
+        use mixcone_api::{Sense, SolveOptions, Status};
         let mut out = [f64::NEG_INFINITY, f64::INFINITY];
+        let Some(lp) = crate::backends::linear_programs() else {
+            return (out[0], out[1]);
+        };
         for (k, sense) in [Sense::Minimize, Sense::Maximize].into_iter().enumerate() {
             self.form.objective.iter_mut().for_each(|c| *c = 0.0);
             self.form.objective[index] = 1.0;
             self.form.sense = sense;
-            let Ok(s) =
-                mixcone_highs::HighsBackend::default().solve(&self.form, &SolveOptions::default())
-            else {
+            let Ok(s) = lp.solve(&self.form, &SolveOptions::default()) else {
                 continue;
             };
             match (s.status, s.objective) {
