@@ -213,7 +213,7 @@ fn refine_axis(
     let mut moves = 0;
     while step > 1e-10 && moves < 5_000 {
         moves += 1;
-        let (u, v) = tangent_basis(&best);
+        let (u, v) = crate::rotation::perpendiculars(&best);
         let mut moved = false;
         for k in 0..16 {
             let a = std::f64::consts::TAU * k as f64 / 16.0;
@@ -231,16 +231,6 @@ fn refine_axis(
         }
     }
     (best_score, best)
-}
-
-fn tangent_basis(m: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    let helper = if m.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let u = m.cross(&helper).normalize();
-    (u, m.cross(&u))
 }
 
 /// eps'(X): the threshold of an internal KD-tree node's normal row

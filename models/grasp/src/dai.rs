@@ -181,12 +181,7 @@ fn translation_of(p: &crate::gripper::Pose) -> Vector3<f64> {
 
 /// A unit vector normal to `a`.
 fn normal_to(a: &Vector3<f64>) -> Vector3<f64> {
-    let other = if a.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    a.cross(&other).normalize()
+    crate::rotation::perpendiculars(a).0
 }
 
 impl DaiModel {

@@ -40,18 +40,6 @@ pub fn pose_variables(r_max: f64, reach: f64) -> [Variable; 6] {
     ]
 }
 
-/// Two unit vectors completing `a` to a right-handed orthonormal frame.
-fn across(a: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    let helper = if a.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let e1 = a.cross(&helper).normalize();
-    let e2 = a.cross(&e1);
-    (e1, e2)
-}
-
 /// The object's pose in the palm frame (`x_palm = R x_object + t`) for the
 /// six pose variables `x` around `centroid`.
 pub fn object_in_palm(x: &[f64], centroid: &Point3<f64>) -> (Rotation3<f64>, Vector3<f64>) {
@@ -61,7 +49,7 @@ pub fn object_in_palm(x: &[f64], centroid: &Point3<f64>) -> (Rotation3<f64>, Vec
         theta.sin() * phi.sin(),
         theta.cos(),
     );
-    let (e1, e2) = across(&a);
+    let (e1, e2) = crate::rotation::perpendiculars(&a);
     let palm_x = e1 * roll.cos() + e2 * roll.sin();
     let palm_y = a.cross(&palm_x);
     // the palm's axes in object coordinates are the columns of P

@@ -155,13 +155,7 @@ impl WrenchSpace {
         if self.mu == 0.0 {
             return vec![self.wrench(contact, &n)];
         }
-        let helper = if n.x.abs() < 0.9 {
-            nalgebra::Vector3::x()
-        } else {
-            nalgebra::Vector3::y()
-        };
-        let u = n.cross(&helper).normalize();
-        let v = n.cross(&u);
+        let (u, v) = crate::rotation::perpendiculars(&n);
         (0..m.max(3))
             .map(|k| {
                 let angle = std::f64::consts::TAU * k as f64 / m.max(3) as f64;

@@ -14,6 +14,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use crate::collision::finger_of_links;
 use crate::gripper::Shape;
 use crate::object::{from_parry, to_parry};
+use crate::rotation::perpendiculars;
 use crate::{Grasp, GraspError, Gripper, Object};
 
 /// A triangle.
@@ -109,27 +110,25 @@ impl Scene {
                 Translation3::from(c.point.coords),
                 rotation_to(&-c.inward_normal),
             );
-            parts.push(Part {
-                name: format!("contact {}", k + 1),
-                triangles: sphere_triangles(0.06 * size),
-                colour: [0.85, 0.05, 0.05, 1.0],
-                parent: None,
-                pose: at,
-            });
-            parts.push(Part {
-                name: format!("contact {} normal", k + 1),
-                triangles: arrow_triangles(size, 0.02 * size),
-                colour: [0.85, 0.05, 0.05, 1.0],
-                parent: None,
-                pose: at,
-            });
-            parts.push(Part {
-                name: format!("contact {} friction cone", k + 1),
-                triangles: cone_triangles(mu, 0.8 * size),
-                colour: [0.95, 0.80, 0.10, 0.35],
-                parent: None,
-                pose: at,
-            });
+            let red = [0.85, 0.05, 0.05, 1.0];
+            let markers = [
+                ("", sphere_triangles(0.06 * size), red),
+                (" normal", arrow_triangles(size, 0.02 * size), red),
+                (
+                    " friction cone",
+                    cone_triangles(mu, 0.8 * size),
+                    [0.95, 0.80, 0.10, 0.35],
+                ),
+            ];
+            for (what, triangles, colour) in markers {
+                parts.push(Part {
+                    name: format!("contact {}{what}", k + 1),
+                    triangles,
+                    colour,
+                    parent: None,
+                    pose: at,
+                });
+            }
         }
         Ok(Scene { parts })
     }
@@ -209,17 +208,6 @@ pub fn hull_triangles(points: &[Point3<f64>]) -> Vec<Triangle> {
         .iter()
         .map(|f| f.map(|i| from_parry(vs[i as usize])))
         .collect()
-}
-
-/// Two unit vectors that make a right-handed frame with the unit `axis`.
-fn perpendiculars(axis: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    let helper = if axis.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let u = axis.cross(&helper).normalize();
-    (u, axis.cross(&u))
 }
 
 /// The rotation taking z to the unit vector `to`.

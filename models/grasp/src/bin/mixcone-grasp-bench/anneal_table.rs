@@ -42,7 +42,7 @@ pub fn anneal_table(
     rule.push_str("---|");
     let mut t = format!(
         "# The planner against the annealing baseline (Figs. 7-8 of Liu et al.)\n\n\
-         Written by `mixcone-grasp-bench anneal {} {flag} --factor {factor} --iterations {iterations}` (release build). \
+         Written by `mixcone-grasp-bench anneal {} {flag} --factor {factor} --iterations {iterations}` (release build) on {}. \
          {scaled} The baseline is GraspIt's simulated annealing with auto-grasp \
          (`mixcone_grasp::anneal`) in two settings. `samples`: its contacts snap to the planner's \
          samples and its candidates pass the planner's kinematics check (the restricted space). \
@@ -53,6 +53,7 @@ pub fn anneal_table(
          1e-3) of a configuration that passes the exact acceptance (`GraspCheck`); `-`: no grasp \
          found. The last column is the plan's Q1 minus the best surface baseline's.\n\n{header}\n{rule}\n",
         plan_args.describe(),
+        crate::machine(),
         if longer {
             format!(" and for {factor} times it")
         } else {

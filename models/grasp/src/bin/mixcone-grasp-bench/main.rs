@@ -412,8 +412,9 @@ fn scale_table(
 ) -> Result<(), String> {
     let g = Gripper::named_or_file(gripper).map_err(|e| e.to_string())?;
     let mut t = format!(
-        "# One object scaled (Fig. 6 of Liu et al.)\n\nWritten by `mixcone-grasp-bench scale {} --object {object} --gripper {gripper} --size {size}` (release build). r_max at factor 1: {size} m.\n\n| factor | r_max m | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-        plan_args.describe()
+        "# One object scaled (Fig. 6 of Liu et al.)\n\nWritten by `mixcone-grasp-bench scale {} --object {object} --gripper {gripper} --size {size}` (release build) on {}. r_max at factor 1: {size} m. The figure `planner-scale.svg` (and `.png`) beside this file plots the total seconds against the factor.\n\n| factor | r_max m | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        plan_args.describe(),
+        machine()
     );
     let mut progress = rows_progress(factors.len());
     let mut seconds = Vec::new();
