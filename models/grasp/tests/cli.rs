@@ -760,3 +760,55 @@ fn batch_jobs_take_a_urdf_hand_relative_to_the_manifest() {
     assert_eq!(line["gripper"], "bhand", "{line}");
     assert!(line["status"].is_string(), "{line}");
 }
+
+#[test]
+fn plan_runs_with_the_urdf_hand_on_every_test_object() {
+    // small settings and a short limit: each plan ends with a status, and a
+    // grasp it reports passed the exact acceptance
+    let hand = bh282_args();
+    for name in [
+        "bunny.obj",
+        "cylinder.obj",
+        "duck_vhacd.obj",
+        "mug.obj",
+        "prism.obj",
+        "teddy2_VHACD_CHs.obj",
+        "torus.obj",
+    ] {
+        let object = object(name);
+        // the Barrett rows of Table III: r_max = 0.076 m
+        let r_max = mixcone_grasp::Object::load(&object, 1.0).unwrap().r_max;
+        let scale = format!("{}", 0.076 / r_max);
+        let mut args = vec![
+            "plan",
+            "--object",
+            &object,
+            "--scale",
+            &scale,
+            "--points",
+            "12",
+            "--cells",
+            "2",
+            "--time-limit",
+            "10",
+            "--quiet",
+            "--json",
+        ];
+        args.extend(hand.iter().map(String::as_str));
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{name}: {err}");
+        let v: Value = serde_json::from_str(&out).unwrap();
+        let status = v["status"].as_str().unwrap();
+        assert!(
+            ["optimal", "infeasible", "limit"].contains(&status),
+            "{name}: {status}"
+        );
+        if !v["q1"].is_null() {
+            assert!(v["q1"].as_f64().unwrap() > 0.0, "{name}");
+            assert!(
+                v["residuals"]["position"].as_f64().unwrap() <= 1e-5,
+                "{name}: {v}"
+            );
+        }
+    }
+}

@@ -74,7 +74,8 @@ pub fn anneal_table(
     let mut done = 0;
     let mut figure = Figure::default();
     for o in &set.objects {
-        for (g, gripper) in set.grippers.iter().zip(&grippers) {
+        for gripper in &grippers {
+            let g = &gripper.name;
             progress.update(done, || format!("{o} with {g}: plan, then the baselines"));
             done += 1;
             let object = object_at(o, set.size_for(gripper))?;

@@ -164,9 +164,15 @@ struct ObjectSet {
         default_value = "bunny.obj,cylinder.obj,duck_vhacd.obj,mug.obj,prism.obj,teddy2_VHACD_CHs.obj,torus.obj"
     )]
     objects: Vec<String>,
-    /// Grippers.
+    /// Grippers: built-in names, gripper files or URDF hands (`.urdf`).
     #[arg(long, value_delimiter = ',', default_value = "three-finger,barrett")]
     grippers: Vec<String>,
+    /// The fingertip files of the URDF hands among `--grippers`, in their order.
+    #[arg(long, value_delimiter = ',')]
+    fingertips: Vec<std::path::PathBuf>,
+    /// Folders of ROS packages for the URDF hands' `package://` meshes.
+    #[arg(long = "package-path")]
+    package_path: Vec<std::path::PathBuf>,
     /// Each object is scaled so that its r_max is this (metres).
     #[arg(long, default_value_t = 0.06)]
     size: f64,
@@ -209,11 +215,18 @@ impl ObjectSet {
         }
     }
 
-    /// The grippers by name.
+    /// The grippers, each URDF hand with the next of `--fingertips`.
     fn load_grippers(&self) -> Result<Vec<Gripper>, String> {
+        let packages = mixcone_grasp::PackagePath::with_environment(&self.package_path);
+        let mut tips = self.fingertips.iter();
         self.grippers
             .iter()
-            .map(|g| Gripper::named_or_file(g).map_err(|e| e.to_string()))
+            .map(|g| {
+                let urdf = g.to_ascii_lowercase().ends_with(".urdf");
+                let file = if urdf { tips.next() } else { None };
+                Gripper::from_source(g, file.map(|p| p.as_path()), &packages)
+                    .map_err(|e| e.to_string())
+            })
             .collect()
     }
 }
@@ -364,7 +377,8 @@ fn table3(plan_args: &PlanArgs, set: &ObjectSet, out: &str) -> Result<(), String
     let mut done = 0;
     let mut points: Vec<Vec<PlanPoint>> = vec![Vec::new(); grippers.len()];
     for o in &set.objects {
-        for (k, (g, gripper)) in set.grippers.iter().zip(&grippers).enumerate() {
+        for (k, gripper) in grippers.iter().enumerate() {
+            let g = &gripper.name;
             progress.update(done, || format!("planning {o} with {g}"));
             let object = object_at(o, set.size_for(gripper))?;
             let (row, point) = plan_row(&object, gripper, &plan_args.options())?;
@@ -378,10 +392,10 @@ fn table3(plan_args: &PlanArgs, set: &ObjectSet, out: &str) -> Result<(), String
     write_table(out, &t)?;
     let labels: Vec<String> = set.objects.iter().map(|o| short_name(o)).collect();
     let series = |f: fn(&PlanPoint) -> Option<f64>| -> Vec<(&str, Vec<Option<f64>>)> {
-        set.grippers
+        grippers
             .iter()
             .zip(&points)
-            .map(|(g, p)| (g.as_str(), p.iter().map(f).collect()))
+            .map(|(g, p)| (g.name.as_str(), p.iter().map(f).collect()))
             .collect()
     };
     mixcone_grasp::plots::bar_figure(
