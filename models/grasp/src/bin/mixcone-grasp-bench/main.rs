@@ -154,6 +154,13 @@ enum Command {
     },
 }
 
+/// The test objects of Table III.
+const DEFAULT_OBJECTS: &str =
+    "bunny.obj,cylinder.obj,duck_vhacd.obj,mug.obj,prism.obj,teddy2_VHACD_CHs.obj,torus.obj";
+
+/// The grippers of Table III.
+const DEFAULT_GRIPPERS: &str = "three-finger,barrett";
+
 /// The objects and grippers of the per-object benches.
 #[derive(clap::Args, Clone)]
 struct ObjectSet {
@@ -161,11 +168,11 @@ struct ObjectSet {
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "bunny.obj,cylinder.obj,duck_vhacd.obj,mug.obj,prism.obj,teddy2_VHACD_CHs.obj,torus.obj"
+        default_value = DEFAULT_OBJECTS
     )]
     objects: Vec<String>,
     /// Grippers: built-in names, gripper files or URDF hands (`.urdf`).
-    #[arg(long, value_delimiter = ',', default_value = "three-finger,barrett")]
+    #[arg(long, value_delimiter = ',', default_value = DEFAULT_GRIPPERS)]
     grippers: Vec<String>,
     /// The fingertip files of the URDF hands among `--grippers`, in their order.
     #[arg(long, value_delimiter = ',')]
@@ -192,8 +199,34 @@ impl ObjectSet {
         }
     }
 
-    /// The scale's flag and what it means, for a table's header.
+    /// The set's flags (the objects' and grippers' where not the default,
+    /// and the scale's) and what the scale means, for a table's header.
     fn describe(&self, grippers: &[Gripper]) -> (String, String) {
+        let (scale, meaning) = self.describe_scale(grippers);
+        let mut flags = String::new();
+        if self.objects.join(",") != DEFAULT_OBJECTS {
+            flags += &format!("--objects {} ", self.objects.join(","));
+        }
+        if self.grippers.join(",") != DEFAULT_GRIPPERS {
+            flags += &format!("--grippers {} ", self.grippers.join(","));
+        }
+        let paths = |v: &[std::path::PathBuf]| {
+            v.iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(",")
+        };
+        if !self.fingertips.is_empty() {
+            flags += &format!("--fingertips {} ", paths(&self.fingertips));
+        }
+        for p in &self.package_path {
+            flags += &format!("--package-path {} ", p.display());
+        }
+        (flags + &scale, meaning)
+    }
+
+    /// The scale's flag and what it means.
+    fn describe_scale(&self, grippers: &[Gripper]) -> (String, String) {
         match self.size_per_reach {
             None => (
                 format!("--size {}", self.size),
