@@ -237,7 +237,15 @@ fn bad_input_is_one_line_and_exit_code_2() {
 
 /// A targets file for the fingertips of `gripper` at `joints`, and the file's path.
 fn targets_at(gripper: &str, joints: &str, name: &str) -> String {
-    let fk = json(&["fk", "--gripper", gripper, "--joints", joints, "--json"]);
+    targets_of(&["--gripper", gripper], joints, name)
+}
+
+/// [`targets_at`] for a gripper given by its arguments (a URDF hand's too).
+fn targets_of(hand: &[&str], joints: &str, name: &str) -> String {
+    let mut args = vec!["fk"];
+    args.extend_from_slice(hand);
+    args.extend(["--joints", joints, "--json"]);
+    let fk = json(&args);
     let tips = fk["fingertips"].as_array().unwrap();
     let v = serde_json::json!({
         "points": tips.iter().map(|t| t["point"].clone()).collect::<Vec<_>>(),
@@ -699,22 +707,12 @@ fn plan_runs_with_the_urdf_barrett_hand_and_finds_the_built_in_hands_optimum() {
 #[test]
 fn ik_reaches_fk_targets_of_the_urdf_hand_through_its_micp_with_the_mimic_joints_coupled() {
     let hand = bh282_args();
-    let mut fk: Vec<&str> = vec!["fk"];
-    fk.extend(hand.iter().map(String::as_str));
-    fk.extend(["--joints", "0.9,0.6,1.1,0.8", "--json"]);
-    let tips = json(&fk);
-    let tips = tips["fingertips"].as_array().unwrap();
-    let targets = serde_json::json!({
-        "points": tips.iter().map(|t| t["point"].clone()).collect::<Vec<_>>(),
-        "inward_normals": tips.iter().map(|t| t["normal"].clone()).collect::<Vec<_>>(),
-    });
-    let path = temp("urdf-ik-targets.json");
-    std::fs::write(&path, targets.to_string()).unwrap();
+    let hand: Vec<&str> = hand.iter().map(String::as_str).collect();
+    let path = targets_of(&hand, "0.9,0.6,1.1,0.8", "urdf-ik-targets.json");
     // straight to the MICP: its grid interpolates the URDF's chains, the
     // distal joints following their proximal ones
     let mut args: Vec<&str> = vec!["ik"];
-    args.extend(hand.iter().map(String::as_str));
-    let path = path.display().to_string();
+    args.extend_from_slice(&hand);
     args.extend(["--targets", &path, "--cells", "4", "--no-local", "--json"]);
     let v = json(&args);
     assert_eq!(v["status"], "feasible", "{v}");
@@ -766,15 +764,7 @@ fn plan_runs_with_the_urdf_hand_on_every_test_object() {
     // small settings and a short limit: each plan ends with a status, and a
     // grasp it reports passed the exact acceptance
     let hand = bh282_args();
-    for name in [
-        "bunny.obj",
-        "cylinder.obj",
-        "duck_vhacd.obj",
-        "mug.obj",
-        "prism.obj",
-        "teddy2_VHACD_CHs.obj",
-        "torus.obj",
-    ] {
+    for name in mixcone_grasp::objects::NAMES {
         let object = object(name);
         // the Barrett rows of Table III: r_max = 0.076 m
         let r_max = mixcone_grasp::Object::load(&object, 1.0).unwrap().r_max;
