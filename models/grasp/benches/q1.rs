@@ -4,9 +4,8 @@
 //! `cargo bench -p mixcone-grasp --bench q1`
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use mixcone_grasp::{
-    objects, sample_surface, Contact, Object, Q1Options, SampleOptions, WrenchSpace,
-};
+use mixcone_grasp::objects;
+use mixcone_grasp::{sample_surface, Contact, Object, Q1Options, SampleOptions, WrenchSpace};
 
 /// Sets of `k` samples of the cylinder in force closure (certified), up to `count`.
 fn closure_sets(k: usize, count: usize) -> (WrenchSpace, Vec<Vec<Contact>>) {

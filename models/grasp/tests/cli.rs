@@ -24,7 +24,9 @@ fn json(args: &[&str]) -> Value {
 }
 
 fn object(name: &str) -> String {
-    mixcone_grasp::objects::path(name).display().to_string()
+    mixcone_grasp::object::catalogue::path(name)
+        .display()
+        .to_string()
 }
 
 fn temp(name: &str) -> std::path::PathBuf {
@@ -156,7 +158,7 @@ fn fk_prints_links_fingertips_joints_and_limits() {
     ]);
     assert_eq!(v["joints"], serde_json::json!([0.0, 0.5, 0.5, 0.5]));
     // a gripper file works like a built-in name
-    let file = mixcone_grasp::gripper::builtin_path("barrett");
+    let file = mixcone_grasp::hand::gripper::builtin_path("barrett");
     let w = json(&[
         "fk",
         "--gripper",
@@ -764,7 +766,7 @@ fn plan_runs_with_the_urdf_hand_on_every_test_object() {
     // small settings and a short limit: each plan ends with a status, and a
     // grasp it reports passed the exact acceptance
     let hand = bh282_args();
-    for name in mixcone_grasp::objects::NAMES {
+    for name in mixcone_grasp::object::catalogue::NAMES {
         let object = object(name);
         // the Barrett rows of Table III: r_max = 0.076 m
         let r_max = mixcone_grasp::Object::load(&object, 1.0).unwrap().r_max;

@@ -1,8 +1,9 @@
 //! Collision detection, the lazy rows of Eqs. 9-10, and the collision loop
 //! of `solve_node_ik` around them (small cases at N = 2).
 
-use mixcone_grasp::collision::{detect, CollisionRows, Pair};
-use mixcone_grasp::{Contact, Gripper, IkModel, IkOptions, Mesh, Object};
+use mixcone_grasp::hand::collision::{detect, Pair};
+use mixcone_grasp::ik::collision_rows::CollisionRows;
+use mixcone_grasp::{Contact, Gripper, IkModel, IkOptions, Mesh, NormalCone, Object, Sphere};
 use nalgebra::{Point3, Rotation3, Vector3};
 
 /// A cube of half side `h` centred at the origin, as an object.
@@ -81,7 +82,7 @@ fn each_pair_gets_its_binaries_once_and_rows_every_time() {
     };
     let b0 = binaries(&ik);
     let mut rows = CollisionRows::new(8);
-    let hit = mixcone_grasp::collision::Hit {
+    let hit = mixcone_grasp::hand::collision::Hit {
         pair: Pair::LinkObject {
             link: 0,
             shape: 0,
@@ -105,9 +106,10 @@ fn each_pair_gets_its_binaries_once_and_rows_every_time() {
 
 #[test]
 fn a_detected_penetration_is_removed_by_the_collision_rows() {
-    use mixcone_grasp::collision::{detect, random_free_configuration};
-    use mixcone_grasp::rng::SplitMix64;
-    use mixcone_grasp::{rotation, solve_grasp_ik};
+    use mixcone_grasp::hand::collision::{detect, random_free_configuration};
+    use mixcone_grasp::math::rng::SplitMix64;
+    use mixcone_grasp::math::rotation;
+    use mixcone_grasp::solve_grasp_ik;
     // two opposed fingers at N = 2: among reachable targets, the first whose
     // first MICP answer has the fingers colliding; the rows of that collision
     // must send them apart
@@ -205,8 +207,8 @@ fn a_collision_loop_that_cannot_move_its_answer_stops_unresolved() {
 /// whole check's first MICP does.
 #[test]
 fn a_refuting_check_stops_at_the_first_answer_and_still_proves_infeasibility() {
-    use mixcone_grasp::collision::detect;
-    use mixcone_grasp::rng::SplitMix64;
+    use mixcone_grasp::hand::collision::detect;
+    use mixcone_grasp::math::rng::SplitMix64;
     use mixcone_grasp::{solve_node_ik, FingerTarget};
     let g = Gripper::builtin("barrett").unwrap();
     let request = mixcone_grasp::IkRequest {
@@ -239,14 +241,26 @@ fn a_refuting_check_stops_at_the_first_answer_and_still_proves_infeasibility() {
             .iter()
             .map(|c| FingerTarget::Region {
                 spheres: if wide {
-                    vec![(c.point + random() * 0.02, 0.0025)]
+                    vec![Sphere {
+                        center: c.point + random() * 0.02,
+                        radius2: 0.0025,
+                    }]
                 } else {
-                    vec![(c.point + random() * 0.3, 0.0004)]
+                    vec![Sphere {
+                        center: c.point + random() * 0.3,
+                        radius2: 0.0004,
+                    }]
                 },
                 cones: if wide {
-                    vec![(c.inward_normal, 0.5)]
+                    vec![NormalCone {
+                        axis: c.inward_normal,
+                        eps: 0.5,
+                    }]
                 } else {
-                    vec![(random().normalize(), 0.05)]
+                    vec![NormalCone {
+                        axis: random().normalize(),
+                        eps: 0.05,
+                    }]
                 },
             })
             .collect();
@@ -274,13 +288,14 @@ fn a_refuting_check_stops_at_the_first_answer_and_still_proves_infeasibility() {
 /// The contacts of a free Barrett configuration (seed 2, found by search),
 /// on an object turned and shifted at random.
 fn barrett_contacts(g: &Gripper) -> Vec<Contact> {
-    use mixcone_grasp::collision::random_free_configuration;
-    use mixcone_grasp::rng::SplitMix64;
+    use mixcone_grasp::hand::collision::random_free_configuration;
+    use mixcone_grasp::math::rng::SplitMix64;
     let seed = 2;
     let q = random_free_configuration(g, seed, 1000).unwrap();
     let k = g.forward(&q).unwrap();
     let mut rng = SplitMix64::new(seed);
-    let r = mixcone_grasp::rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
+    let r =
+        mixcone_grasp::math::rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
     let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
     k.contacts_on_object(&r, &t)
 }
@@ -290,8 +305,14 @@ fn wide_regions(contacts: &[Contact]) -> Vec<mixcone_grasp::FingerTarget> {
     contacts
         .iter()
         .map(|c| mixcone_grasp::FingerTarget::Region {
-            spheres: vec![(c.point, 0.0025)],
-            cones: vec![(c.inward_normal, 0.5)],
+            spheres: vec![Sphere {
+                center: c.point,
+                radius2: 0.0025,
+            }],
+            cones: vec![NormalCone {
+                axis: c.inward_normal,
+                eps: 0.5,
+            }],
         })
         .collect()
 }

@@ -2,9 +2,10 @@
 //! agreement with ours on feasibility at small N (reachable targets are
 //! feasible for both, targets beyond reach infeasible for both).
 
-use mixcone_grasp::collision::random_free_configuration;
-use mixcone_grasp::rng::SplitMix64;
-use mixcone_grasp::{rotation, Contact, DaiModel, Gripper, IkModel, IkOptions};
+use mixcone_grasp::hand::collision::random_free_configuration;
+use mixcone_grasp::math::rng::SplitMix64;
+use mixcone_grasp::math::rotation;
+use mixcone_grasp::{Contact, DaiModel, Gripper, IkModel, IkOptions};
 use nalgebra::Vector3;
 
 fn two_finger() -> Gripper {

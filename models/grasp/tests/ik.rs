@@ -2,8 +2,9 @@
 //! are found feasible and reconstructed close to the targets; targets wider
 //! than the gripper's span are proven infeasible.
 
-use mixcone_grasp::rng::SplitMix64;
-use mixcone_grasp::{rotation, solve_ik, Contact, Gripper, IkModel, IkOptions};
+use mixcone_grasp::math::rng::SplitMix64;
+use mixcone_grasp::math::rotation;
+use mixcone_grasp::{solve_ik, Contact, Gripper, IkModel, IkOptions};
 use nalgebra::Vector3;
 
 /// Targets in object coordinates from a random configuration and object pose.
@@ -100,7 +101,7 @@ fn targets_wider_than_the_gripper_are_infeasible() {
 
 #[test]
 fn a_region_around_reachable_targets_is_feasible_and_one_around_far_targets_is_not() {
-    use mixcone_grasp::{eps_prime, node_feasible, FingerTarget};
+    use mixcone_grasp::{eps_prime, node_feasible, FingerTarget, NormalCone, Sphere};
     let g = Gripper::builtin("three-finger").unwrap();
     let opts = IkOptions {
         cells: 2,
@@ -111,10 +112,19 @@ fn a_region_around_reachable_targets_is_feasible_and_one_around_far_targets_is_n
         ts.iter()
             .map(|c| FingerTarget::Region {
                 spheres: vec![
-                    (c.point, 1e-4),
-                    (c.point + Vector3::new(0.01, 0.0, 0.0), 0.04),
+                    Sphere {
+                        center: c.point,
+                        radius2: 1e-4,
+                    },
+                    Sphere {
+                        center: c.point + Vector3::new(0.01, 0.0, 0.0),
+                        radius2: 0.04,
+                    },
                 ],
-                cones: vec![(c.inward_normal, eps_prime(0.02, 0.05))],
+                cones: vec![NormalCone {
+                    axis: c.inward_normal,
+                    eps: eps_prime(0.02, 0.05),
+                }],
             })
             .collect()
     };
@@ -130,8 +140,14 @@ fn a_region_around_reachable_targets_is_feasible_and_one_around_far_targets_is_n
     let tight: Vec<FingerTarget> = ts
         .iter()
         .map(|c| FingerTarget::Region {
-            spheres: vec![(c.point, 1e-4)],
-            cones: vec![(c.inward_normal, 0.05)],
+            spheres: vec![Sphere {
+                center: c.point,
+                radius2: 1e-4,
+            }],
+            cones: vec![NormalCone {
+                axis: c.inward_normal,
+                eps: 0.05,
+            }],
         })
         .collect();
     assert!(node_feasible(&g, &tight, &opts).unwrap().is_none());

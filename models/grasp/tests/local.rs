@@ -2,11 +2,10 @@
 //! random object pose are met exactly; a found answer always meets every
 //! exact constraint; far targets are never claimed.
 
-use mixcone_grasp::collision::random_free_configuration;
-use mixcone_grasp::rng::SplitMix64;
-use mixcone_grasp::{
-    rotation, solve_local, Contact, FingerTarget, Gripper, LocalOptions, LocalStart,
-};
+use mixcone_grasp::hand::collision::random_free_configuration;
+use mixcone_grasp::math::rng::SplitMix64;
+use mixcone_grasp::math::rotation;
+use mixcone_grasp::{solve_local, Configuration, Contact, FingerTarget, Gripper, LocalOptions};
 use nalgebra::Vector3;
 
 fn targets(g: &Gripper, seed: u64) -> Vec<FingerTarget> {
@@ -71,7 +70,7 @@ fn a_warm_start_at_the_answer_is_kept() {
             })
         })
         .collect();
-    let warm = LocalStart {
+    let warm = Configuration {
         joints: q.clone(),
         rotation: nalgebra::Rotation3::identity(),
         translation: Vector3::zeros(),

@@ -2,7 +2,7 @@
 //! never rises above any direction's support, is monotone under adding
 //! contacts, and is 0 exactly without force closure.
 
-use mixcone_grasp::directions::wrench_directions;
+use mixcone_grasp::math::directions::wrench_directions;
 use mixcone_grasp::metric::{Q1Bracket, Q1Options};
 use mixcone_grasp::{Contact, WrenchSpace};
 use nalgebra::{Point3, Vector3};

@@ -12,7 +12,7 @@ use mixcone_grasp::{
 };
 
 fn small_case() -> (Object, Gripper, PlanOptions) {
-    let object = Object::load(mixcone_grasp::objects::path("prism.obj"), 1.0).unwrap();
+    let object = Object::load(mixcone_grasp::object::catalogue::path("prism.obj"), 1.0).unwrap();
     let gripper = Gripper::builtin("three-finger").unwrap();
     let options = PlanOptions {
         points: 12,
@@ -168,7 +168,7 @@ fn optimum_equals_brute_force(symmetry: bool) {
 
 #[test]
 fn an_object_far_larger_than_the_gripper_is_infeasible() {
-    let object = Object::load(mixcone_grasp::objects::path("prism.obj"), 20.0).unwrap();
+    let object = Object::load(mixcone_grasp::object::catalogue::path("prism.obj"), 20.0).unwrap();
     let gripper = Gripper::builtin("three-finger").unwrap();
     let options = PlanOptions {
         points: 12,
@@ -193,7 +193,7 @@ fn an_object_far_larger_than_the_gripper_is_infeasible() {
 /// report one of Q1 0 as optimal.
 #[test]
 fn without_force_closure_there_is_no_grasp() {
-    let object = mixcone_grasp::objects::embedded(1.0).unwrap();
+    let object = mixcone_grasp::object::catalogue::embedded(1.0).unwrap();
     let gripper = Gripper::builtin("three-finger").unwrap();
     let options = PlanOptions {
         points: 12,
@@ -411,7 +411,7 @@ fn exact_bounds_the_seed_and_fewer_refutations_change_the_work_not_the_optimum()
 /// nothing at all.
 #[test]
 fn the_pair_reach_changes_the_checks_not_the_proof() {
-    let object = Object::load(mixcone_grasp::objects::path("prism.obj"), 1.0).unwrap();
+    let object = Object::load(mixcone_grasp::object::catalogue::path("prism.obj"), 1.0).unwrap();
     let barrett = Gripper::builtin("barrett").unwrap();
     let options = PlanOptions {
         points: 8,
@@ -471,7 +471,7 @@ fn the_joint_reach_changes_the_solves_not_the_proof() {
         joint_reach: false,
         ..options.clone()
     };
-    let small = Object::load(mixcone_grasp::objects::path("prism.obj"), 1.0).unwrap();
+    let small = Object::load(mixcone_grasp::object::catalogue::path("prism.obj"), 1.0).unwrap();
     let with = plan(&small, &barrett, &options, &mut ()).unwrap();
     let without = plan(&small, &barrett, &without_joint, &mut ()).unwrap();
     assert_eq!(with.status, PlanStatus::Infeasible);
@@ -561,7 +561,7 @@ fn the_optimum_does_not_depend_on_the_heuristics() {
 #[test]
 fn annealing_on_the_surface_reports_real_grasps() {
     let (object, gripper, options) = small_case();
-    let surface = mixcone_grasp::surface::Surface::new(&object.mesh).unwrap();
+    let surface = mixcone_grasp::object::surface::Surface::new(&object.mesh).unwrap();
     let mut found = 0;
     for walk_seed in 0..3 {
         let a = anneal(

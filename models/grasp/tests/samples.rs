@@ -1,8 +1,9 @@
 //! Objects and surface samples: centroid and r_max, samples on the surface
 //! with unit outward normals, exact count, determinism, Poisson spacing.
 
-use mixcone_grasp::sampling::min_pairwise_distance;
-use mixcone_grasp::{objects, sample_surface, Mesh, Object, PartSource, SampleOptions};
+use mixcone_grasp::object::sampling::min_pairwise_distance;
+use mixcone_grasp::objects;
+use mixcone_grasp::{sample_surface, Mesh, Object, PartSource, SampleOptions};
 use nalgebra::{Point3, Vector3};
 
 fn load(name: &str, scale: f64) -> Object {

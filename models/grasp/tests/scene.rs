@@ -5,7 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
-use mixcone_grasp::scene::{gltf::to_glb, views, Scene};
+use mixcone_grasp::report::scene::gltf::to_glb;
+use mixcone_grasp::report::scene::{views, Scene};
 use mixcone_grasp::{
     Acceptance, Grasp, GraspCheck, Gripper, IkAnswer, Object, PackagePath, Q1Bracket,
 };
@@ -96,7 +97,7 @@ fn world(document: &gltf::Document) -> Vec<(String, Isometry3<f64>, bool)> {
 
 #[test]
 fn the_glb_loads_in_a_real_loader_with_every_link_where_forward_kinematics_puts_it() {
-    let object = mixcone_grasp::objects::embedded(1.0).unwrap();
+    let object = mixcone_grasp::object::catalogue::embedded(1.0).unwrap();
     for gripper in [Gripper::builtin("three-finger").unwrap(), bh282()] {
         let q = gripper.mid();
         let grasp = grasp_at(&gripper, &q, &object);
@@ -163,7 +164,7 @@ fn the_glb_loads_in_a_real_loader_with_every_link_where_forward_kinematics_puts_
 
 #[test]
 fn the_views_and_figures_are_pngs_of_their_size() {
-    let object = mixcone_grasp::objects::embedded(1.0).unwrap();
+    let object = mixcone_grasp::object::catalogue::embedded(1.0).unwrap();
     let gripper = bh282();
     let grasp = grasp_at(&gripper, &gripper.mid(), &object);
     let path = temp("views.png");
@@ -194,7 +195,7 @@ fn the_views_and_figures_are_pngs_of_their_size() {
         },
     ];
     let stem = temp("convergence");
-    mixcone_grasp::plots::convergence(&history, &stem).unwrap();
+    mixcone_grasp::report::plots::convergence(&history, &stem).unwrap();
     let svg = std::fs::read_to_string(stem.with_extension("svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("BBNodes") && svg.contains("seconds"));
     assert!(svg.contains("incumbent") && svg.contains("bound"));
@@ -202,5 +203,5 @@ fn the_views_and_figures_are_pngs_of_their_size() {
     assert_eq!(&png[1..4], b"PNG");
     // a figure into a folder that does not exist is an error, not a panic
     let nowhere = Path::new("/nonexistent-mixcone/convergence");
-    assert!(mixcone_grasp::plots::convergence(&history, nowhere).is_err());
+    assert!(mixcone_grasp::report::plots::convergence(&history, nowhere).is_err());
 }

@@ -1,9 +1,10 @@
 //! KD-tree structure, bounding spheres (against an exact method on small
 //! nodes), normal cones (containment, against a dense search) and eps'.
 
-use mixcone_grasp::directions::sphere_directions;
+use mixcone_grasp::math::directions::sphere_directions;
+use mixcone_grasp::objects;
 use mixcone_grasp::{
-    bounding_sphere, eps_prime, normal_cone, objects, sample_surface, KdTree, NodeBounds, Object,
+    bounding_sphere, eps_prime, normal_cone, sample_surface, KdTree, NodeBounds, Object,
     SampleOptions,
 };
 use nalgebra::{Matrix3, Point3, Vector3};

@@ -7,7 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
-use mixcone_grasp::urdf::gripper_from_urdf;
+use mixcone_grasp::hand::urdf::gripper_from_urdf;
 use mixcone_grasp::{load_urdf, FingertipFile, GraspError, Gripper, PackagePath};
 
 fn hands() -> PathBuf {

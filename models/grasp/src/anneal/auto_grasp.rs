@@ -7,8 +7,10 @@
 
 use nalgebra::{Point3, Rotation3, Vector3};
 
-use crate::collision::LinkShapes;
-use crate::{GraspError, Gripper, Object};
+use crate::error::GraspError;
+use crate::hand::collision::LinkShapes;
+use crate::hand::gripper::Gripper;
+use crate::object::Object;
 
 /// Steps along each finger's closing path before bisection.
 const STEPS: usize = 24;

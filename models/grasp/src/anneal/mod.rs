@@ -40,7 +40,7 @@
 //!   ([`SURFACE_CONTACT_EPS`]; the angle is still reported in the
 //!   residuals). It is the looser of the two baselines.
 //! - Both settings, like the planner, rank and report by the certified Q1
-//!   ([`crate::WrenchSpace::q1_certified`]) and report only configurations
+//!   ([`crate::metric::WrenchSpace::q1_certified`]) and report only configurations
 //!   that pass [`GraspCheck::of`].
 
 pub mod auto_grasp;
@@ -53,19 +53,25 @@ use std::time::Instant;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
-use crate::collision::LinkShapes;
-use crate::directions::Wrench;
-use crate::ik::FingerTarget;
-use crate::ik_solve::{solve_node_ik, IkRequest};
-use crate::local::{solve_local, LocalStart};
-use crate::metric::search_directions;
-use crate::rng::SplitMix64;
-use crate::surface::Surface;
-use crate::{
-    sample_surface, Acceptance, Contact, ContactRegion, Grasp, GraspCheck, GraspError, Gripper,
-    IkAnswer, IkOptions, JointReach, JointReachOptions, LocalOptions, MicpAlgorithm, Object,
-    PairReach, PlanOptions, Q1Bracket, Q1Options, SampleOptions, SurfaceSamples, WrenchSpace,
-};
+use crate::error::GraspError;
+use crate::hand::collision::LinkShapes;
+use crate::hand::configuration::Configuration;
+use crate::hand::gripper::Gripper;
+use crate::ik::local::{solve_local, LocalOptions};
+use crate::ik::model::{IkAnswer, IkOptions, MicpAlgorithm};
+use crate::ik::pipeline::{solve_node_ik, IkRequest};
+use crate::ik::target::FingerTarget;
+use crate::ik::verify::{Acceptance, GraspCheck};
+use crate::math::directions::Wrench;
+use crate::math::rng::SplitMix64;
+use crate::metric::{search_directions, Q1Bracket, Q1Options, WrenchSpace};
+use crate::object::contact::Contact;
+use crate::object::sampling::{sample_surface, SampleOptions, SurfaceSamples};
+use crate::object::surface::Surface;
+use crate::object::Object;
+use crate::planner::{Grasp, PlanOptions};
+use crate::reach::joint::{ContactRegion, JointReach, JointReachOptions};
+use crate::reach::pair::PairReach;
 use auto_grasp::{close, closing_motions, Closing};
 use schedule::{accept, neighbour, temperature, Variable};
 
@@ -354,7 +360,7 @@ impl Annealer<'_> {
         &self,
         surface: &Surface,
         tips: &[Point3<f64>],
-        kin: &crate::Kinematics,
+        kin: &crate::hand::gripper::Kinematics,
         r: &nalgebra::Rotation3<f64>,
         at: IkAnswer,
     ) -> Evaluation {
@@ -475,7 +481,7 @@ fn check_options(options: &AnnealOptions, gripper: &Gripper) -> Result<(), Grasp
 ///
 /// ```no_run
 /// use mixcone_grasp::{anneal, AnnealOptions, Gripper, PlanOptions};
-/// let object = mixcone_grasp::objects::embedded(1.0).unwrap();
+/// let object = mixcone_grasp::object::catalogue::embedded(1.0).unwrap();
 /// let gripper = Gripper::builtin("three-finger").unwrap();
 /// let plan = PlanOptions { points: 12, cells: 2, ..Default::default() };
 /// let options = AnnealOptions { iterations: 2000, ..AnnealOptions::matching(&plan) };
@@ -759,7 +765,7 @@ fn check_candidates(
         if reach.as_ref().is_some_and(|r| !r.admits(&contacts))
             || joint.as_ref().is_some_and(|j| !j.admits(&regions))
         {
-            // no exact configuration reaches them (crate::reach, crate::joint_reach)
+            // no exact configuration reaches them (crate::reach::pair, crate::reach::joint)
             checked += 1;
             continue;
         }
@@ -836,7 +842,7 @@ fn settle_surface_candidates(
         }
         checked += 1;
         let targets: Vec<FingerTarget> = contacts.iter().map(|&c| FingerTarget::Point(c)).collect();
-        let start = LocalStart {
+        let start = Configuration {
             joints: at.joints.clone(),
             rotation: at.rotation,
             translation: at.translation,

@@ -5,7 +5,7 @@
 //! until in range (circular variables wrap); a worse state accepted with
 //! probability `exp((E_old - E_new) 1e-6 / T)`.
 
-use crate::rng::SplitMix64;
+use crate::math::rng::SplitMix64;
 
 const T0: f64 = 1e6;
 const COOLING: f64 = 7.0;

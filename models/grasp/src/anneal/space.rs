@@ -49,7 +49,7 @@ pub fn object_in_palm(x: &[f64], centroid: &Point3<f64>) -> (Rotation3<f64>, Vec
         theta.sin() * phi.sin(),
         theta.cos(),
     );
-    let (e1, e2) = crate::rotation::perpendiculars(&a);
+    let (e1, e2) = crate::math::rotation::perpendiculars(&a);
     let palm_x = e1 * roll.cos() + e2 * roll.sin();
     let palm_y = a.cross(&palm_x);
     // the palm's axes in object coordinates are the columns of P

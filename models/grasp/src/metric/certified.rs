@@ -27,8 +27,9 @@ use serde::{Deserialize, Serialize};
 
 use super::hull::{hull, Hull};
 use super::polytope::{Degenerate, Polytope};
-use super::{Contact, WrenchSpace};
-use crate::directions::Wrench;
+use super::WrenchSpace;
+use crate::math::directions::Wrench;
+use crate::object::contact::Contact;
 
 /// A certified bracket of Q1.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -155,7 +156,7 @@ impl WrenchSpace {
         if self.mu == 0.0 {
             return vec![self.wrench(contact, &n)];
         }
-        let (u, v) = crate::rotation::perpendiculars(&n);
+        let (u, v) = crate::math::rotation::perpendiculars(&n);
         (0..m.max(3))
             .map(|k| {
                 let angle = std::f64::consts::TAU * k as f64 / m.max(3) as f64;
@@ -320,7 +321,7 @@ impl WrenchSpace {
             }
         }
         if !bracket.upper.is_finite() {
-            bracket.upper = self.q1_on(contacts, &crate::directions::wrench_directions(64));
+            bracket.upper = self.q1_on(contacts, &crate::math::directions::wrench_directions(64));
         }
         bracket
     }
@@ -356,7 +357,7 @@ mod tests {
     use super::*;
     use nalgebra::{Point3, Vector3};
 
-    fn random_contact(rng: &mut crate::rng::SplitMix64) -> Contact {
+    fn random_contact(rng: &mut crate::math::rng::SplitMix64) -> Contact {
         let p = Vector3::new(rng.normal(), rng.normal(), rng.normal()).normalize();
         let n = (-p + 0.3 * Vector3::new(rng.normal(), rng.normal(), rng.normal())).normalize();
         Contact {
@@ -379,7 +380,7 @@ mod tests {
 
     #[test]
     fn support_points_are_in_their_disc() {
-        let mut rng = crate::rng::SplitMix64::new(11);
+        let mut rng = crate::math::rng::SplitMix64::new(11);
         let ws = WrenchSpace::new(Point3::new(0.05, -0.02, 0.0), 1.0, 0.97).unwrap();
         for _ in 0..2000 {
             let c = random_contact(&mut rng);
@@ -413,7 +414,7 @@ mod tests {
 
     #[test]
     fn the_bracket_is_ordered_on_random_sets() {
-        let mut rng = crate::rng::SplitMix64::new(3);
+        let mut rng = crate::math::rng::SplitMix64::new(3);
         for trial in 0..60 {
             let ws = WrenchSpace::new(
                 Point3::new(0.05, -0.02, 0.0),

@@ -16,7 +16,7 @@ use std::collections::HashMap;
 
 use nalgebra::SymmetricEigen;
 
-use crate::directions::Wrench;
+use crate::math::directions::Wrench;
 
 /// The hull of a point set, seen from the origin.
 #[derive(Clone, Debug, PartialEq)]
@@ -203,7 +203,7 @@ mod random_tests {
 
     #[test]
     fn every_facet_of_a_random_hull_supports_every_point() {
-        let mut rng = crate::rng::SplitMix64::new(7);
+        let mut rng = crate::math::rng::SplitMix64::new(7);
         for _ in 0..10 {
             let points: Vec<Wrench> = (0..30)
                 .map(|_| Wrench::from_fn(|_, _| rng.normal()))

@@ -23,18 +23,10 @@ mod polytope;
 
 pub use certified::{Q1Bracket, Q1Options, DEFAULT_Q1_TOLERANCE};
 
-use crate::directions::{wrench_directions, Wrench};
-use crate::rng::SplitMix64;
-use crate::GraspError;
-
-/// A contact: a point on the object and the unit normal pointing into it.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Contact {
-    /// The contact point.
-    pub point: Point3<f64>,
-    /// The unit normal pointing into the object.
-    pub inward_normal: Vector3<f64>,
-}
+use crate::error::GraspError;
+use crate::math::directions::{wrench_directions, Wrench};
+use crate::math::rng::SplitMix64;
+use crate::object::contact::Contact;
 
 /// The metric's parameters.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

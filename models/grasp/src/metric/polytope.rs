@@ -29,7 +29,7 @@ use std::collections::{BinaryHeap, HashMap};
 use std::hash::{BuildHasherDefault, Hasher};
 
 use super::hull::Simplex;
-use crate::directions::Wrench;
+use crate::math::directions::Wrench;
 
 /// A new facet whose vertices are this close to spanning less than a
 /// hyperplane (relative to their spread) is refused as degenerate.
@@ -612,7 +612,7 @@ mod tests {
     /// nearest distance.
     #[test]
     fn growing_agrees_with_a_hull_of_all_the_points() {
-        let mut rng = crate::rng::SplitMix64::new(5);
+        let mut rng = crate::math::rng::SplitMix64::new(5);
         for _ in 0..10 {
             let all: Vec<Wrench> = (0..40)
                 .map(|_| Wrench::from_fn(|_, _| rng.normal()))

@@ -10,8 +10,8 @@
 //!
 //! Every check first tests the reach tests, which prove infeasibility
 //! without a solve: a leaf's tuple against the pairwise reach
-//! (`crate::reach`), and any BBNode's targets against the joint reach of
-//! all fingertips (`joint.rs`, `crate::joint_reach`).
+//! (`crate::reach::pair`), and any BBNode's targets against the joint reach of
+//! all fingertips (`joint.rs`, `crate::reach::joint`).
 //!
 //! A leaf gets the whole check (local solve, MICP, collision loop). An
 //! internal BBNode only serves to cut, so unless
@@ -52,9 +52,9 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::ik::{FingerTarget, AUTO_BNB_MAX_CELLS};
-use crate::ik_solve::{solve_node_ik, IkOutcome};
-use crate::{IkAnswer, MicpAlgorithm};
+use crate::ik::model::{IkAnswer, MicpAlgorithm, AUTO_BNB_MAX_CELLS};
+use crate::ik::pipeline::{solve_node_ik, IkOutcome};
+use crate::ik::target::FingerTarget;
 
 use super::Search;
 

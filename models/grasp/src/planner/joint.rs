@@ -1,4 +1,4 @@
-//! The joint reach of all fingertips in the search ([`crate::joint_reach`]):
+//! The joint reach of all fingertips in the search ([`crate::reach::joint`]):
 //! a verdict per leaf tuple, memoised, computed ahead in parallel batches
 //! for the leaves the best-first search reaches next.
 //!
@@ -8,8 +8,8 @@
 
 use rayon::prelude::*;
 
-use crate::ik::FingerTarget;
-use crate::ContactRegion;
+use crate::ik::target::FingerTarget;
+use crate::reach::joint::ContactRegion;
 
 use super::Search;
 
@@ -122,12 +122,12 @@ fn region_of(target: &FingerTarget, eps: f64) -> ContactRegion {
         FingerTarget::Region { spheres, cones } => {
             let (centre, radius2) = spheres
                 .iter()
-                .copied()
+                .map(|s| (s.center, s.radius2))
                 .min_by(|a, b| a.1.total_cmp(&b.1))
                 .unwrap_or((nalgebra::Point3::origin(), f64::INFINITY));
             let (axis, eps_prime) = cones
                 .iter()
-                .copied()
+                .map(|c| (c.axis, c.eps))
                 .min_by(|a, b| a.1.total_cmp(&b.1))
                 .unwrap_or((nalgebra::Vector3::z(), 4.0));
             ContactRegion::ball(centre, radius2, axis, eps_prime)

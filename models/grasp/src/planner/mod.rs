@@ -45,13 +45,20 @@ use std::time::Instant;
 use nalgebra::{Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::ik_solve::{IkOutcome, IkRequest};
-use crate::metric::search_directions;
-use crate::{
-    sample_surface, Acceptance, Contact, GraspCheck, GraspError, Gripper, IkAnswer, IkOptions,
-    JointReach, JointReachOptions, KdTree, LocalOptions, MicpAlgorithm, NodeBounds, Object,
-    PairReach, Q1Bracket, Q1Options, SampleOptions, SampleReach, SurfaceSamples, WrenchSpace,
-};
+use crate::error::GraspError;
+use crate::hand::gripper::Gripper;
+use crate::ik::local::LocalOptions;
+use crate::ik::model::{IkAnswer, IkOptions, MicpAlgorithm};
+use crate::ik::pipeline::{IkOutcome, IkRequest};
+use crate::ik::verify::{Acceptance, GraspCheck};
+use crate::metric::{search_directions, Q1Bracket, Q1Options, WrenchSpace};
+use crate::object::contact::Contact;
+use crate::object::sampling::{sample_surface, SampleOptions, SurfaceSamples};
+use crate::object::Object;
+use crate::reach::joint::{JointReach, JointReachOptions};
+use crate::reach::pair::{PairReach, SampleReach};
+use crate::tree::kdtree::KdTree;
+use crate::tree::node_bounds::NodeBounds;
 
 /// The planner's options; the defaults are the paper's (P = 100, N = 8, S = 8, eps = 0.05, Q1).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -138,7 +145,7 @@ pub struct PlanOptions {
     /// applied checks, so the plan is the same for every thread count.
     pub refute_min_tuples: usize,
     /// Test every leaf tuple against the gripper's pairwise reach first
-    /// ([`crate::reach`]): a necessary condition of the exact kinematics on
+    /// ([`crate::reach::pair`]): a necessary condition of the exact kinematics on
     /// each pair of contacts (their distance and the angles of their
     /// normals), which refuses a tuple without an MICP. With the tuple list,
     /// BBNode bounds count refused tuples out. It refuses no exact grasp,
@@ -147,11 +154,11 @@ pub struct PlanOptions {
     /// 3-finger gripper's), so there it changes nothing.
     pub pair_reach: bool,
     /// Joint grid cells per pair of fingers of the pairwise reach
-    /// ([`crate::ReachOptions::cells`]); fewer build faster and refuse less.
+    /// ([`crate::reach::pair::ReachOptions::cells`]); fewer build faster and refuse less.
     pub reach_cells: usize,
     /// Test every BBNode's contact regions (points at leaves, bounding
     /// spheres and normal cones above) against the joint reach of all
-    /// fingertips first ([`crate::joint_reach`]): every pair's distance and
+    /// fingertips first ([`crate::reach::joint`]): every pair's distance and
     /// normal angles at the same joint values, by bisection of the joint
     /// box. A necessary condition of the exact kinematics; a BBNode it
     /// refuses is infeasible without an MICP.
@@ -166,8 +173,8 @@ impl Default for PlanOptions {
             cells: 8,
             directions: 8,
             eps: 0.05,
-            mu: crate::DEFAULT_MU,
-            metric_directions: crate::DEFAULT_DIRECTIONS,
+            mu: crate::metric::DEFAULT_MU,
+            metric_directions: crate::metric::DEFAULT_DIRECTIONS,
             time_limit: None,
             node_limit: None,
             q_threshold: None,
@@ -184,7 +191,7 @@ impl Default for PlanOptions {
             seed_tuples: DEFAULT_SEED_TUPLES,
             refute_min_tuples: DEFAULT_REFUTE_MIN_TUPLES,
             pair_reach: true,
-            reach_cells: crate::reach::DEFAULT_REACH_CELLS,
+            reach_cells: crate::reach::pair::DEFAULT_REACH_CELLS,
             joint_reach: true,
         }
     }
@@ -648,11 +655,11 @@ impl Search<'_> {
         contacts: &[Contact],
         answer: &IkAnswer,
     ) -> Result<Option<(IkAnswer, GraspCheck)>, GraspError> {
-        let targets: Vec<crate::ik::FingerTarget> = contacts
+        let targets: Vec<crate::ik::target::FingerTarget> = contacts
             .iter()
-            .map(|&c| crate::ik::FingerTarget::Point(c))
+            .map(|&c| crate::ik::target::FingerTarget::Point(c))
             .collect();
-        let start = crate::LocalStart {
+        let start = crate::hand::configuration::Configuration {
             joints: answer.joints.clone(),
             rotation: answer.rotation,
             translation: answer.translation,
@@ -661,7 +668,7 @@ impl Search<'_> {
             eps: self.acceptance.eps,
             ..LocalOptions::default()
         };
-        let Some(found) = crate::solve_local(
+        let Some(found) = crate::ik::local::solve_local(
             self.gripper,
             &targets,
             Some(self.object),
@@ -682,10 +689,10 @@ impl Search<'_> {
     }
 
     /// The targets of a leaf tuple (one sample per finger).
-    fn point_targets(&self, tuple: &[usize]) -> Vec<crate::ik::FingerTarget> {
+    fn point_targets(&self, tuple: &[usize]) -> Vec<crate::ik::target::FingerTarget> {
         tuple
             .iter()
-            .map(|&i| crate::ik::FingerTarget::Point(self.contact(i)))
+            .map(|&i| crate::ik::target::FingerTarget::Point(self.contact(i)))
             .collect()
     }
 
@@ -729,7 +736,7 @@ fn holds_force_closure(bound: f64) -> bool {
 ///
 /// ```no_run
 /// use mixcone_grasp::{plan, Gripper, Object, PlanOptions};
-/// let object = Object::load(mixcone_grasp::objects::path("cylinder.obj"), 0.05).unwrap();
+/// let object = Object::load(mixcone_grasp::object::catalogue::path("cylinder.obj"), 0.05).unwrap();
 /// let hand = Gripper::builtin("three-finger").unwrap();
 /// let options = PlanOptions { points: 12, cells: 2, ..Default::default() };
 /// let result = plan(&object, &hand, &options, &mut ()).unwrap();

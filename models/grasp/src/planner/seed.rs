@@ -24,8 +24,9 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::local::solve_local;
-use crate::{GraspError, IkAnswer};
+use crate::error::GraspError;
+use crate::ik::local::solve_local;
+use crate::ik::model::IkAnswer;
 
 use super::tuples::TupleList;
 use super::{Grasp, Search};
@@ -42,7 +43,7 @@ impl Search<'_> {
         let Some(local) = self.request.local.clone() else {
             return Ok(Vec::new());
         };
-        let local = crate::LocalOptions {
+        let local = crate::ik::local::LocalOptions {
             eps: self.request.ik.eps,
             ..local
         };

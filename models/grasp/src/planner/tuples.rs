@@ -30,7 +30,10 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 
-use crate::{Contact, KdTree, SampleReach, WrenchSpace};
+use crate::metric::WrenchSpace;
+use crate::object::contact::Contact;
+use crate::reach::pair::SampleReach;
+use crate::tree::kdtree::KdTree;
 
 /// Sets one scan looks at before it settles for the Q1 of the next one as bound.
 pub(super) const SCAN_BUDGET: usize = 4096;
@@ -46,7 +49,7 @@ impl SupportTable {
     pub(super) fn new(
         space: &WrenchSpace,
         contacts: &[Contact],
-        dirs: &[crate::directions::Wrench],
+        dirs: &[crate::math::directions::Wrench],
     ) -> SupportTable {
         let values = contacts
             .iter()
@@ -93,7 +96,7 @@ impl Tightening<'_> {
             return search; // a direction of support 0 already bounds it
         }
         let contacts: Vec<Contact> = set.iter().map(|&i| self.contacts[i]).collect();
-        let options = crate::Q1Options {
+        let options = crate::metric::Q1Options {
             tolerance: BOUND_Q1_TOLERANCE,
             ..Default::default()
         };
@@ -383,7 +386,7 @@ impl TupleList {
 mod tests {
     use super::*;
     use crate::metric::search_directions;
-    use crate::{sample_surface, SampleOptions};
+    use crate::object::sampling::{sample_surface, SampleOptions};
 
     fn setup(
         points: usize,
@@ -392,9 +395,9 @@ mod tests {
         KdTree,
         Vec<Contact>,
         WrenchSpace,
-        Vec<crate::directions::Wrench>,
+        Vec<crate::math::directions::Wrench>,
     ) {
-        let object = crate::objects::embedded(1.0).unwrap();
+        let object = crate::object::catalogue::embedded(1.0).unwrap();
         let samples = sample_surface(
             &object,
             &SampleOptions {
@@ -453,13 +456,13 @@ mod tests {
     #[test]
     fn with_the_pair_reach_a_scan_finds_the_best_admitted_tuple() {
         let (table, tree, contacts, _, _) = setup(10);
-        let hand = crate::Gripper::builtin("barrett").unwrap();
-        let options = crate::ReachOptions {
+        let hand = crate::hand::gripper::Gripper::builtin("barrett").unwrap();
+        let options = crate::reach::pair::ReachOptions {
             cells: 1 << 15,
             ..Default::default()
         };
         let reach = Arc::new(
-            crate::PairReach::new(&hand, 0.05, &options)
+            crate::reach::pair::PairReach::new(&hand, 0.05, &options)
                 .unwrap()
                 .over(&contacts),
         );

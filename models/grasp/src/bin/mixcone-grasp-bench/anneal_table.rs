@@ -153,7 +153,7 @@ pub fn anneal_table(
     }
     progress.finish();
     write_table(out, &t)?;
-    mixcone_grasp::plots::bar_figure(
+    mixcone_grasp::report::plots::bar_figure(
         &crate::figure_stem(out, ""),
         "Certified Q1: the planner against the annealing baselines (Figs. 7-8 of Liu et al.)",
         "Q1 (certified lower bound)",

@@ -22,12 +22,12 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand};
-use mixcone_grasp::collision::random_free_configuration;
-use mixcone_grasp::progress::Progress;
-use mixcone_grasp::rng::SplitMix64;
+use mixcone_grasp::hand::collision::random_free_configuration;
+use mixcone_grasp::math::rng::SplitMix64;
+use mixcone_grasp::math::rotation;
+use mixcone_grasp::report::progress::Progress;
 use mixcone_grasp::{
-    plan, rotation, Contact, DaiModel, Gripper, IkModel, IkOptions, MicpAlgorithm, Object,
-    PlanOptions,
+    plan, Contact, DaiModel, Gripper, IkModel, IkOptions, MicpAlgorithm, Object, PlanOptions,
 };
 use nalgebra::Vector3;
 
@@ -314,7 +314,7 @@ fn object_at(name: &str, size: f64) -> Result<Object, String> {
     let path = if std::path::Path::new(name).exists() {
         std::path::PathBuf::from(name)
     } else {
-        mixcone_grasp::objects::path(name)
+        mixcone_grasp::object::catalogue::path(name)
     };
     let unit = Object::load(&path, 1.0).map_err(|e| e.to_string())?;
     Object::load(&path, size / unit.r_max).map_err(|e| e.to_string())
@@ -431,7 +431,7 @@ fn table3(plan_args: &PlanArgs, set: &ObjectSet, out: &str) -> Result<(), String
             .map(|(g, p)| (g.name.as_str(), p.iter().map(f).collect()))
             .collect()
     };
-    mixcone_grasp::plots::bar_figure(
+    mixcone_grasp::report::plots::bar_figure(
         &figure_stem(out, "-q1"),
         "Certified Q1 of the planned grasp (Table III of Liu et al.)",
         "Q1 (certified lower bound)",
@@ -439,7 +439,7 @@ fn table3(plan_args: &PlanArgs, set: &ObjectSet, out: &str) -> Result<(), String
         &series(|p| p.q1),
     )
     .map_err(|e| e.to_string())?;
-    mixcone_grasp::plots::bar_figure(
+    mixcone_grasp::report::plots::bar_figure(
         &figure_stem(out, "-seconds"),
         "Planning time per object",
         "seconds",
@@ -475,18 +475,18 @@ fn scale_table(
     }
     progress.finish();
     write_table(out, &t)?;
-    mixcone_grasp::plots::line_figure(
+    mixcone_grasp::report::plots::line_figure(
         &figure_stem(out, ""),
         &format!(
             "Planning time against the object's scale ({object}, {gripper}; Fig. 6 of Liu et al.)"
         ),
-        &[mixcone_grasp::plots::Panel {
+        &[mixcone_grasp::report::plots::Panel {
             x: "scale factor",
             y: "seconds",
-            curves: vec![mixcone_grasp::plots::Curve {
+            curves: vec![mixcone_grasp::report::plots::Curve {
                 name: "total seconds",
                 points: seconds,
-                colour: mixcone_grasp::plots::Colour(200, 30, 30),
+                colour: mixcone_grasp::report::plots::Colour(200, 30, 30),
             }],
         }],
     )

@@ -1,7 +1,7 @@
 //! `mixcone-grasp anneal`: the annealing baseline with the plan command's
 //! outputs (result JSON, grasp picture, scene).
 
-use mixcone_grasp::progress::Progress;
+use mixcone_grasp::report::progress::Progress;
 use mixcone_grasp::{
     anneal_observed, AnnealObserver, AnnealOptions, AnnealResult, GraspError, Gripper, Object,
 };
@@ -127,7 +127,7 @@ fn write_outputs(
     }
     write_files(dir, &files)?;
     let dir = std::path::Path::new(dir);
-    mixcone_grasp::plots::anneal_energy(&result.history, &dir.join("anneal"))?;
+    mixcone_grasp::report::plots::anneal_energy(&result.history, &dir.join("anneal"))?;
     if let Some(g) = &result.grasp {
         render::grasp_views_png(object, gripper, g, mu, &dir.join("grasp.png"))?;
         render::scene_glb(object, gripper, g, mu, &dir.join("scene.glb"))?;

@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use serde::Deserialize;
 use serde_json::{json, Value};
 
-use mixcone_grasp::progress::Progress;
+use mixcone_grasp::report::progress::Progress;
 
 use crate::output::HandSource;
 use crate::plan_command::result_json;
@@ -122,7 +122,7 @@ fn run_job(job: &Job, base: &Path, time_limit: f64) -> Result<Value, GraspError>
             (Object::load(&path, job.scale)?, path.display().to_string())
         }
         None => (
-            mixcone_grasp::objects::embedded(job.scale)?,
+            mixcone_grasp::object::catalogue::embedded(job.scale)?,
             "prism.obj (embedded)".into(),
         ),
     };

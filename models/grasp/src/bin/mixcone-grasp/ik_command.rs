@@ -1,8 +1,8 @@
 //! `mixcone-grasp ik`: one IK solve with either formulation.
 
 use mixcone_grasp::{
-    solve_grasp_ik, DaiModel, GraspError, Gripper, IkAnswer, IkModel, IkOptions, IkRequest,
-    LocalOptions, LocalStart, MicpAlgorithm, Object,
+    solve_grasp_ik, Configuration, DaiModel, GraspError, Gripper, IkAnswer, IkModel, IkOptions,
+    IkRequest, LocalOptions, MicpAlgorithm, Object,
 };
 use serde_json::{json, Value};
 
@@ -194,7 +194,7 @@ fn polish(
         .iter()
         .map(|&c| mixcone_grasp::FingerTarget::Point(c))
         .collect();
-    let warm = LocalStart {
+    let warm = Configuration {
         joints: a.joints.clone(),
         rotation: a.rotation,
         translation: a.translation,

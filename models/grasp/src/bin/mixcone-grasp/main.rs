@@ -139,7 +139,7 @@ struct SpaceArgs {
     #[arg(long)]
     no_pair_reach: bool,
     /// Joint grid cells per pair of fingers of the pairwise reach (finer: slower to build, refuses more).
-    #[arg(long, default_value_t = mixcone_grasp::reach::DEFAULT_REACH_CELLS)]
+    #[arg(long, default_value_t = mixcone_grasp::reach::pair::DEFAULT_REACH_CELLS)]
     reach_cells: usize,
     /// Skips the joint reach test of every check (all fingertips' pairs at
     /// the same joint values, by bisection: an exact necessary condition

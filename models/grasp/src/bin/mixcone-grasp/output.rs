@@ -83,7 +83,7 @@ pub fn load_scene(
     let (object, name) = match object {
         Some(path) => (Object::load(path, scale)?, path.to_string()),
         None => (
-            mixcone_grasp::objects::embedded(scale)?,
+            mixcone_grasp::object::catalogue::embedded(scale)?,
             "prism.obj (embedded)".to_string(),
         ),
     };

@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use mixcone_grasp::progress::Progress;
+use mixcone_grasp::report::progress::Progress;
 use mixcone_grasp::{plan, GraspError, Gripper, Object, PlanObserver, PlanOptions, PlanResult};
 use serde_json::{json, Value};
 
@@ -154,7 +154,7 @@ fn write_outputs(
     }
     write_files(dir, &files)?;
     let dir = std::path::Path::new(dir);
-    mixcone_grasp::plots::convergence(&result.history, &dir.join("convergence"))?;
+    mixcone_grasp::report::plots::convergence(&result.history, &dir.join("convergence"))?;
     if let Some(best) = result.grasps.first() {
         render::grasp_views_png(object, gripper, best, mu, &dir.join("grasp.png"))?;
         render::scene_glb(object, gripper, best, mu, &dir.join("scene.glb"))?;

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 
 use std::path::Path;
 
-use mixcone_grasp::scene::{self, Scene};
+use mixcone_grasp::report::scene::{self, Scene};
 use mixcone_grasp::{Grasp, GraspError, Gripper, Object};
 use nalgebra::Point3;
 

@@ -1,0 +1,169 @@
+//! Lazy collision constraints (Section IV-F, Eqs. 9-10 of Liu et al.).
+//!
+//! After a solve, exact queries with parry between the moved object's convex
+//! parts and every link that is not a fingertip link, and between links of
+//! different fingers, give the deepest penetration of each colliding pair:
+//! witness points `a` (object or first link) and `b` (second link) and the
+//! depth `D`. For a pair seen the first time, `S` separating directions
+//! `s_k` (a fixed, well-spread set) are chosen through an SOS1 over weights
+//! `gamma_k` (`ceil(log2 S)` binaries once encoded); every collision of the
+//! pair then adds `s_k'(A) + D <= s_k'(B) + (1 - gamma_k) M` for all `k`,
+//! where `A` and `B` are the witness points as the model moves them (`R a + t`
+//! for the object, the grid interpolation of the link pose for a link). `M`
+//! comes from the workspace bounds.
+
+use std::collections::HashMap;
+
+use mixcone::{Constraint, LinExpr, Var, VarDef};
+use nalgebra::{Point3, Vector3};
+
+use crate::error::GraspError;
+use crate::hand::collision::{Hit, Pair};
+use crate::hand::gripper::Gripper;
+use crate::ik::model::IkModel;
+use crate::math::directions::sphere_directions;
+
+/// The lazy rows' state: one SOS1 of direction weights per pair seen.
+pub struct CollisionRows {
+    directions: Vec<Vector3<f64>>,
+    weights: HashMap<Pair, Vec<Var>>,
+    /// Rows added so far (one per direction per collision).
+    pub rows: usize,
+}
+
+impl CollisionRows {
+    /// `s` separating directions (default 8), well spread on the sphere; at
+    /// least one (callers refuse `s = 0` as an input error).
+    pub fn new(s: usize) -> CollisionRows {
+        CollisionRows {
+            directions: sphere_directions(s.max(1)),
+            weights: HashMap::new(),
+            rows: 0,
+        }
+    }
+
+    /// Pairs with their direction weights (each pair's binaries are added once).
+    pub fn pairs(&self) -> usize {
+        self.weights.len()
+    }
+
+    /// A start for the model after new rows: `values` (the last solution)
+    /// with every new pair's weight on its first direction. The solve drops
+    /// it when it violates the new rows, which it does where the pair
+    /// collided; it keeps the binaries of the pairs that did not.
+    pub fn extend_start(&self, mut values: Vec<f64>, num_vars: usize) -> Vec<f64> {
+        values.resize(num_vars, 0.0);
+        for g in self.weights.values() {
+            if g.iter().all(|v| values[v.index()] == 0.0) {
+                values[g[0].index()] = 1.0;
+            }
+        }
+        values
+    }
+
+    /// A link point `b` (in link `l`'s frame) as the model moves it: the
+    /// interpolation over the finger's grid of its pose, or the fixed pose of
+    /// a link on no finger. Returns the expressions and a bound on their size.
+    fn link_point(
+        ik: &IkModel,
+        gripper: &Gripper,
+        l: usize,
+        b: &Point3<f64>,
+    ) -> Result<(Vec<LinExpr>, f64), GraspError> {
+        let finger =
+            (0..gripper.fingertips.len()).find(|&f| gripper.finger_chain(f).contains(&l) && l != 0);
+        let grid = finger.and_then(|f| ik.finger_grids[f].1.as_ref().map(|g| (f, g)));
+        match grid {
+            None => {
+                let p = gripper.forward(&ik.mid)?.links[l] * b;
+                Ok((
+                    (0..3).map(|c| LinExpr::from(p[c])).collect(),
+                    p.coords.norm(),
+                ))
+            }
+            Some((f, g)) => {
+                let dofs = &ik.finger_grids[f].0;
+                let mut bound: f64 = 0.0;
+                let mut exprs = vec![LinExpr::new(); 3];
+                for (idx, w) in g.points() {
+                    let coords = g.coordinates(&idx).expect("a grid point");
+                    let mut q = ik.mid.clone();
+                    for (&d, &c) in dofs.iter().zip(&coords) {
+                        q[d] = c;
+                    }
+                    let p = gripper.forward(&q)?.links[l] * b;
+                    bound = bound.max(p.coords.norm());
+                    for c in 0..3 {
+                        exprs[c] += p[c] * w;
+                    }
+                }
+                Ok((exprs, bound))
+            }
+        }
+    }
+
+    /// Adds the rows of Eqs. 9-10 for one hit to the model.
+    pub fn add(
+        &mut self,
+        ik: &mut IkModel,
+        gripper: &Gripper,
+        hit: &Hit,
+    ) -> Result<(), GraspError> {
+        let err = |e: mixcone::ModelError| GraspError::Solve {
+            what: "collision rows".into(),
+            message: e.to_string(),
+        };
+        // the first body: the object's point R a + t, or the first link's point
+        let (first, first_bound) = match hit.pair {
+            Pair::LinkObject { .. } => {
+                let e: Vec<LinExpr> = (0..3)
+                    .map(|c| {
+                        (0..3)
+                            .map(|j| hit.a[j] * ik.r[c][j].clone())
+                            .sum::<LinExpr>()
+                            + ik.t[c]
+                    })
+                    .collect();
+                (e, hit.a.coords.norm() + 3f64.sqrt() * ik.span)
+            }
+            Pair::LinkLink { a: (la, _), .. } => Self::link_point(ik, gripper, la, &hit.a)?,
+        };
+        let second_link = match hit.pair {
+            Pair::LinkObject { link, .. } => link,
+            Pair::LinkLink { b: (lb, _), .. } => lb,
+        };
+        let (second, second_bound) = Self::link_point(ik, gripper, second_link, &hit.b)?;
+        let big_m = first_bound + second_bound + hit.depth;
+        let s = self.directions.len();
+        let gammas = match self.weights.get(&hit.pair) {
+            Some(g) => g.clone(),
+            None => {
+                let g = ik
+                    .model
+                    .add_vars(s, VarDef::continuous().bounds(0.0, 1.0))
+                    .map_err(err)?;
+                let total: LinExpr = g.iter().map(|&v| LinExpr::from(v)).sum();
+                ik.model.add(total.equals(1.0)).map_err(err)?;
+                ik.model
+                    .add(Constraint::sos1(
+                        g.clone(),
+                        (1..=s).map(|k| k as f64).collect::<Vec<f64>>(),
+                    ))
+                    .map_err(err)?;
+                self.weights.insert(hit.pair, g.clone());
+                g
+            }
+        };
+        for (k, dir) in self.directions.iter().enumerate() {
+            // s'(A) + D <= s'(B) + (1 - gamma) M
+            let lhs: LinExpr = (0..3)
+                .map(|c| dir[c] * (first[c].clone() - second[c].clone()))
+                .sum();
+            ik.model
+                .add((lhs + big_m * gammas[k]).leq(big_m - hit.depth))
+                .map_err(err)?;
+            self.rows += 1;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,590 @@
+//! The gripper IK as a mixed-integer conic model in the DSL (Section IV-C of
+//! Liu et al.), for a leaf BBNode: one target point and inward normal per
+//! finger.
+//!
+//! The palm is fixed; the object moves by `(R, t)`. `R` is a convex
+//! combination over a grid of rotation vectors in `[-pi, pi]^3` of their
+//! rotations (Eq. 3); each finger's fingertip point and normal are convex
+//! combinations over the grid of its joint ranges of their forward
+//! kinematics (Eqs. 1-2). Both are the DSL's grid of weights with an SOS2 on
+//! every axis marginal, so a model needs `ceil(log2 N)` binaries per grid axis:
+//! `12 ceil(log2 N)` for the 3-finger gripper. A dof shared by two fingers
+//! (the Barrett spread) gets equal marginals on both fingers' grids. The
+//! targets then are Eq. 4 (`tip_i = R p_i + t`, linear) and Eq. 7
+//! (`||n_tip_i - R n_i||^2 <= eps`, a second-order cone).
+
+use std::f64::consts::PI;
+
+use mixcone::{Constraint, Grid, LinExpr, Model, ModelSolution, SosEncoding, Status, Var, VarDef};
+use nalgebra::{Point3, Rotation3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::GraspError;
+use crate::hand::gripper::Gripper;
+use crate::ik::target::FingerTarget;
+use crate::math::rotation;
+use crate::object::contact::Contact;
+
+/// Options of the IK model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct IkOptions {
+    /// Grid cells per axis, N (default 2).
+    pub cells: usize,
+    /// Normal threshold eps of Eq. 7 (squared chord; default 0.05).
+    pub eps: f64,
+    /// The mixed-integer conic algorithm (default: the registry's choice).
+    pub algorithm: MicpAlgorithm,
+    /// Seconds per solve (default none). A solve stopped by it is an error,
+    /// never taken for infeasible.
+    pub time_limit: Option<f64>,
+    /// Most branch-and-bound nodes per solve (default none); like the time
+    /// limit, a solve stopped by it proves nothing.
+    pub node_limit: Option<u64>,
+    /// Progress of each solve on stderr (default false).
+    pub progress: bool,
+    /// How the rotation grid's and the joints' SOS2 sets are encoded
+    /// (default: [`SosEncoding::Auto`], the logarithmic encoding; see
+    /// `docs/results/ik-encodings.md`).
+    pub encoding: SosEncoding,
+}
+
+impl Default for IkOptions {
+    fn default() -> Self {
+        IkOptions {
+            cells: 2,
+            eps: 0.05,
+            algorithm: MicpAlgorithm::Auto,
+            time_limit: None,
+            node_limit: None,
+            progress: false,
+            encoding: SosEncoding::Auto,
+        }
+    }
+}
+
+impl IkOptions {
+    /// One target per finger and at least one cell per axis.
+    pub(crate) fn check(&self, gripper: &Gripper, targets: usize) -> Result<(), GraspError> {
+        let k = gripper.fingertips.len();
+        if targets != k {
+            return Err(GraspError::input(
+                "targets",
+                format!(
+                    "gripper {} has {k} fingers, got {targets} targets",
+                    gripper.name
+                ),
+            ));
+        }
+        if self.cells < 1 {
+            return Err(GraspError::input(
+                "cells",
+                "need at least one cell per axis",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Which of mixcone's mixed-integer conic algorithms solves the IK models.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MicpAlgorithm {
+    /// For our formulation, branch-and-bound up to [`AUTO_BNB_MAX_CELLS`]
+    /// cells per axis and outer approximation (the default registry's
+    /// choice) beyond: the faster of the two in `docs/results/ik-table2.md`.
+    /// For Dai et al.'s formulation, always outer approximation.
+    #[default]
+    Auto,
+    /// Branch-and-bound over Clarabel relaxations.
+    Bnb,
+    /// Outer approximation over a HiGHS master.
+    Oa,
+}
+
+/// The largest grid for which [`MicpAlgorithm::Auto`] picks branch-and-bound.
+pub const AUTO_BNB_MAX_CELLS: usize = 4;
+
+impl MicpAlgorithm {
+    /// The backend; `None` for the default registry. `small` says that
+    /// `Auto` should take branch-and-bound (our model on a small grid).
+    fn backend(self, small: bool) -> Option<Box<dyn mixcone::Backend>> {
+        match self {
+            MicpAlgorithm::Auto if small => Some(mixcone::backends::branch_and_bound()),
+            MicpAlgorithm::Auto => None,
+            MicpAlgorithm::Bnb => Some(mixcone::backends::branch_and_bound()),
+            MicpAlgorithm::Oa => Some(mixcone::backends::outer_approximation()),
+        }
+    }
+}
+
+/// The model and the handles needed to read a solution back.
+pub struct IkModel {
+    /// The mixed-integer conic model.
+    pub model: Model,
+    rotation_grid: Grid,
+    /// Per finger: the dofs on its chain and their grid (none without dofs).
+    pub(crate) finger_grids: Vec<(Vec<usize>, Option<Grid>)>,
+    /// The object's rotation as 3 x 3 expressions.
+    pub(crate) r: Vec<Vec<LinExpr>>,
+    /// The object's translation.
+    pub(crate) t: [Var; 3],
+    /// The bound on each translation coordinate.
+    pub(crate) span: f64,
+    /// The mid-range configuration (dofs off a finger's chain take it).
+    pub(crate) mid: Vec<f64>,
+}
+
+/// A configuration read back from a solution, with the residuals of the
+/// exact (unrelaxed) constraints there.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IkAnswer {
+    /// The gripper's independent joint values.
+    pub joints: Vec<f64>,
+    /// The object's rotation (on SO(3): `exp` of the interpolated rotation vector).
+    pub rotation: Rotation3<f64>,
+    /// The object's translation.
+    pub translation: Vector3<f64>,
+    /// Largest distance between a fingertip and its target `R p + t`.
+    pub position_residual: f64,
+    /// Largest `||n_tip - R n||^2` over the fingers.
+    pub normal_residual: f64,
+}
+
+fn axis(lower: f64, upper: f64, cells: usize) -> Vec<f64> {
+    (0..=cells)
+        .map(|d| lower * (1.0 - d as f64 / cells as f64) + upper * (d as f64 / cells as f64))
+        .collect()
+}
+
+impl IkModel {
+    /// The IK model of `gripper` reaching `targets` (one per finger, in object coordinates).
+    pub fn build(
+        gripper: &Gripper,
+        targets: &[Contact],
+        options: &IkOptions,
+    ) -> Result<IkModel, GraspError> {
+        let node_targets: Vec<FingerTarget> =
+            targets.iter().map(|&c| FingerTarget::Point(c)).collect();
+        IkModel::build_node(gripper, &node_targets, options)
+    }
+
+    /// The IK model of a BBNode: one [`FingerTarget`] per finger.
+    pub fn build_node(
+        gripper: &Gripper,
+        targets: &[FingerTarget],
+        options: &IkOptions,
+    ) -> Result<IkModel, GraspError> {
+        let k = gripper.fingertips.len();
+        options.check(gripper, targets.len())?;
+        if !(options.eps.is_finite() && options.eps >= 0.0) {
+            return Err(GraspError::input(
+                "eps",
+                format!("must be at least 0, got {}", options.eps),
+            ));
+        }
+        for (i, t) in targets.iter().enumerate() {
+            t.check(i)?;
+        }
+        let err = |e: mixcone::ModelError| GraspError::Solve {
+            what: "IK model".into(),
+            message: e.to_string(),
+        };
+        let n = options.cells;
+        let mut m = Model::new();
+        // Eq. 3: the object's rotation over a grid of rotation vectors
+        let rot_axis = axis(-PI, PI, n);
+        let rotation_grid = m.add_grid(vec![rot_axis.clone(); 3]).map_err(err)?;
+        let r_entry = |i: usize, j: usize| {
+            rotation_grid.interpolate(|w| rotation::exp(&Vector3::new(w[0], w[1], w[2]))[(i, j)])
+        };
+        // Every interpolated quantity gets a variable of its own, defined by
+        // one row: the cones and the outer approximation's cuts then touch a
+        // few variables instead of every grid weight (dense cuts made the
+        // masters slow).
+        let named =
+            |m: &mut Model, name: String, e: LinExpr, bound: f64| -> Result<LinExpr, GraspError> {
+                let v = m
+                    .add_var(VarDef::continuous().bounds(-bound, bound).named(name))
+                    .map_err(err)?;
+                m.add((LinExpr::from(v) - e).equals(0.0)).map_err(err)?;
+                Ok(LinExpr::from(v))
+            };
+        let mut r: Vec<Vec<LinExpr>> = Vec::with_capacity(3);
+        for i in 0..3 {
+            let mut row = Vec::with_capacity(3);
+            for j in 0..3 {
+                row.push(named(&mut m, format!("R{i}{j}"), r_entry(i, j), 1.0)?);
+            }
+            r.push(row);
+        }
+        // Eqs. 1-2: each finger's tip over the grid of its joint ranges
+        let mid = gripper.mid();
+        let mut finger_grids = Vec::with_capacity(k);
+        let mut reach: f64 = 0.0;
+        for f in 0..k {
+            let dofs = gripper.finger_dofs(f);
+            let axes: Vec<Vec<f64>> = dofs
+                .iter()
+                .map(|&d| axis(gripper.dofs[d].lower, gripper.dofs[d].upper, n))
+                .collect();
+            let grid = if axes.is_empty() {
+                None
+            } else {
+                Some(m.add_grid(axes).map_err(err)?)
+            };
+            // forward kinematics at every grid point, the other dofs at mid-range
+            let tip_at = |coords: &[f64]| -> Result<(Point3<f64>, Vector3<f64>), GraspError> {
+                let mut q = mid.clone();
+                for (&d, &c) in dofs.iter().zip(coords) {
+                    q[d] = c;
+                }
+                let kin = gripper.forward(&q)?;
+                Ok((kin.tip_points[f], kin.tip_normals[f]))
+            };
+            let (tip, normal): (Vec<LinExpr>, Vec<LinExpr>) = match &grid {
+                Some(g) => {
+                    let mut cache = std::collections::HashMap::new();
+                    for (idx, _) in g.points() {
+                        let coords = g.coordinates(&idx).expect("a grid point");
+                        let value = tip_at(&coords)?;
+                        reach = reach.max(value.0.coords.norm());
+                        cache.insert(idx, value);
+                    }
+                    let pick = |c: usize, normal: bool| -> LinExpr {
+                        g.points()
+                            .map(|(idx, w)| {
+                                let (p, nv) = cache[&idx];
+                                (w, if normal { nv[c] } else { p[c] })
+                            })
+                            .collect()
+                    };
+                    (
+                        (0..3).map(|c| pick(c, false)).collect(),
+                        (0..3).map(|c| pick(c, true)).collect(),
+                    )
+                }
+                None => {
+                    let (p, nv) = tip_at(&[])?;
+                    reach = reach.max(p.coords.norm());
+                    (
+                        (0..3).map(|c| LinExpr::from(p[c])).collect(),
+                        (0..3).map(|c| LinExpr::from(nv[c])).collect(),
+                    )
+                }
+            };
+            let (tip, normal) = match &grid {
+                Some(_) => {
+                    let mut tip_vars = Vec::with_capacity(3);
+                    let mut normal_vars = Vec::with_capacity(3);
+                    for (c, e) in tip.into_iter().enumerate() {
+                        tip_vars.push(named(&mut m, format!("tip{f}_{c}"), e, f64::INFINITY)?);
+                    }
+                    for (c, e) in normal.into_iter().enumerate() {
+                        normal_vars.push(named(&mut m, format!("normal{f}_{c}"), e, 1.0)?);
+                    }
+                    (tip_vars, normal_vars)
+                }
+                None => (tip, normal),
+            };
+            finger_grids.push((dofs, grid, tip, normal));
+        }
+        // the translation: within the reach of every fingertip from every target
+        let span = targets.iter().map(FingerTarget::reach).fold(0.0, f64::max) + reach;
+        let t: Vec<Var> = (0..3)
+            .map(|c| {
+                m.add_var(
+                    VarDef::continuous()
+                        .bounds(-span, span)
+                        .named(format!("t{c}")),
+                )
+            })
+            .collect::<Result<_, _>>()
+            .map_err(err)?;
+        // `R v` for a constant vector v, as three expressions
+        let rotate = |v: &Vector3<f64>| -> Vec<LinExpr> {
+            (0..3)
+                .map(|c| (0..3).map(|j| v[j] * r[c][j].clone()).sum())
+                .collect()
+        };
+        for (f, target) in targets.iter().enumerate() {
+            let (_, _, tip, normal) = &finger_grids[f];
+            type Spheres = Vec<(Point3<f64>, Option<f64>)>;
+            let (points, cones): (Spheres, Vec<(Vector3<f64>, f64)>) = match target {
+                FingerTarget::Point(c) => (
+                    vec![(c.point, None)],
+                    vec![(c.inward_normal.normalize(), options.eps)],
+                ),
+                FingerTarget::Region { spheres, cones } => (
+                    spheres
+                        .iter()
+                        .map(|s| (s.center, Some(s.radius2)))
+                        .collect(),
+                    cones.iter().map(|c| (c.axis.normalize(), c.eps)).collect(),
+                ),
+            };
+            for (k, (p, r2)) in points.iter().enumerate() {
+                let rp = rotate(&p.coords);
+                let diff: Vec<LinExpr> = (0..3)
+                    .map(|c| tip[c].clone() - rp[c].clone() - t[c])
+                    .collect();
+                match r2 {
+                    // Eq. 4: tip = R p + t
+                    None => {
+                        for (c, d) in diff.into_iter().enumerate() {
+                            m.add_named(format!("finger{f}_position{c}"), d.equals(0.0))
+                                .map_err(err)?;
+                        }
+                    }
+                    // Eq. 6: ||tip - R c - t||^2 <= r
+                    Some(r2) => {
+                        m.add_named(
+                            format!("finger{f}_sphere{k}"),
+                            Constraint::soc(r2.sqrt(), diff),
+                        )
+                        .map_err(err)?;
+                    }
+                }
+            }
+            for (k, (axis, eps)) in cones.iter().enumerate() {
+                // Eq. 7 at a leaf, Eq. 8 at an internal node: ||n_tip - R m||^2 <= eps
+                let ra = rotate(axis);
+                let diff: Vec<LinExpr> =
+                    (0..3).map(|c| normal[c].clone() - ra[c].clone()).collect();
+                m.add_named(
+                    format!("finger{f}_normal{k}"),
+                    Constraint::soc(eps.sqrt(), diff),
+                )
+                .map_err(err)?;
+            }
+        }
+        // a dof shared by two fingers: equal marginals on both grids
+        for a in 0..k {
+            for b in a + 1..k {
+                let (da, ga) = (&finger_grids[a].0, &finger_grids[a].1);
+                let (db, gb) = (&finger_grids[b].0, &finger_grids[b].1);
+                if let (Some(ga), Some(gb)) = (ga, gb) {
+                    for (ia, d) in da.iter().enumerate() {
+                        if let Some(ib) = db.iter().position(|x| x == d) {
+                            for j in 0..=n {
+                                m.add((ga.marginal(ia, j) - gb.marginal(ib, j)).equals(0.0))
+                                    .map_err(err)?;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        m.minimize(LinExpr::from(0.0)).map_err(err)?;
+        let grids = finger_grids
+            .into_iter()
+            .map(|(dofs, g, _, _)| (dofs, g))
+            .collect();
+        Ok(IkModel {
+            model: m,
+            rotation_grid,
+            finger_grids: grids,
+            r,
+            t: [t[0], t[1], t[2]],
+            span,
+            mid,
+        })
+    }
+
+    /// The configuration a solution's values stand for: joints from the grid
+    /// weights (clamped to the limits), the rotation `exp` of the
+    /// interpolated rotation vector, the model's translation.
+    pub fn configuration(
+        &self,
+        gripper: &Gripper,
+        values: &[f64],
+    ) -> crate::hand::configuration::Configuration {
+        let value = |e: &LinExpr| e.value(values);
+        let mut joints = gripper.mid();
+        for (dofs, g) in &self.finger_grids {
+            let Some(g) = g else { continue };
+            for (a, &d) in dofs.iter().enumerate() {
+                joints[d] = value(&g.interpolate(|p| p[a]));
+            }
+        }
+        for (j, (lo, hi)) in joints.iter_mut().zip(gripper.limits()) {
+            *j = j.clamp(lo, hi);
+        }
+        let w = Vector3::from_fn(|c, _| value(&self.rotation_grid.interpolate(|p| p[c])));
+        crate::hand::configuration::Configuration {
+            joints,
+            rotation: rotation::exp(&w),
+            translation: Vector3::from_fn(|c, _| values[self.t[c].index()]),
+        }
+    }
+
+    /// Joint values, object pose and exact residuals from a solution's values.
+    pub fn reconstruct(
+        &self,
+        gripper: &Gripper,
+        targets: &[Contact],
+        values: &[f64],
+    ) -> Result<IkAnswer, GraspError> {
+        let c = self.configuration(gripper, values);
+        answer_at(gripper, targets, c.joints, c.rotation)
+    }
+}
+
+/// The answer at joint values and an object rotation: the translation that
+/// best places the targets, and the exact residuals there.
+pub(crate) fn answer_at(
+    gripper: &Gripper,
+    targets: &[Contact],
+    joints: Vec<f64>,
+    rotation: Rotation3<f64>,
+) -> Result<IkAnswer, GraspError> {
+    let kin = gripper.forward(&joints)?;
+    let translation = targets
+        .iter()
+        .zip(&kin.tip_points)
+        .map(|(t, tip)| tip.coords - rotation * t.point.coords)
+        .sum::<Vector3<f64>>()
+        / targets.len().max(1) as f64;
+    let position_residual = targets
+        .iter()
+        .zip(&kin.tip_points)
+        .map(|(t, tip)| (tip.coords - (rotation * t.point.coords + translation)).norm())
+        .fold(0.0, f64::max);
+    let normal_residual = targets
+        .iter()
+        .zip(&kin.tip_normals)
+        .map(|(t, n)| (n - rotation * t.inward_normal.normalize()).norm_squared())
+        .fold(0.0, f64::max);
+    Ok(IkAnswer {
+        joints,
+        rotation,
+        translation,
+        position_residual,
+        normal_residual,
+    })
+}
+
+/// Binaries of `model` once encoded (logarithmic SOS encodings).
+pub(crate) fn encoded_binaries(model: &Model, what: &str) -> Result<usize, GraspError> {
+    Ok(encoded_integers(model, SosEncoding::Auto, what)?.0)
+}
+
+/// Binaries and general integers of `model` once encoded with `encoding`.
+pub(crate) fn encoded_integers(
+    model: &Model,
+    encoding: SosEncoding,
+    what: &str,
+) -> Result<(usize, usize), GraspError> {
+    let options = mixcone::EncodingOptions {
+        sos: encoding,
+        ..Default::default()
+    };
+    let encoded = model.encode(&options).map_err(|e| GraspError::Solve {
+        what: what.into(),
+        message: e.to_string(),
+    })?;
+    let stats = encoded.model.stats();
+    Ok((stats.binaries, stats.integers))
+}
+
+/// Solves a feasibility model with `options`' algorithm and time limit
+/// (`small`: whether `Auto` takes branch-and-bound), from `start` when given: `Some` with the values when optimal, `None`
+/// when proven infeasible, an error when the solve ends without proof.
+pub(crate) fn solve_model(
+    model: &Model,
+    options: &IkOptions,
+    small: bool,
+    start: Option<&[f64]>,
+) -> Result<Option<(Vec<f64>, ModelSolution)>, GraspError> {
+    let fail = |message: String| GraspError::Solve {
+        what: "IK".into(),
+        message,
+    };
+    let solve_options = mixcone::SolveOptions {
+        time_limit: options.time_limit,
+        node_limit: options.node_limit,
+        progress: options.progress,
+        ..Default::default()
+    };
+    let backend = options.algorithm.backend(small);
+    let encoding = mixcone::EncodingOptions {
+        sos: options.encoding,
+        ..Default::default()
+    };
+    let s = model
+        .solve_configured(backend.as_deref(), &solve_options, &encoding, start)
+        .map_err(|e| fail(e.to_string()))?;
+    match s.status {
+        Status::Optimal => {
+            let values = s
+                .values
+                .clone()
+                .ok_or_else(|| fail("an optimal answer without values".into()))?;
+            Ok(Some((values, s)))
+        }
+        Status::Infeasible => Ok(None),
+        status @ (Status::TimeLimit | Status::NodeLimit) => Err(GraspError::Limit {
+            what: "IK".into(),
+            status,
+        }),
+        other => Err(fail(format!("ended {} without proof", other.as_str()))),
+    }
+}
+
+impl IkModel {
+    /// Solves the model with `options`' algorithm and time limit, from
+    /// `start` (values of the model's variables, e.g. an earlier solution; a
+    /// start that violates the model is dropped): `Some` with the values and
+    /// the solution when feasible, `None` when proven infeasible, an error
+    /// when the solve ends without proof.
+    pub fn solve_from(
+        &self,
+        options: &IkOptions,
+        start: Option<&[f64]>,
+    ) -> Result<Option<(Vec<f64>, ModelSolution)>, GraspError> {
+        let small = options.cells <= AUTO_BNB_MAX_CELLS;
+        solve_model(&self.model, options, small, start)
+    }
+
+    /// Binaries of the model once encoded (logarithmic SOS encodings).
+    pub fn binaries(&self) -> Result<usize, GraspError> {
+        encoded_binaries(&self.model, "IK model")
+    }
+
+    /// Binaries and general integers of the model once encoded with `encoding`.
+    pub fn integers_under(&self, encoding: SosEncoding) -> Result<(usize, usize), GraspError> {
+        encoded_integers(&self.model, encoding, "IK model")
+    }
+
+    /// [`IkModel::solve_from`] with default options and no start.
+    pub fn solve(&self) -> Result<Option<(Vec<f64>, ModelSolution)>, GraspError> {
+        self.solve_from(&IkOptions::default(), None)
+    }
+}
+
+/// Builds and solves the IK model with the default registry; `None` when the
+/// model is proven infeasible, an error when the solve ends without proof.
+pub fn solve_ik(
+    gripper: &Gripper,
+    targets: &[Contact],
+    options: &IkOptions,
+) -> Result<Option<(IkAnswer, ModelSolution)>, GraspError> {
+    let ik = IkModel::build(gripper, targets, options)?;
+    match ik.solve_from(options, None)? {
+        Some((values, s)) => Ok(Some((ik.reconstruct(gripper, targets, &values)?, s))),
+        None => Ok(None),
+    }
+}
+
+/// Is the BBNode with these finger targets feasible for the relaxed IK?
+/// `Some(solution)` when feasible, `None` when proven infeasible, an error
+/// when the solve ends without proof (never taken for infeasible).
+pub fn node_feasible(
+    gripper: &Gripper,
+    targets: &[FingerTarget],
+    options: &IkOptions,
+) -> Result<Option<ModelSolution>, GraspError> {
+    Ok(IkModel::build_node(gripper, targets, options)?
+        .solve_from(options, None)?
+        .map(|(_, s)| s))
+}

@@ -1,0 +1,638 @@
+//! The joint reach of all fingertips: a necessary condition of the exact
+//! kinematics for a BBNode's contact regions, decided by bisecting the
+//! joint box.
+//!
+//! [`crate::reach::pair`] tables the four rigid-motion invariants of each pair of
+//! fingers on its own, so two pairs that share a finger may each be reached
+//! at different values of that finger's joints. Here every pair is tested at
+//! the same joint values: a box of joint values (all dofs of the gripper
+//! that move a fingertip) is kept while, at its centre, every pair's four
+//! invariants (distance, angle between the normals, each normal's angle to
+//! the line; see [`crate::reach::pair`]) lie within reach of the contacts',
+//! widened by how far the tips can move and turn within the box (the same
+//! Lipschitz bounds) and by the normal thresholds. A kept box is halved
+//! along the dof that moves the tips most, until one is small enough
+//! ([`JointReachOptions::resolution`]): then the regions pass. When every
+//! box is dropped, no joint values reach the regions together, and the
+//! BBNode is infeasible without an MICP.
+//!
+//! A contact region is a ball of points with a cone of inward normals: a
+//! point contact (a leaf), or a KD-tree node's bounding sphere and normal
+//! cone (an internal BBNode, with the cone's angle grown by the normal
+//! threshold as in [`crate::tree::bounds::eps_prime`]). The invariants of two regions are
+//! intervals: the distance within the sum of the radii, the angles within
+//! the sum of the cones' angles and the turn of the line between two balls.
+//!
+//! Soundness: a box that holds an exact configuration reaching the regions
+//! passes the test (every widening bounds the change from the box's centre
+//! to that configuration), so it is never dropped. A test that runs out of
+//! its box budget ([`JointReachOptions::max_boxes`]) passes, so a tuple is
+//! only ever refused on a complete proof.
+
+use std::f64::consts::PI;
+
+use nalgebra::{Isometry3, Point3, Unit, Vector3};
+
+use crate::error::GraspError;
+use crate::hand::gripper::{joint_motion, Gripper, JointKind};
+use crate::object::contact::Contact;
+use crate::reach::pair::{angle, lipschitz, Invariants};
+
+/// Most dofs and fingers the bisection works with (its boxes are arrays of
+/// this size, so the test allocates nothing per box).
+const MOST_DOFS: usize = 8;
+const MOST_FINGERS: usize = 8;
+
+/// How far [`JointReach`] bisects.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointReachOptions {
+    /// A kept box whose every fingertip moves less than this within it
+    /// (metres; default 1 mm) passes.
+    pub resolution: f64,
+    /// Most boxes one test looks at (default 65,536); past it the test passes.
+    pub max_boxes: usize,
+    /// Position slack of an exact answer in metres (default 1e-4, as
+    /// [`crate::reach::pair::ReachOptions::position_slack`]).
+    pub position_slack: f64,
+    /// Most dofs the fingertips may depend on for the test to run (default
+    /// 4, the Barrett hand's; at most 8); with more (the 3-finger gripper's
+    /// nine) the bisection would rarely end within the budget, so
+    /// everything passes.
+    pub max_dofs: usize,
+}
+
+impl Default for JointReachOptions {
+    fn default() -> Self {
+        JointReachOptions {
+            resolution: 0.001,
+            max_boxes: 1 << 16,
+            position_slack: 1e-4,
+            max_dofs: 4,
+        }
+    }
+}
+
+/// Where a finger's contact may be: a ball of points and a cone of inward
+/// normals around which the fingertip's normal must lie.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactRegion {
+    /// The ball's centre (object coordinates).
+    pub centre: Point3<f64>,
+    /// The ball's radius (0: a point).
+    pub radius: f64,
+    /// The cone's unit axis.
+    pub axis: Vector3<f64>,
+    /// The most angle between the fingertip's normal and the axis (radians;
+    /// the normal threshold's `theta` for a point contact).
+    pub angle: f64,
+}
+
+impl ContactRegion {
+    /// A point contact at normal threshold `eps` (squared chord).
+    pub fn point(contact: &Contact, eps: f64) -> ContactRegion {
+        ContactRegion {
+            centre: contact.point,
+            radius: 0.0,
+            axis: contact.inward_normal,
+            angle: chord_angle(eps),
+        }
+    }
+
+    /// A ball of squared radius `radius2` with the normal cone whose chord
+    /// bound is `eps_prime` (a KD-tree node's, [`crate::tree::bounds::eps_prime`]).
+    pub fn ball(centre: Point3<f64>, radius2: f64, axis: Vector3<f64>, eps_prime: f64) -> Self {
+        ContactRegion {
+            centre,
+            radius: radius2.max(0.0).sqrt(),
+            axis,
+            angle: chord_angle(eps_prime),
+        }
+    }
+}
+
+/// The angle whose chord on the unit circle squares to `eps`.
+fn chord_angle(eps: f64) -> f64 {
+    if eps >= 4.0 {
+        PI
+    } else {
+        2.0 * (eps.max(0.0).sqrt() / 2.0).asin()
+    }
+}
+
+/// The angle a vector of length `length` turns at most when its ends move
+/// by `moved` together.
+fn turn_of_line(moved: f64, length: f64) -> f64 {
+    if moved < length {
+        (moved / length).asin()
+    } else {
+        PI
+    }
+}
+
+/// The invariants of regions `i < j` as intervals: the centres' and axes'
+/// values `x`, each within a half width.
+#[derive(Clone, Copy, Debug)]
+struct RegionPair {
+    i: usize,
+    j: usize,
+    x: Invariants,
+    /// Half widths of the distance, the normals' angle and the two angles
+    /// to the line.
+    distance: f64,
+    normals: f64,
+    first: f64,
+    second: f64,
+}
+
+/// A gripper's joint reach test (module doc).
+///
+/// ```
+/// use mixcone_grasp::reach::joint::{ContactRegion, JointReach, JointReachOptions};
+/// use mixcone_grasp::Gripper;
+/// use nalgebra::{Point3, Vector3};
+/// let hand = Gripper::builtin("barrett").unwrap();
+/// let reach = JointReach::new(&hand, &JointReachOptions::default()).unwrap();
+/// let k = hand.forward(&hand.mid()).unwrap();
+/// let tips: Vec<ContactRegion> = k.tip_points.iter().zip(&k.tip_normals)
+///     .map(|(p, n)| ContactRegion { centre: *p, radius: 0.0, axis: *n, angle: 0.2 })
+///     .collect();
+/// assert!(reach.admits(&tips));
+/// // the third finger's contact a metre away is out of reach
+/// let mut far = tips.clone();
+/// far[2].centre = Point3::new(1.0, 0.0, 0.0);
+/// assert!(!reach.admits(&far));
+/// ```
+#[derive(Clone, Debug)]
+pub struct JointReach {
+    options: JointReachOptions,
+    /// The limits of the dofs that move some fingertip, ascending by dof:
+    /// the root box.
+    root: Vec<(f64, f64)>,
+    /// Per finger: its chain of transforms from the palm to the tip.
+    chains: Vec<TipChain>,
+    /// Per finger, per box dof: how far its tip moves and its normal turns
+    /// per radian.
+    position: Vec<Vec<f64>>,
+    normal: Vec<Vec<f64>>,
+    /// Per box dof: the fingers it moves, as a bit set.
+    moves_fingers: Vec<u32>,
+    /// Per box dof: how far it moves all the tips per radian.
+    tips_per_radian: Vec<f64>,
+}
+
+/// One joint of a finger's chain: a turn about or a slide along `axis` by
+/// `offset + multiplier * q[dof]` (`dof` indexes the box), between fixed
+/// transforms.
+#[derive(Clone, Debug)]
+struct Turn {
+    kind: JointKind,
+    axis: Unit<Vector3<f64>>,
+    dof: usize,
+    multiplier: f64,
+    offset: f64,
+}
+
+/// A fingertip's pose as `fixed[0] * R_0 * fixed[1] * ... * R_n-1 * fixed[n]`,
+/// the fixed parts (joint origins, transforms after the joints, fixed
+/// joints) multiplied out once: the forward kinematics of
+/// [`Gripper::forward`] for one tip, with no allocation.
+#[derive(Clone, Debug)]
+struct TipChain {
+    fixed: Vec<Isometry3<f64>>,
+    turns: Vec<Turn>,
+    point: Point3<f64>,
+    normal: Vector3<f64>,
+}
+
+impl TipChain {
+    /// Finger `f`'s chain, its dofs indexed into `dofs`.
+    fn new(gripper: &Gripper, f: usize, dofs: &[usize]) -> TipChain {
+        let mut fixed = vec![Isometry3::identity()];
+        let mut turns = Vec::new();
+        let axes = gripper.axes();
+        for &l in gripper.finger_chain(f).iter().rev() {
+            let joint = &gripper.links[l].joint;
+            let last = fixed.last_mut().expect("one fixed part");
+            *last *= joint.origin.isometry();
+            match gripper.link_dofs()[l] {
+                Some(d) => {
+                    turns.push(Turn {
+                        kind: joint.kind,
+                        axis: axes[l],
+                        dof: dofs.binary_search(&d).expect("a finger's dof"),
+                        multiplier: joint.multiplier,
+                        offset: joint.offset,
+                    });
+                    fixed.push(joint.after.isometry());
+                }
+                None => {
+                    *last *= joint_motion(joint.kind, &axes[l], joint.offset);
+                    *last *= joint.after.isometry();
+                }
+            }
+        }
+        let tip = &gripper.fingertips[f];
+        TipChain {
+            fixed,
+            turns,
+            point: Point3::from(tip.point),
+            normal: Vector3::from(tip.normal),
+        }
+    }
+
+    /// The tip's point and unit normal at box dof values `q`.
+    fn tip(&self, q: &[f64]) -> (Point3<f64>, Vector3<f64>) {
+        let mut pose = self.fixed[0];
+        for (turn, after) in self.turns.iter().zip(&self.fixed[1..]) {
+            let angle = turn.offset + turn.multiplier * q[turn.dof];
+            pose *= joint_motion(turn.kind, &turn.axis, angle);
+            pose *= after;
+        }
+        (pose * self.point, (pose * self.normal).normalize())
+    }
+}
+
+/// A box of the bisection, with the tips at its parent's centre and which
+/// of them its own centre moves.
+#[derive(Clone, Copy)]
+struct JointBox {
+    bounds: [(f64, f64); MOST_DOFS],
+    points: [Point3<f64>; MOST_FINGERS],
+    normals: [Vector3<f64>; MOST_FINGERS],
+    /// Fingers whose tip is not yet at this box's centre (a bit set).
+    stale: u32,
+}
+
+impl JointReach {
+    /// The test of `gripper`.
+    pub fn new(gripper: &Gripper, options: &JointReachOptions) -> Result<Self, GraspError> {
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        if !positive(options.resolution) || options.max_boxes == 0 {
+            return Err(GraspError::input(
+                "joint_reach",
+                "needs a positive resolution and at least one box",
+            ));
+        }
+        if !(options.position_slack.is_finite() && options.position_slack >= 0.0) {
+            return Err(GraspError::input(
+                "joint_reach.position_slack",
+                format!("must be at least 0, got {}", options.position_slack),
+            ));
+        }
+        let k = gripper.fingertips.len();
+        let mut dofs: Vec<usize> = (0..k).flat_map(|f| gripper.finger_dofs(f)).collect();
+        dofs.sort_unstable();
+        dofs.dedup();
+        let limits = gripper.limits();
+        let per_box =
+            |per_dof: Vec<f64>| -> Vec<f64> { dofs.iter().map(|&d| per_dof[d]).collect() };
+        let (position, normal): (Vec<Vec<f64>>, Vec<Vec<f64>>) = (0..k)
+            .map(|f| {
+                let (p, n) = lipschitz(gripper, f);
+                (per_box(p), per_box(n))
+            })
+            .unzip();
+        let moves_fingers = (0..dofs.len())
+            .map(|u| {
+                (0..k.min(MOST_FINGERS))
+                    .filter(|&f| gripper.finger_dofs(f).contains(&dofs[u]))
+                    .fold(0u32, |bits, f| bits | 1 << f)
+            })
+            .collect();
+        let tips_per_radian = (0..dofs.len())
+            .map(|u| position.iter().map(|p| p[u]).sum())
+            .collect();
+        Ok(JointReach {
+            options: options.clone(),
+            root: dofs.iter().map(|&d| limits[d]).collect(),
+            chains: (0..k).map(|f| TipChain::new(gripper, f, &dofs)).collect(),
+            position,
+            normal,
+            moves_fingers,
+            tips_per_radian,
+        })
+    }
+
+    /// The box budget of [`JointReach::admits`].
+    pub fn max_boxes(&self) -> usize {
+        self.options.max_boxes
+    }
+
+    /// Whether the test can refuse anything: the fingertips depend on at
+    /// most [`JointReachOptions::max_dofs`] dofs (otherwise everything passes).
+    pub fn refuses_anything(&self) -> bool {
+        self.root.len() <= self.options.max_dofs.min(MOST_DOFS) && self.chains.len() <= MOST_FINGERS
+    }
+
+    /// Whether some joint values put every finger's tip in its region
+    /// (finger order), up to a rigid motion; `false` is a proof that none do.
+    pub fn admits(&self, regions: &[ContactRegion]) -> bool {
+        self.admits_within(regions, self.options.max_boxes)
+    }
+
+    /// [`JointReach::admits`] within at most `max_boxes` boxes.
+    pub fn admits_within(&self, regions: &[ContactRegion], max_boxes: usize) -> bool {
+        let k = self.chains.len();
+        if regions.len() != k {
+            return false;
+        }
+        if !self.refuses_anything() || regions.iter().any(|r| !region_is_finite(r)) {
+            return true;
+        }
+        let pairs = region_pairs(regions);
+        if pairs.is_empty() {
+            return true;
+        }
+        let m = self.root.len();
+        let mut root = JointBox {
+            bounds: [(0.0, 0.0); MOST_DOFS],
+            points: [Point3::origin(); MOST_FINGERS],
+            normals: [Vector3::zeros(); MOST_FINGERS],
+            stale: (1u32 << k) - 1,
+        };
+        root.bounds[..m].copy_from_slice(&self.root);
+        let mut stack = vec![root];
+        let mut centre = [0.0; MOST_DOFS];
+        let mut boxes = 0usize;
+        while let Some(mut b) = stack.pop() {
+            boxes += 1;
+            if boxes > max_boxes {
+                return true;
+            }
+            for (c, &(lo, hi)) in centre.iter_mut().zip(&b.bounds[..m]) {
+                *c = 0.5 * (lo + hi);
+            }
+            for (f, chain) in self.chains.iter().enumerate() {
+                if b.stale >> f & 1 == 1 {
+                    (b.points[f], b.normals[f]) = chain.tip(&centre[..m]);
+                }
+            }
+            b.stale = 0;
+            let (moves, turns) = self.widening(&b.bounds[..m]);
+            let slack = self.options.position_slack;
+            let tips = Tips {
+                points: &b.points[..k],
+                normals: &b.normals[..k],
+                moves: &moves[..k],
+                turns: &turns[..k],
+                slack,
+            };
+            if !pairs.iter().all(|p| p.holds(&tips)) {
+                continue;
+            }
+            if moves[..k].iter().all(|&d| d <= self.options.resolution) {
+                return true;
+            }
+            let split = self.widest(&b.bounds[..m]);
+            let (lo, hi) = b.bounds[split];
+            let middle = 0.5 * (lo + hi);
+            b.stale = self.moves_fingers[split];
+            let mut upper = b;
+            upper.bounds[split].0 = middle;
+            b.bounds[split].1 = middle;
+            stack.push(upper);
+            stack.push(b);
+        }
+        false
+    }
+
+    /// Per finger, how far its tip moves and its normal turns within box `b`.
+    fn widening(&self, b: &[(f64, f64)]) -> ([f64; MOST_FINGERS], [f64; MOST_FINGERS]) {
+        let mut moves = [0.0; MOST_FINGERS];
+        let mut turns = [0.0; MOST_FINGERS];
+        for (f, (p, n)) in self.position.iter().zip(&self.normal).enumerate() {
+            for (u, &(lo, hi)) in b.iter().enumerate() {
+                let half = 0.5 * (hi - lo);
+                moves[f] += p[u] * half;
+                turns[f] += n[u] * half;
+            }
+        }
+        (moves, turns)
+    }
+
+    /// The dof of box `b` that moves the fingertips most.
+    fn widest(&self, b: &[(f64, f64)]) -> usize {
+        let effect = |u: usize| self.tips_per_radian[u] * (b[u].1 - b[u].0);
+        (0..b.len())
+            .max_by(|&u, &v| effect(u).total_cmp(&effect(v)))
+            .expect("a dof")
+    }
+}
+
+/// The tips at a box's centre, with how far each may move and turn within it.
+struct Tips<'a> {
+    points: &'a [Point3<f64>],
+    normals: &'a [Vector3<f64>],
+    moves: &'a [f64],
+    turns: &'a [f64],
+    /// Position slack of an exact answer.
+    slack: f64,
+}
+
+fn region_is_finite(r: &ContactRegion) -> bool {
+    r.centre
+        .coords
+        .iter()
+        .chain(r.axis.iter())
+        .all(|x| x.is_finite())
+        && r.radius.is_finite()
+        && r.angle.is_finite()
+}
+
+/// Every pair of regions `(i < j)` with its invariants' half widths.
+fn region_pairs(regions: &[ContactRegion]) -> Vec<RegionPair> {
+    let mut pairs = Vec::new();
+    for i in 0..regions.len() {
+        for j in i + 1..regions.len() {
+            let (a, b) = (&regions[i], &regions[j]);
+            let x = Invariants::of(&a.centre, &a.axis, &b.centre, &b.axis);
+            let line = turn_of_line(a.radius + b.radius, x.distance);
+            pairs.push(RegionPair {
+                i,
+                j,
+                x,
+                distance: a.radius + b.radius,
+                normals: a.angle + b.angle,
+                first: a.angle + line,
+                second: b.angle + line,
+            });
+        }
+    }
+    pairs
+}
+
+impl RegionPair {
+    /// Whether the tips at a box's centre, moving and turning within it,
+    /// may match this pair; the invariants are computed one at a time, the
+    /// cheapest first, so a box fails at the first that does not match.
+    fn holds(&self, tips: &Tips) -> bool {
+        let (i, j) = (self.i, self.j);
+        let tol = 1e-9;
+        let v = tips.points[j] - tips.points[i];
+        let distance = v.norm();
+        let spread = tips.moves[i] + tips.moves[j] + 2.0 * tips.slack;
+        if (distance - self.x.distance).abs() > spread + self.distance + tol {
+            return false;
+        }
+        let (ni, nj) = (&tips.normals[i], &tips.normals[j]);
+        let normals = angle(ni, nj);
+        if (normals - self.x.normals).abs() > tips.turns[i] + tips.turns[j] + self.normals + tol {
+            return false;
+        }
+        let line = turn_of_line(spread, distance);
+        (angle(ni, &v) - self.x.first).abs() <= tips.turns[i] + line + self.first + tol
+            && (angle(nj, &(-v)) - self.x.second).abs() <= tips.turns[j] + line + self.second + tol
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::rng::SplitMix64 as Rng;
+    use crate::math::rotation;
+
+    /// Turns `v` by `angle` about an axis at right angles to it, drawn from `rng`.
+    fn turned(v: &Vector3<f64>, angle: f64, rng: &mut Rng) -> Vector3<f64> {
+        let axis = Vector3::new(rng.normal(), rng.normal(), rng.normal());
+        let side = axis.cross(v).normalize();
+        nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(side), angle) * v
+    }
+
+    /// Every exact configuration, off any grid, with normals turned by up to
+    /// the threshold and points moved by the local solve's tolerance, passes.
+    #[test]
+    fn every_configuration_of_both_grippers_passes() {
+        let eps: f64 = 0.05;
+        let theta = chord_angle(eps);
+        for name in ["barrett", "three-finger"] {
+            let g = Gripper::builtin(name).unwrap();
+            let reach = JointReach::new(&g, &JointReachOptions::default()).unwrap();
+            // the 3-finger gripper's fingertips move nine dofs: not bisected
+            assert_eq!(reach.refuses_anything(), name == "barrett");
+            let mut rng = Rng::new(11);
+            for trial in 0..200 {
+                let q = g.random(trial);
+                let axis_angle = Vector3::new(rng.uniform(), rng.uniform(), rng.uniform()) * 2.0;
+                let kin = g.forward(&q).unwrap();
+                let mut contacts = kin
+                    .contacts_on_object(&rotation::exp(&axis_angle), &Vector3::new(0.1, -0.2, 0.3));
+                for c in &mut contacts {
+                    let angle = theta * 0.999 * rng.uniform();
+                    c.inward_normal = turned(&c.inward_normal, angle, &mut rng);
+                    let shift = Vector3::new(rng.normal(), rng.normal(), rng.normal());
+                    c.point += shift.normalize() * 1e-5;
+                }
+                let regions: Vec<ContactRegion> = contacts
+                    .iter()
+                    .map(|c| ContactRegion::point(c, eps))
+                    .collect();
+                assert!(reach.admits(&regions), "{name} trial {trial}: {q:?}");
+            }
+        }
+    }
+
+    /// Balls and cones around an exact configuration's contacts pass too,
+    /// wherever in them the contacts lie: the test of an internal BBNode
+    /// is sound.
+    #[test]
+    fn regions_around_every_configuration_pass() {
+        let g = Gripper::builtin("barrett").unwrap();
+        let reach = JointReach::new(&g, &JointReachOptions::default()).unwrap();
+        let mut rng = Rng::new(5);
+        for trial in 0..100 {
+            let q = g.random(trial);
+            let axis_angle = Vector3::new(rng.uniform(), rng.uniform(), rng.uniform()) * 3.0;
+            let kin = g.forward(&q).unwrap();
+            let contacts = kin.contacts_on_object(&rotation::exp(&axis_angle), &Vector3::zeros());
+            let regions: Vec<ContactRegion> = contacts
+                .iter()
+                .map(|c| {
+                    // the ball's centre and the cone's axis off the contact,
+                    // within the radius and the cone's angle
+                    let radius = 0.02 * rng.uniform();
+                    let away = Vector3::new(rng.normal(), rng.normal(), rng.normal()).normalize();
+                    let eps_prime = 0.3 * rng.uniform();
+                    let angle = chord_angle(eps_prime) * 0.999 * rng.uniform();
+                    ContactRegion::ball(
+                        c.point + away * radius * rng.uniform(),
+                        radius * radius,
+                        turned(&c.inward_normal, angle, &mut rng),
+                        eps_prime,
+                    )
+                })
+                .collect();
+            assert!(reach.admits(&regions), "trial {trial}: {q:?}");
+        }
+    }
+
+    /// The precomputed chains give [`Gripper::forward`]'s tips.
+    #[test]
+    fn the_chains_give_the_forward_kinematics_tips() {
+        for name in ["barrett", "three-finger"] {
+            let g = Gripper::builtin(name).unwrap();
+            let reach = JointReach::new(&g, &JointReachOptions::default()).unwrap();
+            let dofs: Vec<usize> = {
+                let mut d: Vec<usize> = (0..g.fingertips.len())
+                    .flat_map(|f| g.finger_dofs(f))
+                    .collect();
+                d.sort_unstable();
+                d.dedup();
+                d
+            };
+            for trial in 0..50 {
+                let q = g.random(trial);
+                let kin = g.forward(&q).unwrap();
+                let box_q: Vec<f64> = dofs.iter().map(|&d| q[d]).collect();
+                for (f, chain) in reach.chains.iter().enumerate() {
+                    let (p, n) = chain.tip(&box_q);
+                    assert!((p - kin.tip_points[f]).norm() < 1e-12, "{name} {trial} {f}");
+                    assert!(
+                        (n - kin.tip_normals[f]).norm() < 1e-12,
+                        "{name} {trial} {f}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// Contacts no joint values reach are refused: a pad turned to face
+    /// away, a contact half a metre off.
+    #[test]
+    fn what_no_joint_values_reach_is_refused() {
+        let g = Gripper::builtin("barrett").unwrap();
+        let reach = JointReach::new(&g, &JointReachOptions::default()).unwrap();
+        let kin = g.forward(&g.mid()).unwrap();
+        let tips: Vec<ContactRegion> = kin
+            .tip_points
+            .iter()
+            .zip(&kin.tip_normals)
+            .map(|(p, n)| {
+                ContactRegion::point(
+                    &Contact {
+                        point: *p,
+                        inward_normal: *n,
+                    },
+                    0.05,
+                )
+            })
+            .collect();
+        assert!(reach.admits(&tips));
+        let mut reversed = tips.clone();
+        reversed[2].axis = -reversed[2].axis;
+        assert!(!reach.admits(&reversed));
+        let mut far = tips.clone();
+        far[0].centre = Point3::new(0.5, 0.0, 0.0);
+        assert!(!reach.admits(&far));
+        // a budget too small to finish passes rather than refuses
+        assert!(reach.admits_within(&reversed, 1));
+        assert!(!reach.admits(&tips[..2]));
+        assert!(JointReach::new(
+            &g,
+            &JointReachOptions {
+                resolution: 0.0,
+                ..Default::default()
+            }
+        )
+        .is_err());
+    }
+}
