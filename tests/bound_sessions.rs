@@ -238,3 +238,39 @@ fn a_kept_certificate_refutes_a_later_box_without_a_run() {
     assert_eq!(third.status, Status::Optimal);
     assert!(third.iterations > 0);
 }
+
+/// A case the property found: after a box with one column fixed and
+/// another open below, HiGHS's dual simplex from the kept basis ended
+/// without a verdict on the next, unbounded box, where a cold solve proves
+/// it unbounded. The session solves such a box once more from a new
+/// instance.
+#[test]
+fn a_highs_session_decides_an_unbounded_box_after_a_warm_start() {
+    let p = Problem {
+        n: 4,
+        rows: vec![(vec![-1, 1, 2, 0], 0), (vec![3, 1, -2, 0], 5)],
+        objective: vec![0, 1, -2, 0],
+        cone: false,
+    };
+    let boxes = [
+        [
+            Change::Keep,
+            Change::Fix(0.966_694_176_974_297_8),
+            Change::OpenBelow,
+            Change::Keep,
+        ],
+        [Change::Keep, Change::OpenBelow, Change::Keep, Change::Keep],
+    ];
+    let form = form_of(&p);
+    let highs = HighsBackend::default();
+    let options = SolveOptions::default();
+    let mut session = highs.session(&form).unwrap();
+    for changes in &boxes {
+        let (lower, upper) = box_of(&form, changes);
+        let reused = session.solve_within(&lower, &upper, &options).unwrap();
+        let fresh = highs
+            .solve(&within(&form, &lower, &upper), &options)
+            .unwrap();
+        assert_eq!(reused.status, fresh.status, "{lower:?} {upper:?}");
+    }
+}

@@ -56,17 +56,72 @@ pub enum GraspError {
         /// The limit's status.
         status: mixcone::Status,
     },
-    /// An optimisation problem built on the DSL failed or ended without proof.
-    #[error("{what}: {message}")]
-    Solve {
-        /// Which problem.
+    /// An optimisation model could not be built on the DSL.
+    #[error("{what}: {source}")]
+    Model {
+        /// Which model.
         what: String,
-        /// What the solver reported.
-        message: String,
+        /// The DSL's error.
+        #[source]
+        source: mixcone::ModelError,
+    },
+    /// An optimisation model could not be encoded for its backend.
+    #[error("{what}: {source}")]
+    Encode {
+        /// Which model.
+        what: String,
+        /// The encoder's error.
+        #[source]
+        source: mixcone::EncodeError,
+    },
+    /// The solver failed on an optimisation model.
+    #[error("{what}: {source}")]
+    Solve {
+        /// Which model.
+        what: String,
+        /// The solve's error.
+        #[source]
+        source: mixcone::SolveError,
+    },
+    /// A solve ended with a status that proves nothing and is no limit
+    /// (numerical trouble, an answer that fails the model's check).
+    #[error("{what}: ended {} without proof", status.as_str())]
+    Unproven {
+        /// Which model.
+        what: String,
+        /// The solve's status.
+        status: mixcone::Status,
     },
 }
 
 impl GraspError {
+    /// The error of building model `what`, for `map_err`.
+    pub(crate) fn model(what: &str) -> impl Fn(mixcone::ModelError) -> GraspError + Copy + '_ {
+        move |source| GraspError::Model {
+            what: what.to_string(),
+            source,
+        }
+    }
+
+    /// The error of solving model `what`, for `map_err`.
+    pub(crate) fn solve(what: &str) -> impl Fn(mixcone::SolveError) -> GraspError + Copy + '_ {
+        move |source| GraspError::Solve {
+            what: what.to_string(),
+            source,
+        }
+    }
+
+    /// Whether the error is a solve that ended without proof either way
+    /// (a limit, numerical trouble, a failing backend), rather than bad
+    /// input or a malformed model: such a check proves nothing, and the
+    /// planner never takes it for infeasible.
+    pub fn is_unproven_solve(&self) -> bool {
+        matches!(
+            self,
+            GraspError::Limit { .. } | GraspError::Solve { .. } | GraspError::Unproven { .. }
+        )
+    }
+
     pub(crate) fn input(what: impl Into<String>, message: impl Into<String>) -> Self {
         GraspError::Input {
             what: what.into(),

@@ -61,7 +61,8 @@ pub use hand::urdf::{load_urdf, FingertipFile, PackagePath};
 pub use ik::dai::{solve_dai_ik, DaiModel};
 pub use ik::local::{solve_local, LocalOptions};
 pub use ik::model::{node_feasible, solve_ik, IkAnswer, IkModel, IkOptions, MicpAlgorithm};
-pub use ik::pipeline::{solve_grasp_ik, solve_node_ik, IkOutcome, IkRequest};
+pub use ik::outcome::{Found, IkOutcome, IkVerdict, Refutation, Unresolved};
+pub use ik::pipeline::{solve_grasp_ik, solve_node_ik, IkRequest};
 pub use ik::target::FingerTarget;
 pub use ik::verify::{Acceptance, GraspCheck};
 pub use metric::{Q1Bracket, Q1Options, WrenchSpace, DEFAULT_DIRECTIONS, DEFAULT_MU};
@@ -71,7 +72,10 @@ pub use object::contact::Contact;
 pub use object::mesh::Mesh;
 pub use object::sampling::{sample_surface, SampleOptions, SurfaceSamples};
 pub use object::{ConvexPart, Object, PartSource};
-pub use planner::{plan, Grasp, PlanObserver, PlanOptions, PlanResult, PlanStatus};
+pub use planner::{
+    plan, Grasp, PlanLimits, PlanObserver, PlanOptions, PlanProblem, PlanResult, PlanStats,
+    PlanStatus, SearchPolicy,
+};
 pub use reach::joint::{ContactRegion, JointReach, JointReachOptions};
 pub use reach::pair::{PairReach, ReachOptions, SampleReach};
 pub use tree::bounds::{bounding_sphere, eps_prime, normal_cone, NormalCone, Sphere};

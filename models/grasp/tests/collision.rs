@@ -4,6 +4,7 @@
 use mixcone_grasp::hand::collision::{detect, Pair};
 use mixcone_grasp::ik::collision_rows::CollisionRows;
 use mixcone_grasp::{Contact, Gripper, IkModel, IkOptions, Mesh, NormalCone, Object, Sphere};
+use mixcone_grasp::{Found, IkVerdict, Unresolved};
 use nalgebra::{Point3, Rotation3, Vector3};
 
 /// A cube of half side `h` centred at the origin, as an object.
@@ -141,7 +142,7 @@ fn a_detected_penetration_is_removed_by_the_collision_rows() {
             continue; // the polish alone fixed it
         }
         assert!(outcome.micp_solves >= 2, "{outcome:?}");
-        if let Some(a) = outcome.answer {
+        if let Some(a) = outcome.answer() {
             let kin = g.forward(&a.joints).unwrap();
             assert!(
                 detect(&g, None, &kin, &a.rotation, &a.translation).is_empty(),
@@ -172,7 +173,10 @@ fn a_spent_time_budget_leaves_the_check_unresolved_never_infeasible() {
     let o = mixcone_grasp::solve_grasp_ik(&g, None, &targets, &request).unwrap();
     assert_eq!(o.feasible(), None, "{o:?}");
     assert_eq!(o.micp_solves, 0);
-    assert!(o.unresolved.unwrap().contains("budget"));
+    assert!(
+        matches!(o.unresolved(), Some(Unresolved::Budget { .. })),
+        "{o:?}"
+    );
 }
 
 /// A collision the rows cannot see: at N = 2 the Barrett's interpolated
@@ -193,10 +197,7 @@ fn a_collision_loop_that_cannot_move_its_answer_stops_unresolved() {
     assert!(outcome.collisions_added > 0);
     assert!(outcome.micp_solves < request.max_solves, "{outcome:?}");
     assert!(
-        outcome
-            .unresolved
-            .as_deref()
-            .is_some_and(|why| why.contains("unchanged")),
+        matches!(outcome.unresolved(), Some(Unresolved::Stalled)),
         "{outcome:?}"
     );
 }
@@ -219,9 +220,17 @@ fn a_refuting_check_stops_at_the_first_answer_and_still_proves_infeasibility() {
     let region = wide_regions(&contacts);
     let outcome = solve_node_ik(&g, None, &region, &request, None).unwrap();
     assert_eq!(outcome.feasible(), Some(true), "{outcome:?}");
-    assert!(outcome.collisions_unchecked && !outcome.exact);
+    assert!(
+        matches!(
+            outcome.verdict,
+            IkVerdict::Feasible {
+                by: Found::Relaxation,
+                ..
+            }
+        ) && !outcome.exact()
+    );
     assert_eq!((outcome.micp_solves, outcome.collisions_added), (1, 0));
-    let a = outcome.answer.unwrap();
+    let a = outcome.answer().cloned().unwrap();
     let kin = g.forward(&a.joints).unwrap();
     assert!(
         !detect(&g, None, &kin, &a.rotation, &a.translation).is_empty(),
@@ -371,7 +380,10 @@ fn a_loop_that_ends_colliding_names_the_colliding_links() {
     assert_eq!(o.micp_solves, 1);
     // the MICP's first answer has the fingers through each other, and the
     // loop is at its cap
-    assert!(o.answer.is_none() && o.unresolved.is_some(), "{o:?}");
+    assert!(
+        o.answer().is_none() && matches!(o.unresolved(), Some(Unresolved::CollisionCap { .. })),
+        "{o:?}"
+    );
     assert!(!o.colliding.is_empty(), "{o:?}");
     assert!(o.colliding.iter().all(|p| p.contains(" / ")), "{o:?}");
 }

@@ -40,9 +40,17 @@ fn module_of(src: &Path, file: &Path) -> String {
     parts.join("::")
 }
 
-/// The modules a source names through `crate::` paths, before its tests.
+/// The modules a source names through `crate::` paths, before its tests
+/// and outside comments (a doc link is no import).
 fn imports(text: &str, modules: &BTreeSet<String>) -> BTreeSet<String> {
-    let code = text.split("#[cfg(test)]").next().unwrap_or("");
+    let code: String = text
+        .split("#[cfg(test)]")
+        .next()
+        .unwrap_or("")
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("//"))
+        .collect::<Vec<_>>()
+        .join("\n");
     let mut found = BTreeSet::new();
     for (at, _) in code.match_indices("crate::") {
         let rest = &code[at + "crate::".len()..];
@@ -119,6 +127,6 @@ fn no_module_reaches_itself_through_its_imports() {
 #[test]
 fn the_check_sees_imports() {
     let graph = graph();
-    assert!(graph["planner"].contains("ik::model"));
+    assert!(graph["planner::search"].contains("ik::model"));
     assert!(graph["ik::pipeline"].contains("hand::collision"));
 }

@@ -10,13 +10,17 @@ use mixcone_grasp::{
     Gripper, IkOptions, IkRequest, Object, PlanOptions, PlanStatus, Q1Options, SampleOptions,
     WrenchSpace,
 };
+use mixcone_grasp::{PlanProblem, SearchPolicy};
 
 fn small_case() -> (Object, Gripper, PlanOptions) {
     let object = Object::load(mixcone_grasp::object::catalogue::path("prism.obj"), 1.0).unwrap();
     let gripper = Gripper::builtin("three-finger").unwrap();
     let options = PlanOptions {
-        points: 12,
-        cells: 2,
+        problem: PlanProblem {
+            points: 12,
+            cells: 2,
+            ..Default::default()
+        },
         ..Default::default()
     };
     (object, gripper, options)
@@ -38,7 +42,10 @@ fn with_symmetry_the_optimum_equals_brute_force_over_canonical_tuples() {
 fn optimum_equals_brute_force(symmetry: bool) {
     let (object, gripper, options) = small_case();
     let options = PlanOptions {
-        symmetry,
+        policy: SearchPolicy {
+            symmetry,
+            ..options.policy.clone()
+        },
         ..options
     };
     assert!(gripper.is_cyclic());
@@ -47,8 +54,8 @@ fn optimum_equals_brute_force(symmetry: bool) {
         result.status,
         PlanStatus::Optimal,
         "unresolved {}, unverified {}, bound {}, grasps {:?}",
-        result.unresolved_checks,
-        result.unverified,
+        result.stats.unresolved_checks,
+        result.stats.unverified,
         result.bound,
         result
             .grasps
@@ -63,14 +70,17 @@ fn optimum_equals_brute_force(symmetry: bool) {
         &object,
         &gripper,
         &PlanOptions {
-            tuple_limit: 0,
+            policy: SearchPolicy {
+                tuple_limit: 0,
+                ..options.policy.clone()
+            },
             ..options.clone()
         },
         &mut (),
     )
     .unwrap();
-    assert_eq!(monotone.cut_by_symmetry > 0, symmetry);
-    assert!(symmetry || result.cut_by_symmetry == 0);
+    assert_eq!(monotone.stats.cut_by_symmetry > 0, symmetry);
+    assert!(symmetry || result.stats.cut_by_symmetry == 0);
     assert_eq!(monotone.grasps[0].q1, result.grasps[0].q1);
     assert_eq!(monotone.grasps[0].samples, result.grasps[0].samples);
     let best = &result.grasps[0];
@@ -80,18 +90,18 @@ fn optimum_equals_brute_force(symmetry: bool) {
     let samples = sample_surface(
         &object,
         &SampleOptions {
-            points: options.points,
-            seed: options.seed,
+            points: options.problem.points,
+            seed: options.problem.seed,
             ..Default::default()
         },
     )
     .unwrap();
-    let space = WrenchSpace::new(object.centroid, object.r_max, options.mu).unwrap();
+    let space = WrenchSpace::new(object.centroid, object.r_max, options.problem.mu).unwrap();
     let contact = |i: usize| Contact {
         point: samples.points[i],
         inward_normal: -samples.outward_normals[i],
     };
-    let p = options.points;
+    let p = options.problem.points;
     let mut tuples = Vec::new();
     for a in 0..p {
         for b in 0..p {
@@ -110,15 +120,15 @@ fn optimum_equals_brute_force(symmetry: bool) {
     tuples.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
     let request = IkRequest {
         ik: IkOptions {
-            cells: options.cells,
-            eps: options.eps,
+            cells: options.problem.cells,
+            eps: options.problem.eps,
             ..Default::default()
         },
-        directions: options.directions,
+        directions: options.problem.directions,
         ..Default::default()
     };
     let acceptance = Acceptance {
-        eps: options.eps,
+        eps: options.problem.eps,
         ..Acceptance::default()
     };
     let mut brute = None;
@@ -128,7 +138,7 @@ fn optimum_equals_brute_force(symmetry: bool) {
         }
         let contacts: Vec<Contact> = t.iter().map(|&i| contact(i)).collect();
         let o = solve_grasp_ik(&gripper, Some(&object), &contacts, &request).unwrap();
-        let accepted = o.answer.as_ref().map(|a| {
+        let accepted = o.answer().map(|a| {
             GraspCheck::of(&gripper, Some(&object), &contacts, a, &acceptance)
                 .unwrap()
                 .accepted
@@ -141,9 +151,10 @@ fn optimum_equals_brute_force(symmetry: bool) {
             (Some(false), _) => {}
             // an unresolved check above the optimum would make the planner's proof void
             _ => assert!(
-                *q <= best.q1 + 1e-12 || result.unresolved_checks + result.unverified > 0,
+                *q <= best.q1 + 1e-12
+                    || result.stats.unresolved_checks + result.stats.unverified > 0,
                 "unresolved {t:?} at {q}: {:?}",
-                o.unresolved
+                o.unresolved()
             ),
         }
     }
@@ -158,12 +169,12 @@ fn optimum_equals_brute_force(symmetry: bool) {
     assert_eq!(best.contacts.len(), 3);
     assert!(best.check.accepted);
     assert!(best.check.position_residual <= acceptance.tolerance);
-    assert!(best.check.normal_residual <= options.eps);
+    assert!(best.check.normal_residual <= options.problem.eps);
     assert!(best.q1 > 0.0 && best.q1 <= best.q1_upper && best.q1_upper <= best.q1_search + 1e-12);
-    assert!(result.nodes > 0 && result.cut_by_bound > 0);
+    assert!(result.stats.nodes > 0 && result.stats.cut_by_bound > 0);
     assert!(result.bound >= best.q1_upper - 1e-12);
     let gap = result.gap.expect("a gap with a grasp");
-    assert!(gap <= 2.0 * options.q1_tolerance, "gap {gap}");
+    assert!(gap <= 2.0 * options.problem.q1_tolerance, "gap {gap}");
 }
 
 #[test]
@@ -171,8 +182,11 @@ fn an_object_far_larger_than_the_gripper_is_infeasible() {
     let object = Object::load(mixcone_grasp::object::catalogue::path("prism.obj"), 20.0).unwrap();
     let gripper = Gripper::builtin("three-finger").unwrap();
     let options = PlanOptions {
-        points: 12,
-        cells: 2,
+        problem: PlanProblem {
+            points: 12,
+            cells: 2,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let result = plan(&object, &gripper, &options, &mut ()).unwrap();
@@ -183,7 +197,7 @@ fn an_object_far_larger_than_the_gripper_is_infeasible() {
         result.grasps.first().map(|g| &g.samples)
     );
     assert!(result.grasps.is_empty());
-    assert!(result.cut_by_kinematics > 0);
+    assert!(result.stats.cut_by_kinematics > 0);
 }
 
 /// Without friction three contacts are never in force closure (each
@@ -196,16 +210,19 @@ fn without_force_closure_there_is_no_grasp() {
     let object = mixcone_grasp::object::catalogue::embedded(1.0).unwrap();
     let gripper = Gripper::builtin("three-finger").unwrap();
     let options = PlanOptions {
-        points: 12,
-        cells: 2,
-        mu: 0.0,
+        problem: PlanProblem {
+            points: 12,
+            cells: 2,
+            mu: 0.0,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let result = plan(&object, &gripper, &options, &mut ()).unwrap();
     assert_eq!(result.status, PlanStatus::Infeasible);
     assert!(result.grasps.is_empty());
-    assert_eq!(result.kinematics_checks, 0);
-    assert_eq!(result.micp_solves, 0);
+    assert_eq!(result.stats.kinematics_checks, 0);
+    assert_eq!(result.stats.micp_solves, 0);
     assert_eq!(result.bound, 0.0);
 }
 
@@ -269,11 +286,14 @@ fn a_plan_is_the_same_on_one_thread_and_on_two() {
         &object,
         &gripper,
         &PlanOptions {
-            local: false,
+            policy: SearchPolicy {
+                local: false,
+                ..options.policy.clone()
+            },
             ..options
         },
     );
-    assert!(two.checked_ahead > 0);
+    assert!(two.stats.checked_ahead > 0);
 }
 
 /// Plans on one thread and on two, checks they agree, and returns the second.
@@ -284,17 +304,28 @@ fn plans_agree_on_one_thread_and_on_two(
 ) -> mixcone_grasp::PlanResult {
     let run = |threads| {
         let options = PlanOptions {
-            threads,
+            policy: SearchPolicy {
+                threads,
+                ..options.policy.clone()
+            },
             ..options.clone()
         };
         plan(object, gripper, &options, &mut ()).unwrap()
     };
     let (one, two) = (run(1), run(2));
-    assert_eq!(one.checked_ahead, 0);
+    assert_eq!(one.stats.checked_ahead, 0);
     assert_eq!(one.status, two.status);
     assert_eq!(
-        (one.nodes, one.cut_by_bound, one.cut_by_kinematics),
-        (two.nodes, two.cut_by_bound, two.cut_by_kinematics)
+        (
+            one.stats.nodes,
+            one.stats.cut_by_bound,
+            one.stats.cut_by_kinematics
+        ),
+        (
+            two.stats.nodes,
+            two.stats.cut_by_bound,
+            two.stats.cut_by_kinematics
+        )
     );
     let path = |r: &mixcone_grasp::PlanResult| -> Vec<(u64, f64, f64)> {
         r.history
@@ -315,10 +346,10 @@ fn plans_agree_on_one_thread_and_on_two(
     }
     // two threads check ahead up the chain: never fewer checks
     assert!(
-        two.kinematics_checks >= one.kinematics_checks,
+        two.stats.kinematics_checks >= one.stats.kinematics_checks,
         "{} checks on two threads, {} on one",
-        two.kinematics_checks,
-        one.kinematics_checks
+        two.stats.kinematics_checks,
+        one.stats.kinematics_checks
     );
     two
 }
@@ -329,19 +360,28 @@ fn how_internal_bbnodes_are_checked_changes_the_work_not_the_optimum() {
     // every internal BBNode on a chain is checked (by default, at these
     // few samples, none holds enough tuples above the incumbent)
     let options = PlanOptions {
-        refute_min_tuples: 0,
+        policy: SearchPolicy {
+            refute_min_tuples: 0,
+            ..options.policy.clone()
+        },
         ..options
     };
     let run = |o: PlanOptions| plan(&object, &gripper, &o, &mut ()).unwrap();
     let default = run(options.clone());
     // every refutation gives up before its first node: no pruning above the leaves
     let no_nodes = run(PlanOptions {
-        refute_node_limit: Some(0),
+        policy: SearchPolicy {
+            refute_node_limit: Some(0),
+            ..options.policy.clone()
+        },
         ..options.clone()
     });
     // the paper's Algorithm 4 at every BBNode
     let full = run(PlanOptions {
-        internal_collisions: true,
+        policy: SearchPolicy {
+            internal_collisions: true,
+            ..options.policy.clone()
+        },
         ..options
     });
     for other in [&no_nodes, &full] {
@@ -352,10 +392,10 @@ fn how_internal_bbnodes_are_checked_changes_the_work_not_the_optimum() {
             other.grasps[0].samples, default.grasps[0].samples
         );
     }
-    assert!(default.refuted_internal > 0 && default.unrefuted_at_limit == 0);
-    assert_eq!(no_nodes.refuted_internal, 0);
-    assert!(no_nodes.unrefuted_at_limit > 0);
-    assert!(full.refuted_internal > 0 && full.unrefuted_at_limit == 0);
+    assert!(default.stats.refuted_internal > 0 && default.stats.unrefuted_at_limit == 0);
+    assert_eq!(no_nodes.stats.refuted_internal, 0);
+    assert!(no_nodes.stats.unrefuted_at_limit > 0);
+    assert!(full.stats.refuted_internal > 0 && full.stats.unrefuted_at_limit == 0);
 }
 
 #[test]
@@ -365,21 +405,33 @@ fn exact_bounds_the_seed_and_fewer_refutations_change_the_work_not_the_optimum()
     let default = run(options.clone());
     // Liu et al.'s bound alone (no tuple list, so no seed either)
     let monotone = run(PlanOptions {
-        tuple_limit: 0,
+        policy: SearchPolicy {
+            tuple_limit: 0,
+            ..options.policy.clone()
+        },
         ..options.clone()
     });
     let unseeded = run(PlanOptions {
-        seed_tuples: 0,
+        policy: SearchPolicy {
+            seed_tuples: 0,
+            ..options.policy.clone()
+        },
         ..options.clone()
     });
     // every internal BBNode on a chain refuted, as in Algorithm 2
     let every = run(PlanOptions {
-        refute_min_tuples: 0,
+        policy: SearchPolicy {
+            refute_min_tuples: 0,
+            ..options.policy.clone()
+        },
         ..options.clone()
     });
     // a list too long for the limit: the monotone bound
     let over = run(PlanOptions {
-        tuple_limit: 219, // C(12, 3) = 220
+        policy: SearchPolicy {
+            tuple_limit: 219, // C(12, 3) = 220
+            ..options.policy.clone()
+        },
         ..options
     });
     for other in [&monotone, &unseeded, &every, &over] {
@@ -390,17 +442,17 @@ fn exact_bounds_the_seed_and_fewer_refutations_change_the_work_not_the_optimum()
             other.grasps[0].samples, default.grasps[0].samples
         );
     }
-    assert!(default.seed_local_solves > 0 && unseeded.seed_local_solves == 0);
-    assert_eq!(monotone.seed_local_solves, 0);
-    assert_eq!(over.nodes, monotone.nodes);
+    assert!(default.stats.seed_local_solves > 0 && unseeded.stats.seed_local_solves == 0);
+    assert_eq!(monotone.stats.seed_local_solves, 0);
+    assert_eq!(over.stats.nodes, monotone.stats.nodes);
     // the exact bound never pops more BBNodes than the monotone one
     assert!(
-        unseeded.nodes < monotone.nodes,
+        unseeded.stats.nodes < monotone.stats.nodes,
         "{} BBNodes with exact bounds, {} without",
-        unseeded.nodes,
-        monotone.nodes
+        unseeded.stats.nodes,
+        monotone.stats.nodes
     );
-    assert!(every.refuted_internal >= default.refuted_internal);
+    assert!(every.stats.refuted_internal >= default.stats.refuted_internal);
 }
 
 /// The Barrett hand's pairwise reach refuses tuples without an MICP and
@@ -414,13 +466,19 @@ fn the_pair_reach_changes_the_checks_not_the_proof() {
     let object = Object::load(mixcone_grasp::object::catalogue::path("prism.obj"), 1.0).unwrap();
     let barrett = Gripper::builtin("barrett").unwrap();
     let options = PlanOptions {
-        points: 8,
-        cells: 2,
-        local: false,
-        refute_min_tuples: usize::MAX,
-        reach_cells: 1 << 16,
-        threads: 1,
-        joint_reach: false,
+        problem: PlanProblem {
+            points: 8,
+            cells: 2,
+            ..Default::default()
+        },
+        policy: SearchPolicy {
+            local: false,
+            refute_min_tuples: usize::MAX,
+            reach_cells: 1 << 16,
+            threads: 1,
+            joint_reach: false,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let with = plan(&object, &barrett, &options, &mut ()).unwrap();
@@ -428,7 +486,10 @@ fn the_pair_reach_changes_the_checks_not_the_proof() {
         &object,
         &barrett,
         &PlanOptions {
-            pair_reach: false,
+            policy: SearchPolicy {
+                pair_reach: false,
+                ..options.policy.clone()
+            },
             ..options.clone()
         },
         &mut (),
@@ -436,18 +497,21 @@ fn the_pair_reach_changes_the_checks_not_the_proof() {
     .unwrap();
     assert_eq!(without.status, PlanStatus::Infeasible);
     assert_eq!(with.status, PlanStatus::Infeasible);
-    assert!(with.reach_refused > 0 && without.reach_refused == 0);
+    assert!(with.stats.reach_refused > 0 && without.stats.reach_refused == 0);
     assert!(
-        with.kinematics_checks < without.kinematics_checks,
+        with.stats.kinematics_checks < without.stats.kinematics_checks,
         "{} checks with the reach, {} without",
-        with.kinematics_checks,
-        without.kinematics_checks
+        with.stats.kinematics_checks,
+        without.stats.kinematics_checks
     );
     let three = three_finger_small_case_unchanged_by(|o| PlanOptions {
-        pair_reach: false,
+        policy: SearchPolicy {
+            pair_reach: false,
+            ..o.policy.clone()
+        },
         ..o
     });
-    assert_eq!(three.reach_refused, 0);
+    assert_eq!(three.stats.reach_refused, 0);
 }
 
 /// The joint reach of all fingertips refuses leaves without an MICP and
@@ -459,16 +523,25 @@ fn the_pair_reach_changes_the_checks_not_the_proof() {
 fn the_joint_reach_changes_the_solves_not_the_proof() {
     let barrett = Gripper::builtin("barrett").unwrap();
     let options = PlanOptions {
-        points: 10,
-        cells: 2,
-        local: false,
-        refute_min_tuples: usize::MAX,
-        reach_cells: 1 << 16,
-        threads: 1,
+        problem: PlanProblem {
+            points: 10,
+            cells: 2,
+            ..Default::default()
+        },
+        policy: SearchPolicy {
+            local: false,
+            refute_min_tuples: usize::MAX,
+            reach_cells: 1 << 16,
+            threads: 1,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let without_joint = PlanOptions {
-        joint_reach: false,
+        policy: SearchPolicy {
+            joint_reach: false,
+            ..options.policy.clone()
+        },
         ..options.clone()
     };
     let small = Object::load(mixcone_grasp::object::catalogue::path("prism.obj"), 1.0).unwrap();
@@ -477,26 +550,29 @@ fn the_joint_reach_changes_the_solves_not_the_proof() {
     assert_eq!(with.status, PlanStatus::Infeasible);
     assert_eq!(without.status, PlanStatus::Infeasible);
     assert!(
-        with.joint_refused > 0 && without.joint_refused == 0,
+        with.stats.joint_refused > 0 && without.stats.joint_refused == 0,
         "{} refused with, {} without; {} sets not in force closure",
-        with.joint_refused,
-        without.joint_refused,
-        with.not_force_closure
+        with.stats.joint_refused,
+        without.stats.joint_refused,
+        with.stats.not_force_closure
     );
     assert!(
-        with.micp_solves < without.micp_solves,
+        with.stats.micp_solves < without.stats.micp_solves,
         "{} MICP solves with the joint reach, {} without",
-        with.micp_solves,
-        without.micp_solves
+        with.stats.micp_solves,
+        without.stats.micp_solves
     );
     // its verdicts, memoised and computed in parallel batches, leave the
     // search the same on any number of threads
     plans_agree_on_one_thread_and_on_two(&small, &barrett, &options);
     let three = three_finger_small_case_unchanged_by(|o| PlanOptions {
-        joint_reach: false,
+        policy: SearchPolicy {
+            joint_reach: false,
+            ..o.policy.clone()
+        },
         ..o
     });
-    assert_eq!(three.joint_refused, 0);
+    assert_eq!(three.stats.joint_refused, 0);
 }
 
 /// Plans the 3-finger small case with its options and with `change` made
@@ -509,8 +585,16 @@ fn three_finger_small_case_unchanged_by(
     let a = plan(&object, &three, &small, &mut ()).unwrap();
     let b = plan(&object, &three, &change(small), &mut ()).unwrap();
     assert_eq!(
-        (a.nodes, a.kinematics_checks, a.grasps[0].samples.clone()),
-        (b.nodes, b.kinematics_checks, b.grasps[0].samples.clone())
+        (
+            a.stats.nodes,
+            a.stats.kinematics_checks,
+            a.grasps[0].samples.clone()
+        ),
+        (
+            b.stats.nodes,
+            b.stats.kinematics_checks,
+            b.grasps[0].samples.clone()
+        )
     );
     a
 }
@@ -527,9 +611,12 @@ fn the_optimum_does_not_depend_on_the_heuristics() {
         for refute_min_tuples in [0, usize::MAX] {
             for seed_tuples in [0, mixcone_grasp::planner::DEFAULT_SEED_TUPLES] {
                 let o = PlanOptions {
-                    threads,
-                    refute_min_tuples,
-                    seed_tuples,
+                    policy: SearchPolicy {
+                        threads,
+                        refute_min_tuples,
+                        seed_tuples,
+                        ..options.policy.clone()
+                    },
                     ..options.clone()
                 };
                 let r = plan(&object, &gripper, &o, &mut ()).unwrap();
@@ -588,7 +675,7 @@ fn annealing_on_the_surface_reports_real_grasps() {
         for c in &g.contacts {
             assert!(surface.closest(&c.point).distance < 1e-9);
         }
-        let q = WrenchSpace::new(object.centroid, object.r_max, options.mu)
+        let q = WrenchSpace::new(object.centroid, object.r_max, options.problem.mu)
             .unwrap()
             .q1_certified(&g.contacts, &Q1Options::default());
         assert_eq!(q.lower, g.q1);

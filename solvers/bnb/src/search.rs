@@ -89,6 +89,34 @@ pub(crate) struct Search<'a> {
     improvements: u64,
 }
 
+/// The open nodes: the best-bound queue and the node being dived into.
+struct Open {
+    heap: BinaryHeap<Queued>,
+    dive: Option<Node>,
+}
+
+impl Open {
+    /// The dive's next node, else the best-bound one.
+    fn next(&mut self) -> Option<Node> {
+        self.dive
+            .take()
+            .or_else(|| self.heap.pop().map(|Queued(n)| n))
+    }
+
+    /// The bound at the top of the queue (the smallest).
+    fn best_bound(&self) -> f64 {
+        self.heap.peek().map_or(f64::INFINITY, |Queued(n)| n.bound)
+    }
+
+    /// The smallest bound of the queued nodes.
+    fn min_bound(&self) -> f64 {
+        self.heap
+            .iter()
+            .map(|Queued(n)| n.bound)
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
 enum Stop {
     Done,
     Time,
@@ -426,7 +454,46 @@ impl<'a> Search<'a> {
         )));
     }
 
+    /// Best-bound branch-and-bound with dives: each node's box is
+    /// presolved by bound propagation, its relaxation solved, and the node
+    /// pruned on a proof, accepted as an incumbent, or split.
     pub(crate) fn run(mut self) -> Result<Solution, BackendError> {
+        self.offer_starts()?;
+        let mut open = Open {
+            heap: BinaryHeap::new(),
+            dive: Some(Node {
+                bound: f64::NEG_INFINITY,
+                depth: 0,
+                changes: None,
+                origin: None,
+            }),
+        };
+        let stop = loop {
+            let Some(node) = open.next() else {
+                break Stop::Done;
+            };
+            if self.options.progress {
+                let open_min = open.best_bound().min(node.bound);
+                self.report(open.heap.len() + 1, open_min.min(self.unresolved), false);
+            }
+            if node.bound >= self.cutoff() {
+                self.pruned = self.pruned.min(node.bound);
+                continue;
+            }
+            if let Some(stop) = self.limit_reached() {
+                open.heap.push(Queued(node));
+                break stop;
+            }
+            self.nodes += 1;
+            self.process(node, &mut open)?;
+        };
+        let open_bound = open.min_bound();
+        let count = open.heap.len();
+        Ok(self.finish(stop, open_bound, count))
+    }
+
+    /// The solver's warm start and the user's start, as incumbents.
+    fn offer_starts(&mut self) -> Result<(), BackendError> {
         let starts = [self.bnb.warm_start.clone(), self.options.start.clone()];
         for x in starts.into_iter().flatten() {
             if x.len() == self.form.num_cols() {
@@ -434,148 +501,171 @@ impl<'a> Search<'a> {
             }
         }
         self.improvements = 0;
-        let mut heap = BinaryHeap::new();
-        let mut dive = Some(Node {
-            bound: f64::NEG_INFINITY,
-            depth: 0,
-            changes: None,
-            origin: None,
-        });
-        let mut stop = Stop::Done;
-        while let Some(node) = dive.take().or_else(|| heap.pop().map(|Queued(n)| n)) {
-            if self.options.progress {
-                let open_min = heap
-                    .peek()
-                    .map_or(node.bound, |Queued(n)| n.bound.min(node.bound));
-                self.report(heap.len() + 1, open_min.min(self.unresolved), false);
-            }
-            if node.bound >= self.cutoff() {
-                self.pruned = self.pruned.min(node.bound);
-                continue;
-            }
-            if self.options.time_limit.is_some_and(|t| self.elapsed() >= t) {
-                heap.push(Queued(node));
-                stop = Stop::Time;
-                break;
-            }
-            if self.options.node_limit.is_some_and(|n| self.nodes >= n) {
-                heap.push(Queued(node));
-                stop = Stop::Nodes;
-                break;
-            }
-            if self
-                .options
-                .solution_limit
-                .is_some_and(|n| self.improvements >= n.max(1))
-            {
-                heap.push(Queued(node));
-                stop = Stop::Solutions;
-                break;
-            }
-            self.nodes += 1;
-            let (mut lower, mut upper) = self.node_box(&node);
-            if lower.iter().zip(&upper).any(|(l, u)| l > u) {
-                continue; // empty box: infeasible
-            }
-            if !self.propagate(&mut lower, &mut upper) {
-                self.record_cutoff(node.origin);
-                continue; // the rows or the SOS sets prove the box empty
-            }
-            let s = self.relaxation_solve(&lower, &upper)?;
-            match (s.status, s.x.as_ref()) {
-                (Status::Infeasible, _) => {
+        Ok(())
+    }
+
+    /// The time, node and solution limits.
+    fn limit_reached(&self) -> Option<Stop> {
+        if self.options.time_limit.is_some_and(|t| self.elapsed() >= t) {
+            return Some(Stop::Time);
+        }
+        if self.options.node_limit.is_some_and(|n| self.nodes >= n) {
+            return Some(Stop::Nodes);
+        }
+        if self
+            .options
+            .solution_limit
+            .is_some_and(|n| self.improvements >= n.max(1))
+        {
+            return Some(Stop::Solutions);
+        }
+        None
+    }
+
+    /// One node: its box presolved, its relaxation solved, and the verdict.
+    fn process(&mut self, node: Node, open: &mut Open) -> Result<(), BackendError> {
+        let (mut lower, mut upper) = self.node_box(&node);
+        if lower.iter().zip(&upper).any(|(l, u)| l > u) {
+            return Ok(()); // empty box: infeasible
+        }
+        if !self.propagate(&mut lower, &mut upper) {
+            self.record_cutoff(node.origin);
+            return Ok(()); // the rows or the SOS sets prove the box empty
+        }
+        let s = self.relaxation_solve(&lower, &upper)?;
+        match (s.status, s.x.as_ref()) {
+            (Status::Infeasible, _) => self.record_cutoff(node.origin),
+            (Status::Optimal, Some(x)) => {
+                let bound = self.relaxation_bound(&node, &s);
+                if bound >= self.cutoff() {
                     self.record_cutoff(node.origin);
-                    continue;
+                    self.pruned = self.pruned.min(bound);
+                    return Ok(());
                 }
-                (Status::Optimal, Some(x)) => {
-                    let value = self.sign * s.objective.unwrap_or(f64::NAN);
-                    let dual = s.bound.map_or(value, |b| self.sign * b);
-                    let mut bound = value.min(dual);
-                    bound -= 1e-9 * (1.0 + bound.abs());
-                    let bound = bound.max(node.bound);
-                    if let Some(o) = node.origin {
-                        self.pseudo
-                            .record(o.col, o.dir, o.distance, bound - o.parent_bound);
-                    }
-                    if bound >= self.cutoff() {
-                        self.record_cutoff(node.origin);
-                        self.pruned = self.pruned.min(bound);
-                        continue;
-                    }
-                    let fractional: Vec<(usize, f64)> = (0..x.len())
-                        .filter(|&j| self.form.integer[j])
-                        .map(|j| (j, x[j]))
-                        .filter(|&(_, v)| (v - v.round()).abs() > self.bnb.integrality_tolerance)
-                        .collect();
-                    if fractional.is_empty() {
-                        if let Some((set, split)) = self.violated_sos(x) {
-                            let (first, second) =
-                                self.branch_on_sos(&node, bound, set, split, Some(x));
-                            heap.push(Queued(second));
-                            dive = Some(first);
-                            continue;
-                        }
-                        if !self.offer(x)? {
-                            // an integral point the form refutes, and no polish: no
-                            // proof either way, so the box is split (or, with every
-                            // integer fixed, left unresolved)
-                            self.split_widest(&node, bound, &lower, &upper, &mut heap);
-                        }
-                        continue;
-                    }
+                let fractional = self.fractional(x);
+                if fractional.is_empty() {
+                    self.integral_point(&node, bound, x, &lower, &upper, open)?;
+                } else {
                     if node.depth == 0 {
                         self.offer(x)?; // rounding heuristic at the root
                     }
-                    let col = self.pseudo.choose(&fractional);
-                    let v = x[col];
-                    let (fl, ce) = (v.floor(), v.ceil());
-                    let origin = |dir, distance| {
-                        Some(Origin {
-                            col,
-                            dir,
-                            distance,
-                            parent_bound: bound,
-                        })
-                    };
-                    let down = self.child(
-                        &node,
-                        bound,
-                        col,
-                        f64::NEG_INFINITY,
-                        fl,
-                        origin(DOWN, v - fl),
-                    );
-                    let up = self.child(&node, bound, col, ce, f64::INFINITY, origin(UP, ce - v));
-                    let (first, second) = if v - fl < 0.5 { (down, up) } else { (up, down) };
-                    heap.push(Queued(second));
-                    dive = Some(first);
-                }
-                _ => {
-                    // No proof from the relaxation, but its dual point may still give a
-                    // verified bound (the backend reports one only when it holds).
-                    let verified = s.bound.map(|b| self.sign * b).filter(|b| !b.is_nan());
-                    let bound = verified.map_or(node.bound, |b| b.max(node.bound));
-                    if bound >= self.cutoff() {
-                        self.pruned = self.pruned.min(bound);
-                        continue;
-                    }
-                    if lower.iter().zip(&upper).all(|(l, u)| l == u) {
-                        // a single point: decide it by evaluation
-                        if self.point_is_feasible(&lower) {
-                            self.offer(&lower)?;
-                        }
-                        continue;
-                    }
-                    self.split_widest(&node, bound, &lower, &upper, &mut heap);
+                    self.branch_on_fraction(&node, bound, x, &fractional, open);
                 }
             }
+            _ => self.unproven_relaxation(&node, &s, &lower, &upper, open)?,
         }
-        let open_bound = heap
-            .iter()
-            .map(|Queued(n)| n.bound)
-            .fold(f64::INFINITY, f64::min);
-        let open = heap.len();
-        Ok(self.finish(stop, open_bound, open))
+        Ok(())
+    }
+
+    /// The node's bound from an optimal relaxation (the lesser of its value
+    /// and its verified dual bound, less a safety margin, and never below
+    /// the parent's), recorded in the pseudo-costs.
+    fn relaxation_bound(&mut self, node: &Node, s: &Solution) -> f64 {
+        let value = self.sign * s.objective.unwrap_or(f64::NAN);
+        let dual = s.bound.map_or(value, |b| self.sign * b);
+        let mut bound = value.min(dual);
+        bound -= 1e-9 * (1.0 + bound.abs());
+        let bound = bound.max(node.bound);
+        if let Some(o) = node.origin {
+            self.pseudo
+                .record(o.col, o.dir, o.distance, bound - o.parent_bound);
+        }
+        bound
+    }
+
+    /// The integer columns whose relaxed values are fractional.
+    fn fractional(&self, x: &[f64]) -> Vec<(usize, f64)> {
+        (0..x.len())
+            .filter(|&j| self.form.integer[j])
+            .map(|j| (j, x[j]))
+            .filter(|&(_, v)| (v - v.round()).abs() > self.bnb.integrality_tolerance)
+            .collect()
+    }
+
+    /// An integral relaxation point: split a violated SOS set, else offer it
+    /// as an incumbent; a point the form refutes proves nothing, so the box
+    /// is split (or, with every integer fixed, left unresolved).
+    fn integral_point(
+        &mut self,
+        node: &Node,
+        bound: f64,
+        x: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        open: &mut Open,
+    ) -> Result<(), BackendError> {
+        if let Some((set, split)) = self.violated_sos(x) {
+            let (first, second) = self.branch_on_sos(node, bound, set, split, Some(x));
+            open.heap.push(Queued(second));
+            open.dive = Some(first);
+            return Ok(());
+        }
+        if !self.offer(x)? {
+            self.split_widest(node, bound, lower, upper, &mut open.heap);
+        }
+        Ok(())
+    }
+
+    /// Branches on the fractional column the pseudo-costs choose, diving
+    /// into the nearer side.
+    fn branch_on_fraction(
+        &mut self,
+        node: &Node,
+        bound: f64,
+        x: &[f64],
+        fractional: &[(usize, f64)],
+        open: &mut Open,
+    ) {
+        let col = self.pseudo.choose(fractional);
+        let v = x[col];
+        let (fl, ce) = (v.floor(), v.ceil());
+        let origin = |dir, distance| {
+            Some(Origin {
+                col,
+                dir,
+                distance,
+                parent_bound: bound,
+            })
+        };
+        let down = self.child(
+            node,
+            bound,
+            col,
+            f64::NEG_INFINITY,
+            fl,
+            origin(DOWN, v - fl),
+        );
+        let up = self.child(node, bound, col, ce, f64::INFINITY, origin(UP, ce - v));
+        let (first, second) = if v - fl < 0.5 { (down, up) } else { (up, down) };
+        open.heap.push(Queued(second));
+        open.dive = Some(first);
+    }
+
+    /// A relaxation without proof: its dual point may still give a
+    /// verified bound (the backend reports one only when it holds); a
+    /// single point is decided by evaluation, any other box is split.
+    fn unproven_relaxation(
+        &mut self,
+        node: &Node,
+        s: &Solution,
+        lower: &[f64],
+        upper: &[f64],
+        open: &mut Open,
+    ) -> Result<(), BackendError> {
+        let verified = s.bound.map(|b| self.sign * b).filter(|b| !b.is_nan());
+        let bound = verified.map_or(node.bound, |b| b.max(node.bound));
+        if bound >= self.cutoff() {
+            self.pruned = self.pruned.min(bound);
+            return Ok(());
+        }
+        if lower.iter().zip(upper).all(|(l, u)| l == u) {
+            if self.point_is_feasible(lower) {
+                self.offer(lower)?;
+            }
+            return Ok(());
+        }
+        self.split_widest(node, bound, lower, upper, &mut open.heap);
+        Ok(())
     }
 
     fn finish(mut self, stop: Stop, open_bound: f64, open: usize) -> Solution {

@@ -6,7 +6,9 @@
 use std::os::raw::c_int;
 use std::time::Instant;
 
-use mixcone_api::{empty_box, BackendError, BoundSession, Solution, SolveOptions, StandardForm};
+use mixcone_api::{
+    empty_box, BackendError, BoundSession, Solution, SolveOptions, StandardForm, Status,
+};
 
 use crate::HighsBackend;
 
@@ -56,6 +58,22 @@ impl<'a> LpSession<'a> {
     }
 }
 
+impl LpSession<'_> {
+    /// Solves `model` (at the session's bounds) and keeps it for the next
+    /// solve.
+    fn solve_instance(
+        &mut self,
+        mut model: highs::Model,
+        options: &SolveOptions,
+    ) -> Result<Solution, BackendError> {
+        self.backend
+            .configure(&mut model, &self.form, false, options)?;
+        let (run, model) = self.backend.solve_model(model, &self.form, options)?;
+        self.model = Some(model);
+        self.backend.answer(&self.form, run, options)
+    }
+}
+
 impl BoundSession for LpSession<'_> {
     fn solve_within(
         &mut self,
@@ -76,11 +94,14 @@ impl BoundSession for LpSession<'_> {
             }
         };
         self.set_bounds(&mut model, lower, upper)?;
-        self.backend
-            .configure(&mut model, &self.form, false, options)?;
-        let (run, model) = self.backend.solve_model(model, &self.form, options)?;
-        self.model = Some(model);
-        let mut solution = self.backend.answer(&self.form, run, options)?;
+        let mut solution = self.solve_instance(model, options)?;
+        if solution.status == Status::NumericalError {
+            // the dual simplex from the last basis can end without a
+            // verdict where a cold start decides (an unbounded box after a
+            // bounded one): solve once more from a new instance
+            let cold = self.backend.build(&self.form, false)?;
+            solution = self.solve_instance(cold, options)?;
+        }
         solution.seconds = start.elapsed().as_secs_f64();
         Ok(solution)
     }

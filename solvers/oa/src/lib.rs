@@ -347,7 +347,21 @@ impl<'a> Run<'a> {
         }
     }
 
+    /// Outer approximation (Duran and Grossmann; Pajarito's loop): tangent
+    /// cuts at the continuous relaxation, then masters and conic
+    /// subproblems until the gap closes or a limit stops it.
     fn go(mut self) -> Result<Solution, BackendError> {
+        self.offer_start();
+        self.improvements = 0;
+        let status = match self.relaxation_cuts()? {
+            Some(status) => status,
+            None => self.iterate()?,
+        };
+        Ok(self.finish(status))
+    }
+
+    /// The user's start, its integers rounded, as a first incumbent.
+    fn offer_start(&mut self) {
         if let Some(x) = self.options.start.clone() {
             if x.len() == self.form.num_cols() {
                 let mut x = x;
@@ -355,151 +369,178 @@ impl<'a> Run<'a> {
                 self.offer(x);
             }
         }
-        self.improvements = 0;
-        let mut status = self.relaxation_cuts()?;
+    }
+
+    /// The time and solution limits.
+    fn limit_reached(&self) -> Option<Status> {
+        if self
+            .options
+            .time_limit
+            .is_some_and(|t| self.start.elapsed().as_secs_f64() >= t)
+        {
+            return Some(Status::TimeLimit);
+        }
+        if self
+            .options
+            .solution_limit
+            .is_some_and(|n| self.improvements >= n.max(1))
+        {
+            return Some(Status::SolutionLimit);
+        }
+        None
+    }
+
+    /// Master, conic subproblem and separation, until a status ends it.
+    fn iterate(&mut self) -> Result<Status, BackendError> {
         // whether the next master may stop at its first improving point
         // (a form without cones learns no cuts: its first master is the
         // problem itself, solved to the gap at once)
         let mut early = !self.cones.is_empty();
         for _ in 0..self.oa.max_iterations {
-            if status.is_some() {
-                break;
-            }
             self.report(false);
-            if self
-                .options
-                .time_limit
-                .is_some_and(|t| self.start.elapsed().as_secs_f64() >= t)
-            {
-                status = Some(Status::TimeLimit);
-                break;
-            }
-            if self
-                .options
-                .solution_limit
-                .is_some_and(|n| self.improvements >= n.max(1))
-            {
-                status = Some(Status::SolutionLimit);
-                break;
-            }
-            let mut master_options = self.remaining();
-            master_options.solution_limit = None;
-            // the incumbent lies on every cone, so on every tangent cut: a MIP start
-            master_options.start = self.incumbent.as_ref().map(|(_, x)| self.master_point(x));
-            let cutoff = self.master_cutoff();
-            master_options.cutoff = cutoff.is_finite().then_some(self.sign * cutoff);
-            if self.oa.early_masters && early {
-                master_options.solution_limit = Some(1);
+            if let Some(status) = self.limit_reached() {
+                return Ok(status);
             }
             let improvements_before = self.improvements;
-            let master_form = self.master_form();
-            let master = self
-                .oa
-                .master_for(&master_form)
-                .solve(&master_form, &master_options)?;
-            self.iterations += 1;
-            self.nodes += master.nodes;
-            let master_bound = match master.status {
-                Status::Optimal => master.bound.or(master.objective),
-                Status::SolutionLimit if master.x.is_some() => master.bound,
-                Status::Infeasible | Status::Cutoff => {
-                    // The master relaxes the problem: no point beats the cutoff.
-                    if cutoff.is_finite() {
-                        self.bound = self.bound.max(cutoff);
-                    }
-                    status = Some(if self.incumbent.is_some() {
-                        Status::Optimal
-                    } else if self.options.cutoff.is_some() {
-                        Status::Cutoff
-                    } else {
-                        Status::Infeasible
-                    });
-                    break;
-                }
-                other => {
-                    status = Some(if other == Status::TimeLimit {
-                        Status::TimeLimit
-                    } else {
-                        Status::NumericalError
-                    });
-                    break;
-                }
+            let cutoff = self.master_cutoff();
+            let full = match self.solve_master(cutoff, early)? {
+                Master::Point(full) => full,
+                Master::Ended(status) => return Ok(status),
             };
-            let Some(full) = master.x else {
-                status = Some(Status::NumericalError);
-                break;
-            };
-            // a bound of the master holds for the points that beat its cutoff
-            let b = master_bound.map_or(f64::NEG_INFINITY, |b| (self.sign * b).min(cutoff));
-            let x = &full[..self.form.num_cols()];
-            self.bound = self.bound.max(b);
             if self.gap_closed() {
-                status = Some(Status::Optimal);
-                break;
+                return Ok(Status::Optimal);
             }
-            let mut point = x.to_vec();
-            self.form.round_integers(&mut point);
-            if self.feasible(&point) {
-                // the master point satisfies the cones: a feasible point of the problem
-                self.offer(point.clone());
-                if self.gap_closed() {
-                    status = Some(Status::Optimal);
-                    break;
-                }
+            let x = full[..self.form.num_cols()].to_vec();
+            let point = self.offer_master_point(&x);
+            if self.gap_closed() {
+                return Ok(Status::Optimal);
             }
-            // the conic subproblem with the integers (and SOS patterns) fixed
-            let (mut lower, mut upper) = (self.form.col_lower.clone(), self.form.col_upper.clone());
-            let pinned = self
-                .form
-                .pin_discrete_choices(&point, &mut lower, &mut upper);
-            // rows that force continuous columns to a point (the weights
-            // the fixed binaries exclude) would leave the subproblem no interior
-            let refuted = !pinned || !self.propagator.tighten(&mut lower, &mut upper);
-            let options = self.remaining();
-            let s = if refuted {
-                Solution::with_status(Status::Infeasible)
-            } else {
-                self.conic.solve_within(&lower, &upper, &options)?
-            };
             let before = self.cuts.len();
-            if let (Status::Optimal, Some(y)) = (s.status, s.x) {
-                let mut y = y;
-                self.form.round_integers(&mut y);
-                let cuts: Vec<Cut> = self
-                    .cones
-                    .iter()
-                    .flat_map(|c| c.cuts_at(&y, None))
-                    .collect();
-                self.cuts.extend(cuts);
-                self.offer(y);
-            } else if s.status == Status::Infeasible && !refuted {
-                // (a box the rows refute has no feasibility subproblem either)
-                self.feasibility_cuts(&lower, &upper)?;
-            }
-            // separation at the master point
-            let tol = self.oa.feasibility_tolerance * x.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-            let cuts: Vec<Cut> = self
-                .cones
-                .iter()
-                .filter(|c| c.slack(x) < -tol)
-                .flat_map(|c| c.cuts_at(&full, Some(tol)))
-                .collect();
-            let separated = !cuts.is_empty();
-            self.cuts.extend(cuts);
+            self.solve_subproblem(&point)?;
+            let separated = self.separate_at(&full, &x);
             // an early master pays only while its points improve the incumbent
             early = self.improvements > improvements_before;
             if self.gap_closed() {
-                status = Some(Status::Optimal);
-                break;
+                return Ok(Status::Optimal);
             }
             if !separated && self.cuts.len() == before && self.improvements == improvements_before {
                 // nothing new (no cut, no better incumbent to cut off by):
                 // the master would repeat itself
-                status = Some(Status::NumericalError);
-                break;
+                return Ok(Status::NumericalError);
             }
         }
-        let status = status.unwrap_or(Status::NodeLimit);
+        Ok(Status::NodeLimit)
+    }
+
+    /// The master MILP over the cuts so far, started from the incumbent
+    /// (which lies on every cone, so on every tangent cut) and cut off at
+    /// `cutoff`; its point, or the status that ends the loop. Its bound
+    /// raises the search's.
+    fn solve_master(&mut self, cutoff: f64, early: bool) -> Result<Master, BackendError> {
+        let mut master_options = self.remaining();
+        master_options.solution_limit = None;
+        master_options.start = self.incumbent.as_ref().map(|(_, x)| self.master_point(x));
+        master_options.cutoff = cutoff.is_finite().then_some(self.sign * cutoff);
+        if self.oa.early_masters && early {
+            master_options.solution_limit = Some(1);
+        }
+        let master_form = self.master_form();
+        let master = self
+            .oa
+            .master_for(&master_form)
+            .solve(&master_form, &master_options)?;
+        self.iterations += 1;
+        self.nodes += master.nodes;
+        let master_bound = match master.status {
+            Status::Optimal => master.bound.or(master.objective),
+            Status::SolutionLimit if master.x.is_some() => master.bound,
+            Status::Infeasible | Status::Cutoff => {
+                // The master relaxes the problem: no point beats the cutoff.
+                if cutoff.is_finite() {
+                    self.bound = self.bound.max(cutoff);
+                }
+                return Ok(Master::Ended(if self.incumbent.is_some() {
+                    Status::Optimal
+                } else if self.options.cutoff.is_some() {
+                    Status::Cutoff
+                } else {
+                    Status::Infeasible
+                }));
+            }
+            Status::TimeLimit => return Ok(Master::Ended(Status::TimeLimit)),
+            _ => return Ok(Master::Ended(Status::NumericalError)),
+        };
+        let Some(full) = master.x else {
+            return Ok(Master::Ended(Status::NumericalError));
+        };
+        // a bound of the master holds for the points that beat its cutoff
+        let b = master_bound.map_or(f64::NEG_INFINITY, |b| (self.sign * b).min(cutoff));
+        self.bound = self.bound.max(b);
+        Ok(Master::Point(full))
+    }
+
+    /// The master point with its integers rounded, offered as an incumbent
+    /// (it is one when it satisfies the cones).
+    fn offer_master_point(&mut self, x: &[f64]) -> Vec<f64> {
+        let mut point = x.to_vec();
+        self.form.round_integers(&mut point);
+        if self.feasible(&point) {
+            self.offer(point.clone());
+        }
+        point
+    }
+
+    /// The conic subproblem with the integers (and SOS patterns) of
+    /// `point` fixed: tangent cuts at its optimum and the optimum as an
+    /// incumbent, or feasibility cuts when it is infeasible.
+    fn solve_subproblem(&mut self, point: &[f64]) -> Result<(), BackendError> {
+        let (mut lower, mut upper) = (self.form.col_lower.clone(), self.form.col_upper.clone());
+        let pinned = self
+            .form
+            .pin_discrete_choices(point, &mut lower, &mut upper);
+        // rows that force continuous columns to a point (the weights
+        // the fixed binaries exclude) would leave the subproblem no interior
+        let refuted = !pinned || !self.propagator.tighten(&mut lower, &mut upper);
+        let options = self.remaining();
+        let s = if refuted {
+            Solution::with_status(Status::Infeasible)
+        } else {
+            self.conic.solve_within(&lower, &upper, &options)?
+        };
+        if let (Status::Optimal, Some(y)) = (s.status, s.x) {
+            let mut y = y;
+            self.form.round_integers(&mut y);
+            let cuts: Vec<Cut> = self
+                .cones
+                .iter()
+                .flat_map(|c| c.cuts_at(&y, None))
+                .collect();
+            self.cuts.extend(cuts);
+            self.offer(y);
+        } else if s.status == Status::Infeasible && !refuted {
+            // (a box the rows refute has no feasibility subproblem either)
+            self.feasibility_cuts(&lower, &upper)?;
+        }
+        Ok(())
+    }
+
+    /// Tangent cuts at the master point on every cone it violates; whether
+    /// there was one.
+    fn separate_at(&mut self, full: &[f64], x: &[f64]) -> bool {
+        let tol = self.oa.feasibility_tolerance * x.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        let cuts: Vec<Cut> = self
+            .cones
+            .iter()
+            .filter(|c| c.slack(x) < -tol)
+            .flat_map(|c| c.cuts_at(full, Some(tol)))
+            .collect();
+        let separated = !cuts.is_empty();
+        self.cuts.extend(cuts);
+        separated
+    }
+
+    /// The solution at `status`, with the incumbent and the bound.
+    fn finish(mut self, status: Status) -> Solution {
         self.report(true);
         let sign = self.sign;
         let objective = self.incumbent.as_ref().map(|(v, _)| sign * v);
@@ -507,7 +548,7 @@ impl<'a> Run<'a> {
             (Some((v, _)), Status::Optimal) => self.bound.min(*v),
             _ => self.bound,
         };
-        Ok(Solution {
+        Solution {
             status,
             objective,
             bound: bound.is_finite().then_some(sign * bound),
@@ -515,6 +556,12 @@ impl<'a> Run<'a> {
             nodes: self.nodes,
             iterations: self.iterations,
             seconds: self.start.elapsed().as_secs_f64(),
-        })
+        }
     }
+}
+
+/// What a master gave: a point to go on from, or the loop's status.
+enum Master {
+    Point(Vec<f64>),
+    Ended(Status),
 }

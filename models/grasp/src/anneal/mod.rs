@@ -140,23 +140,23 @@ impl AnnealOptions {
     pub fn matching(plan: &PlanOptions) -> AnnealOptions {
         AnnealOptions {
             iterations: 45_000,
-            seed: plan.seed,
+            seed: plan.problem.seed,
             walk_seed: 0,
             time_limit: None,
             candidates: 20,
-            points: plan.points,
-            cells: plan.cells,
-            directions: plan.directions,
-            eps: plan.eps,
-            mu: plan.mu,
-            metric_directions: plan.metric_directions,
-            local: plan.local,
-            algorithm: plan.algorithm,
-            micp_time_limit: plan.micp_time_limit,
+            points: plan.problem.points,
+            cells: plan.problem.cells,
+            directions: plan.problem.directions,
+            eps: plan.problem.eps,
+            mu: plan.problem.mu,
+            metric_directions: plan.problem.metric_directions,
+            local: plan.policy.local,
+            algorithm: plan.policy.algorithm,
+            micp_time_limit: plan.limits.micp_time_limit,
             check_time_limit: None,
-            pair_reach: plan.pair_reach,
-            reach_cells: plan.reach_cells,
-            joint_reach: plan.joint_reach,
+            pair_reach: plan.policy.pair_reach,
+            reach_cells: plan.policy.reach_cells,
+            joint_reach: plan.policy.joint_reach,
             contacts: AnnealContacts::Samples,
         }
     }
@@ -483,7 +483,7 @@ fn check_options(options: &AnnealOptions, gripper: &Gripper) -> Result<(), Grasp
 /// use mixcone_grasp::{anneal, AnnealOptions, Gripper, PlanOptions};
 /// let object = mixcone_grasp::object::catalogue::embedded(1.0).unwrap();
 /// let gripper = Gripper::builtin("three-finger").unwrap();
-/// let plan = PlanOptions { points: 12, cells: 2, ..Default::default() };
+/// let plan = PlanOptions { problem: PlanProblem { points: 12, cells: 2, ..Default::default() }, ..Default::default() };
 /// let options = AnnealOptions { iterations: 2000, ..AnnealOptions::matching(&plan) };
 /// let result = anneal(&object, &gripper, &options).unwrap();
 /// if let Some(g) = &result.grasp {
@@ -776,7 +776,9 @@ fn check_candidates(
         micp_solves += outcome.micp_solves;
         match outcome.feasible() {
             Some(true) => {
-                let ik = outcome.answer.expect("a feasible outcome has an answer");
+                let ik = outcome
+                    .into_answer()
+                    .expect("a feasible outcome has an answer");
                 let check = GraspCheck::of(
                     a.gripper,
                     Some(a.object),

@@ -10,7 +10,7 @@ use nalgebra::{Point3, Rotation3, Vector3};
 use parry3d_f64::math::Pose;
 use parry3d_f64::shape::{Capsule, ConvexPolyhedron, Shape as ParryShape};
 
-use crate::hand::gripper::{Gripper, Kinematics, Shape};
+use crate::hand::gripper::{box_corners, Gripper, Kinematics, Shape};
 use crate::object::{from_parry, to_parry, Object};
 /// Two bodies that may collide: a link shape and an object part, or two link shapes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -55,18 +55,10 @@ fn link_shape(shape: &Shape) -> Option<Box<dyn ParryShape>> {
             center,
             half_extents,
         } => {
-            let mut corners = Vec::with_capacity(8);
-            for sx in [-1.0, 1.0] {
-                for sy in [-1.0, 1.0] {
-                    for sz in [-1.0, 1.0] {
-                        corners.push(pt(&[
-                            center[0] + sx * half_extents[0],
-                            center[1] + sy * half_extents[1],
-                            center[2] + sz * half_extents[2],
-                        ]));
-                    }
-                }
-            }
+            let corners: Vec<_> = box_corners(center, half_extents)
+                .iter()
+                .map(to_parry)
+                .collect();
             ConvexPolyhedron::from_convex_hull(&corners).map(|s| Box::new(s) as Box<dyn ParryShape>)
         }
         Shape::Hull { points } => {

@@ -124,6 +124,19 @@ pub enum Shape {
     },
 }
 
+/// The eight corners of the box of `center` and `half_extents`, in the
+/// order `(-x, -y, -z), (-x, -y, +z), (-x, +y, -z), ...` (z fastest).
+pub fn box_corners(center: &[f64; 3], half_extents: &[f64; 3]) -> [Point3<f64>; 8] {
+    std::array::from_fn(|i| {
+        let sign = |bit: usize| if i & bit == 0 { -1.0 } else { 1.0 };
+        Point3::new(
+            center[0] + sign(4) * half_extents[0],
+            center[1] + sign(2) * half_extents[1],
+            center[2] + sign(1) * half_extents[2],
+        )
+    })
+}
+
 /// A link.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Link {

@@ -8,7 +8,7 @@
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use crate::hand::gripper::{Gripper, Shape};
+use crate::hand::gripper::{box_corners, Gripper, Shape};
 
 /// Configurations compared: mid-range and these random seeds.
 const SEEDS: [u64; 4] = [1, 2, 3, 4];
@@ -133,14 +133,9 @@ fn shape_points(shape: &Shape, frame: &Isometry3<f64>) -> (u8, f64, Vec<Point3<f
             center,
             half_extents,
         } => {
-            let c = Vector3::from(*center);
-            let h = Vector3::from(*half_extents);
-            let corners = (0..8)
-                .map(|i| {
-                    let sign = |bit: usize| if i & bit == 0 { -1.0 } else { 1.0 };
-                    let p = c + Vector3::new(sign(1) * h.x, sign(2) * h.y, sign(4) * h.z);
-                    frame * Point3::from(p)
-                })
+            let corners = box_corners(center, half_extents)
+                .iter()
+                .map(|p| frame * p)
                 .collect();
             (1, 0.0, corners)
         }

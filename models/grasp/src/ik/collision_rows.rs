@@ -109,10 +109,7 @@ impl CollisionRows {
         gripper: &Gripper,
         hit: &Hit,
     ) -> Result<(), GraspError> {
-        let err = |e: mixcone::ModelError| GraspError::Solve {
-            what: "collision rows".into(),
-            message: e.to_string(),
-        };
+        let err = GraspError::model("collision rows");
         // the first body: the object's point R a + t, or the first link's point
         let (first, first_bound) = match hit.pair {
             Pair::LinkObject { .. } => {

@@ -32,6 +32,7 @@ use nalgebra::{Matrix3, Rotation3, Unit, UnitQuaternion, Vector3};
 use crate::error::GraspError;
 use crate::hand::gripper::{Gripper, JointKind};
 use crate::ik::model::{answer_at, IkAnswer, IkOptions};
+use crate::ik::rows;
 use crate::object::contact::Contact;
 
 type Mat = [[LinExpr; 3]; 3];
@@ -51,10 +52,7 @@ struct Builder {
 }
 
 fn err(e: mixcone::ModelError) -> GraspError {
-    GraspError::Solve {
-        what: "Dai et al. IK model".into(),
-        message: e.to_string(),
-    }
+    GraspError::model("Dai et al. IK model")(e)
 }
 
 fn constant(r: &Matrix3<f64>) -> Mat {
@@ -307,37 +305,19 @@ impl DaiModel {
             .map(|t| t.point.coords.norm())
             .fold(0.0, f64::max)
             + reach;
-        let t: Vec<Var> = (0..3)
-            .map(|c| {
-                b.m.add_var(
-                    VarDef::continuous()
-                        .bounds(-span, span)
-                        .named(format!("t{c}")),
-                )
-            })
-            .collect::<Result<_, _>>()
-            .map_err(err)?;
+        let t = rows::translation(&mut b.m, span)?;
         for (f, tip_point, tip_normal) in placement {
             let target = &targets[f];
             let rp = apply(&object.entries, &target.point.coords);
             let rn = apply(&object.entries, &target.inward_normal.normalize());
-            for c in 0..3 {
-                b.m.add_named(
-                    format!("finger{f}_position{c}"),
-                    (tip_point[c].clone() - rp[c].clone() - t[c]).equals(0.0),
-                )
-                .map_err(err)?;
-            }
-            b.m.add_named(
+            rows::tip_on_point(&mut b.m, f, &tip_point, &rp, &t)?;
+            rows::normal_in_cone(
+                &mut b.m,
                 format!("finger{f}_normal"),
-                Constraint::soc(
-                    options.eps.sqrt(),
-                    (0..3)
-                        .map(|c| tip_normal[c].clone() - rn[c].clone())
-                        .collect::<Vec<_>>(),
-                ),
-            )
-            .map_err(err)?;
+                &tip_normal,
+                &rn,
+                options.eps,
+            )?;
         }
         b.m.minimize(LinExpr::from(0.0)).map_err(err)?;
         Ok(DaiModel {

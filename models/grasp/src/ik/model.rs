@@ -15,12 +15,13 @@
 
 use std::f64::consts::PI;
 
-use mixcone::{Constraint, Grid, LinExpr, Model, ModelSolution, SosEncoding, Status, Var, VarDef};
+use mixcone::{Grid, LinExpr, Model, ModelSolution, SosEncoding, Status, Var, VarDef};
 use nalgebra::{Point3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::GraspError;
 use crate::hand::gripper::Gripper;
+use crate::ik::rows;
 use crate::ik::target::FingerTarget;
 use crate::math::rotation;
 use crate::object::contact::Contact;
@@ -169,225 +170,40 @@ impl IkModel {
         IkModel::build_node(gripper, &node_targets, options)
     }
 
-    /// The IK model of a BBNode: one [`FingerTarget`] per finger.
+    /// The IK model of a BBNode: one [`FingerTarget`] per finger. Built in
+    /// the paper's order: the object's rotation (Eq. 3), each finger's grid
+    /// (Eqs. 1-2), the translation, each finger's target rows (Eqs. 4 and
+    /// 7 at a leaf, 6 and 8 above), and the dofs two fingers share.
     pub fn build_node(
         gripper: &Gripper,
         targets: &[FingerTarget],
         options: &IkOptions,
     ) -> Result<IkModel, GraspError> {
-        let k = gripper.fingertips.len();
-        options.check(gripper, targets.len())?;
-        if !(options.eps.is_finite() && options.eps >= 0.0) {
-            return Err(GraspError::input(
-                "eps",
-                format!("must be at least 0, got {}", options.eps),
-            ));
-        }
-        for (i, t) in targets.iter().enumerate() {
-            t.check(i)?;
-        }
-        let err = |e: mixcone::ModelError| GraspError::Solve {
-            what: "IK model".into(),
-            message: e.to_string(),
-        };
+        check_inputs(gripper, targets, options)?;
         let n = options.cells;
         let mut m = Model::new();
-        // Eq. 3: the object's rotation over a grid of rotation vectors
-        let rot_axis = axis(-PI, PI, n);
-        let rotation_grid = m.add_grid(vec![rot_axis.clone(); 3]).map_err(err)?;
-        let r_entry = |i: usize, j: usize| {
-            rotation_grid.interpolate(|w| rotation::exp(&Vector3::new(w[0], w[1], w[2]))[(i, j)])
-        };
-        // Every interpolated quantity gets a variable of its own, defined by
-        // one row: the cones and the outer approximation's cuts then touch a
-        // few variables instead of every grid weight (dense cuts made the
-        // masters slow).
-        let named =
-            |m: &mut Model, name: String, e: LinExpr, bound: f64| -> Result<LinExpr, GraspError> {
-                let v = m
-                    .add_var(VarDef::continuous().bounds(-bound, bound).named(name))
-                    .map_err(err)?;
-                m.add((LinExpr::from(v) - e).equals(0.0)).map_err(err)?;
-                Ok(LinExpr::from(v))
-            };
-        let mut r: Vec<Vec<LinExpr>> = Vec::with_capacity(3);
-        for i in 0..3 {
-            let mut row = Vec::with_capacity(3);
-            for j in 0..3 {
-                row.push(named(&mut m, format!("R{i}{j}"), r_entry(i, j), 1.0)?);
-            }
-            r.push(row);
-        }
-        // Eqs. 1-2: each finger's tip over the grid of its joint ranges
-        let mid = gripper.mid();
-        let mut finger_grids = Vec::with_capacity(k);
-        let mut reach: f64 = 0.0;
-        for f in 0..k {
-            let dofs = gripper.finger_dofs(f);
-            let axes: Vec<Vec<f64>> = dofs
-                .iter()
-                .map(|&d| axis(gripper.dofs[d].lower, gripper.dofs[d].upper, n))
-                .collect();
-            let grid = if axes.is_empty() {
-                None
-            } else {
-                Some(m.add_grid(axes).map_err(err)?)
-            };
-            // forward kinematics at every grid point, the other dofs at mid-range
-            let tip_at = |coords: &[f64]| -> Result<(Point3<f64>, Vector3<f64>), GraspError> {
-                let mut q = mid.clone();
-                for (&d, &c) in dofs.iter().zip(coords) {
-                    q[d] = c;
-                }
-                let kin = gripper.forward(&q)?;
-                Ok((kin.tip_points[f], kin.tip_normals[f]))
-            };
-            let (tip, normal): (Vec<LinExpr>, Vec<LinExpr>) = match &grid {
-                Some(g) => {
-                    let mut cache = std::collections::HashMap::new();
-                    for (idx, _) in g.points() {
-                        let coords = g.coordinates(&idx).expect("a grid point");
-                        let value = tip_at(&coords)?;
-                        reach = reach.max(value.0.coords.norm());
-                        cache.insert(idx, value);
-                    }
-                    let pick = |c: usize, normal: bool| -> LinExpr {
-                        g.points()
-                            .map(|(idx, w)| {
-                                let (p, nv) = cache[&idx];
-                                (w, if normal { nv[c] } else { p[c] })
-                            })
-                            .collect()
-                    };
-                    (
-                        (0..3).map(|c| pick(c, false)).collect(),
-                        (0..3).map(|c| pick(c, true)).collect(),
-                    )
-                }
-                None => {
-                    let (p, nv) = tip_at(&[])?;
-                    reach = reach.max(p.coords.norm());
-                    (
-                        (0..3).map(|c| LinExpr::from(p[c])).collect(),
-                        (0..3).map(|c| LinExpr::from(nv[c])).collect(),
-                    )
-                }
-            };
-            let (tip, normal) = match &grid {
-                Some(_) => {
-                    let mut tip_vars = Vec::with_capacity(3);
-                    let mut normal_vars = Vec::with_capacity(3);
-                    for (c, e) in tip.into_iter().enumerate() {
-                        tip_vars.push(named(&mut m, format!("tip{f}_{c}"), e, f64::INFINITY)?);
-                    }
-                    for (c, e) in normal.into_iter().enumerate() {
-                        normal_vars.push(named(&mut m, format!("normal{f}_{c}"), e, 1.0)?);
-                    }
-                    (tip_vars, normal_vars)
-                }
-                None => (tip, normal),
-            };
-            finger_grids.push((dofs, grid, tip, normal));
-        }
+        let (rotation_grid, r) = object_rotation(&mut m, n)?;
+        let fingers = (0..gripper.fingertips.len())
+            .map(|f| FingerGrid::build(&mut m, gripper, f, n))
+            .collect::<Result<Vec<_>, _>>()?;
+        let reach = fingers.iter().map(|g| g.reach).fold(0.0, f64::max);
         // the translation: within the reach of every fingertip from every target
         let span = targets.iter().map(FingerTarget::reach).fold(0.0, f64::max) + reach;
-        let t: Vec<Var> = (0..3)
-            .map(|c| {
-                m.add_var(
-                    VarDef::continuous()
-                        .bounds(-span, span)
-                        .named(format!("t{c}")),
-                )
-            })
-            .collect::<Result<_, _>>()
-            .map_err(err)?;
-        // `R v` for a constant vector v, as three expressions
-        let rotate = |v: &Vector3<f64>| -> Vec<LinExpr> {
-            (0..3)
-                .map(|c| (0..3).map(|j| v[j] * r[c][j].clone()).sum())
-                .collect()
-        };
+        let t = rows::translation(&mut m, span)?;
         for (f, target) in targets.iter().enumerate() {
-            let (_, _, tip, normal) = &finger_grids[f];
-            type Spheres = Vec<(Point3<f64>, Option<f64>)>;
-            let (points, cones): (Spheres, Vec<(Vector3<f64>, f64)>) = match target {
-                FingerTarget::Point(c) => (
-                    vec![(c.point, None)],
-                    vec![(c.inward_normal.normalize(), options.eps)],
-                ),
-                FingerTarget::Region { spheres, cones } => (
-                    spheres
-                        .iter()
-                        .map(|s| (s.center, Some(s.radius2)))
-                        .collect(),
-                    cones.iter().map(|c| (c.axis.normalize(), c.eps)).collect(),
-                ),
-            };
-            for (k, (p, r2)) in points.iter().enumerate() {
-                let rp = rotate(&p.coords);
-                let diff: Vec<LinExpr> = (0..3)
-                    .map(|c| tip[c].clone() - rp[c].clone() - t[c])
-                    .collect();
-                match r2 {
-                    // Eq. 4: tip = R p + t
-                    None => {
-                        for (c, d) in diff.into_iter().enumerate() {
-                            m.add_named(format!("finger{f}_position{c}"), d.equals(0.0))
-                                .map_err(err)?;
-                        }
-                    }
-                    // Eq. 6: ||tip - R c - t||^2 <= r
-                    Some(r2) => {
-                        m.add_named(
-                            format!("finger{f}_sphere{k}"),
-                            Constraint::soc(r2.sqrt(), diff),
-                        )
-                        .map_err(err)?;
-                    }
-                }
-            }
-            for (k, (axis, eps)) in cones.iter().enumerate() {
-                // Eq. 7 at a leaf, Eq. 8 at an internal node: ||n_tip - R m||^2 <= eps
-                let ra = rotate(axis);
-                let diff: Vec<LinExpr> =
-                    (0..3).map(|c| normal[c].clone() - ra[c].clone()).collect();
-                m.add_named(
-                    format!("finger{f}_normal{k}"),
-                    Constraint::soc(eps.sqrt(), diff),
-                )
-                .map_err(err)?;
-            }
+            target_rows(&mut m, f, target, &fingers[f], &r, &t, options.eps)?;
         }
-        // a dof shared by two fingers: equal marginals on both grids
-        for a in 0..k {
-            for b in a + 1..k {
-                let (da, ga) = (&finger_grids[a].0, &finger_grids[a].1);
-                let (db, gb) = (&finger_grids[b].0, &finger_grids[b].1);
-                if let (Some(ga), Some(gb)) = (ga, gb) {
-                    for (ia, d) in da.iter().enumerate() {
-                        if let Some(ib) = db.iter().position(|x| x == d) {
-                            for j in 0..=n {
-                                m.add((ga.marginal(ia, j) - gb.marginal(ib, j)).equals(0.0))
-                                    .map_err(err)?;
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        m.minimize(LinExpr::from(0.0)).map_err(err)?;
-        let grids = finger_grids
-            .into_iter()
-            .map(|(dofs, g, _, _)| (dofs, g))
-            .collect();
+        shared_dofs(&mut m, &fingers, n)?;
+        m.minimize(LinExpr::from(0.0))
+            .map_err(GraspError::model("IK model"))?;
         Ok(IkModel {
             model: m,
             rotation_grid,
-            finger_grids: grids,
+            finger_grids: fingers.into_iter().map(|g| (g.dofs, g.grid)).collect(),
             r,
-            t: [t[0], t[1], t[2]],
+            t,
             span,
-            mid,
+            mid: gripper.mid(),
         })
     }
 
@@ -479,10 +295,12 @@ pub(crate) fn encoded_integers(
         sos: encoding,
         ..Default::default()
     };
-    let encoded = model.encode(&options).map_err(|e| GraspError::Solve {
-        what: what.into(),
-        message: e.to_string(),
-    })?;
+    let encoded = model
+        .encode(&options)
+        .map_err(|source| GraspError::Encode {
+            what: what.into(),
+            source,
+        })?;
     let stats = encoded.model.stats();
     Ok((stats.binaries, stats.integers))
 }
@@ -496,9 +314,9 @@ pub(crate) fn solve_model(
     small: bool,
     start: Option<&[f64]>,
 ) -> Result<Option<(Vec<f64>, ModelSolution)>, GraspError> {
-    let fail = |message: String| GraspError::Solve {
+    let unproven = |status| GraspError::Unproven {
         what: "IK".into(),
-        message,
+        status,
     };
     let solve_options = mixcone::SolveOptions {
         time_limit: options.time_limit,
@@ -513,13 +331,10 @@ pub(crate) fn solve_model(
     };
     let s = model
         .solve_configured(backend.as_deref(), &solve_options, &encoding, start)
-        .map_err(|e| fail(e.to_string()))?;
+        .map_err(GraspError::solve("IK"))?;
     match s.status {
         Status::Optimal => {
-            let values = s
-                .values
-                .clone()
-                .ok_or_else(|| fail("an optimal answer without values".into()))?;
+            let values = s.values.clone().ok_or_else(|| unproven(Status::Optimal))?;
             Ok(Some((values, s)))
         }
         Status::Infeasible => Ok(None),
@@ -527,7 +342,7 @@ pub(crate) fn solve_model(
             what: "IK".into(),
             status,
         }),
-        other => Err(fail(format!("ended {} without proof", other.as_str()))),
+        other => Err(unproven(other)),
     }
 }
 
@@ -587,4 +402,207 @@ pub fn node_feasible(
     Ok(IkModel::build_node(gripper, targets, options)?
         .solve_from(options, None)?
         .map(|(_, s)| s))
+}
+
+/// Refuses a target count other than the fingers', no cells, a negative
+/// or non-finite eps and non-finite targets.
+fn check_inputs(
+    gripper: &Gripper,
+    targets: &[FingerTarget],
+    options: &IkOptions,
+) -> Result<(), GraspError> {
+    options.check(gripper, targets.len())?;
+    if !(options.eps.is_finite() && options.eps >= 0.0) {
+        return Err(GraspError::input(
+            "eps",
+            format!("must be at least 0, got {}", options.eps),
+        ));
+    }
+    for (i, t) in targets.iter().enumerate() {
+        t.check(i)?;
+    }
+    Ok(())
+}
+
+/// A variable of its own for an interpolated quantity, defined by one row:
+/// the cones and the outer approximation's cuts then touch a few variables
+/// instead of every grid weight (dense cuts made the masters slow).
+fn defined(m: &mut Model, name: String, e: LinExpr, bound: f64) -> Result<LinExpr, GraspError> {
+    let err = GraspError::model("IK model");
+    let v = m
+        .add_var(VarDef::continuous().bounds(-bound, bound).named(name))
+        .map_err(err)?;
+    m.add((LinExpr::from(v) - e).equals(0.0)).map_err(err)?;
+    Ok(LinExpr::from(v))
+}
+
+/// Eq. 3: the object's rotation `R` as a convex combination over a grid of
+/// rotation vectors in `[-pi, pi]^3` (`N + 1` breakpoints per axis) of
+/// their rotations, each entry a variable of its own.
+fn object_rotation(m: &mut Model, n: usize) -> Result<(Grid, Vec<Vec<LinExpr>>), GraspError> {
+    let rot_axis = axis(-PI, PI, n);
+    let grid = m
+        .add_grid(vec![rot_axis; 3])
+        .map_err(GraspError::model("IK model"))?;
+    let mut r: Vec<Vec<LinExpr>> = Vec::with_capacity(3);
+    for i in 0..3 {
+        let mut row = Vec::with_capacity(3);
+        for j in 0..3 {
+            let entry =
+                grid.interpolate(|w| rotation::exp(&Vector3::new(w[0], w[1], w[2]))[(i, j)]);
+            row.push(defined(m, format!("R{i}{j}"), entry, 1.0)?);
+        }
+        r.push(row);
+    }
+    Ok((grid, r))
+}
+
+/// Eqs. 1-2 for one finger: a grid over the dofs on its chain, with the
+/// fingertip point and normal interpolated from forward kinematics at the
+/// grid points (the other dofs at mid-range: they do not move the finger).
+struct FingerGrid {
+    dofs: Vec<usize>,
+    /// `None` for a finger no dof moves.
+    grid: Option<Grid>,
+    tip: Vec<LinExpr>,
+    normal: Vec<LinExpr>,
+    /// The largest distance of the tip from the palm over the grid.
+    reach: f64,
+}
+
+impl FingerGrid {
+    fn build(
+        m: &mut Model,
+        gripper: &Gripper,
+        f: usize,
+        n: usize,
+    ) -> Result<FingerGrid, GraspError> {
+        let mid = gripper.mid();
+        let dofs = gripper.finger_dofs(f);
+        let axes: Vec<Vec<f64>> = dofs
+            .iter()
+            .map(|&d| axis(gripper.dofs[d].lower, gripper.dofs[d].upper, n))
+            .collect();
+        let tip_at = |coords: &[f64]| -> Result<(Point3<f64>, Vector3<f64>), GraspError> {
+            let mut q = mid.clone();
+            for (&d, &c) in dofs.iter().zip(coords) {
+                q[d] = c;
+            }
+            let kin = gripper.forward(&q)?;
+            Ok((kin.tip_points[f], kin.tip_normals[f]))
+        };
+        if axes.is_empty() {
+            let (p, nv) = tip_at(&[])?;
+            return Ok(FingerGrid {
+                dofs,
+                grid: None,
+                tip: (0..3).map(|c| LinExpr::from(p[c])).collect(),
+                normal: (0..3).map(|c| LinExpr::from(nv[c])).collect(),
+                reach: p.coords.norm(),
+            });
+        }
+        let grid = m.add_grid(axes).map_err(GraspError::model("IK model"))?;
+        let mut at = std::collections::HashMap::new();
+        let mut reach: f64 = 0.0;
+        for (idx, _) in grid.points() {
+            let coords = grid.coordinates(&idx).expect("a grid point");
+            let value = tip_at(&coords)?;
+            reach = reach.max(value.0.coords.norm());
+            at.insert(idx, value);
+        }
+        let pick = |c: usize, normal: bool| -> LinExpr {
+            grid.points()
+                .map(|(idx, w)| {
+                    let (p, nv) = at[&idx];
+                    (w, if normal { nv[c] } else { p[c] })
+                })
+                .collect()
+        };
+        let mut tip = Vec::with_capacity(3);
+        let mut normal = Vec::with_capacity(3);
+        for c in 0..3 {
+            tip.push(defined(
+                m,
+                format!("tip{f}_{c}"),
+                pick(c, false),
+                f64::INFINITY,
+            )?);
+        }
+        for c in 0..3 {
+            normal.push(defined(m, format!("normal{f}_{c}"), pick(c, true), 1.0)?);
+        }
+        Ok(FingerGrid {
+            dofs,
+            grid: Some(grid),
+            tip,
+            normal,
+            reach,
+        })
+    }
+}
+
+/// `R v` for a constant vector `v`, as three expressions.
+fn rotate(r: &[Vec<LinExpr>], v: &Vector3<f64>) -> Vec<LinExpr> {
+    (0..3)
+        .map(|c| (0..3).map(|j| v[j] * r[c][j].clone()).sum())
+        .collect()
+}
+
+/// Finger `f`'s target rows: Eqs. 4 and 7 at a point, Eqs. 6 and 8 for
+/// every sphere and cone of a region.
+fn target_rows(
+    m: &mut Model,
+    f: usize,
+    target: &FingerTarget,
+    finger: &FingerGrid,
+    r: &[Vec<LinExpr>],
+    t: &[Var; 3],
+    eps: f64,
+) -> Result<(), GraspError> {
+    match target {
+        FingerTarget::Point(c) => {
+            rows::tip_on_point(m, f, &finger.tip, &rotate(r, &c.point.coords), t)?;
+            let axis = rotate(r, &c.inward_normal.normalize());
+            rows::normal_in_cone(m, format!("finger{f}_normal0"), &finger.normal, &axis, eps)
+        }
+        FingerTarget::Region { spheres, cones } => {
+            for (k, s) in spheres.iter().enumerate() {
+                let centre = rotate(r, &s.center.coords);
+                rows::tip_in_sphere(m, (f, k), &finger.tip, &centre, t, s.radius2)?;
+            }
+            for (k, c) in cones.iter().enumerate() {
+                let axis = rotate(r, &c.axis.normalize());
+                rows::normal_in_cone(
+                    m,
+                    format!("finger{f}_normal{k}"),
+                    &finger.normal,
+                    &axis,
+                    c.eps,
+                )?;
+            }
+            Ok(())
+        }
+    }
+}
+
+/// A dof on two fingers' chains (the Barrett spread): equal marginals on
+/// both fingers' grids.
+fn shared_dofs(m: &mut Model, fingers: &[FingerGrid], n: usize) -> Result<(), GraspError> {
+    let err = GraspError::model("IK model");
+    for (a, fa) in fingers.iter().enumerate() {
+        for fb in &fingers[a + 1..] {
+            let (Some(ga), Some(gb)) = (&fa.grid, &fb.grid) else {
+                continue;
+            };
+            for (ia, d) in fa.dofs.iter().enumerate() {
+                if let Some(ib) = fb.dofs.iter().position(|x| x == d) {
+                    for j in 0..=n {
+                        m.add((ga.marginal(ia, j) - gb.marginal(ib, j)).equals(0.0))
+                            .map_err(err)?;
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
 }

@@ -48,12 +48,15 @@
 //! the answer of the nearest ancestor known feasible (the warm start of
 //! Fig. 4d).
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use rayon::prelude::*;
 
+use crate::error::GraspError;
 use crate::ik::model::{IkAnswer, MicpAlgorithm, AUTO_BNB_MAX_CELLS};
-use crate::ik::pipeline::{solve_node_ik, IkOutcome};
+use crate::ik::outcome::{IkOutcome, IkVerdict, Refutation, Unresolved};
+use crate::ik::pipeline::solve_node_ik;
 use crate::ik::target::FingerTarget;
 
 use super::Search;
@@ -71,8 +74,8 @@ enum Checked {
 
 impl Search<'_> {
     /// The kinematics check of one BBNode (Algorithm 4 with the local solve
-    /// first); `Err` says why it proved nothing.
-    fn run_check(&self, b: usize, warm: Option<&IkAnswer>) -> Result<IkOutcome, String> {
+    /// first).
+    fn run_check(&self, b: usize, warm: Option<&IkAnswer>) -> Result<IkOutcome, GraspError> {
         let targets: Vec<FingerTarget> = self.bb[b]
             .nodes
             .iter()
@@ -84,7 +87,7 @@ impl Search<'_> {
 
     /// The check of the leaf whose samples are `tuple` (finger order),
     /// without a warm start.
-    fn check_tuple(&self, tuple: &[usize]) -> Result<IkOutcome, String> {
+    fn check_tuple(&self, tuple: &[usize]) -> Result<IkOutcome, GraspError> {
         self.check_targets(&self.point_targets(tuple), Some(tuple), None)
     }
 
@@ -98,26 +101,28 @@ impl Search<'_> {
     }
 
     /// The check of `targets`: a leaf's (`tuple`: its samples) or an
-    /// internal BBNode's.
+    /// internal BBNode's. A solve that ends without proof is an unresolved
+    /// outcome; an error is bad input or a broken model.
     fn check_targets(
         &self,
         targets: &[FingerTarget],
         tuple: Option<&[usize]>,
         warm: Option<&IkAnswer>,
-    ) -> Result<IkOutcome, String> {
+    ) -> Result<IkOutcome, GraspError> {
         if let (Some(t), Some(reach)) = (tuple, &self.pair_reach) {
             if !reach.admits(t) {
                 // no exact configuration reaches these samples (reach.rs)
-                return Ok(IkOutcome::nothing_run());
+                return Ok(IkOutcome::without_solve(IkVerdict::Infeasible {
+                    by: Refutation::PairReach,
+                }));
             }
         }
         if !self.joint_admits(targets, tuple) {
             // nor do any joint values reach these targets together
             // (joint.rs)
-            return Ok(IkOutcome {
-                joint_refused: true,
-                ..IkOutcome::nothing_run()
-            });
+            return Ok(IkOutcome::without_solve(IkVerdict::Infeasible {
+                by: Refutation::JointReach,
+            }));
         }
         let mut request = self.request.clone();
         let leaf = tuple.is_some();
@@ -150,45 +155,44 @@ impl Search<'_> {
                 .saturating_duration_since(Instant::now())
                 .as_secs_f64();
             if left <= 0.0 {
-                return Err("the plan's time limit".into());
+                return Ok(IkOutcome::without_solve(IkVerdict::Unresolved {
+                    why: Unresolved::PlanTimeLimit,
+                }));
             }
             request.ik.time_limit = Some(request.ik.time_limit.map_or(left, |t| t.min(left)));
         }
-        solve_node_ik(self.gripper, Some(self.object), targets, &request, warm)
-            .map_err(|e| e.to_string())
+        match solve_node_ik(self.gripper, Some(self.object), targets, &request, warm) {
+            Err(e) if e.is_unproven_solve() => {
+                Ok(IkOutcome::without_solve(IkVerdict::Unresolved {
+                    why: Unresolved::Solve(Arc::new(e)),
+                }))
+            }
+            other => other,
+        }
     }
 
     /// Counts what a check did.
-    fn tally(&mut self, outcome: &Result<IkOutcome, String>) {
-        self.result_counts.checks += 1;
-        let Ok(outcome) = outcome else {
-            return;
-        };
-        self.result_counts.micp_solves += outcome.micp_solves as u64;
-        if outcome.joint_refused {
-            self.result_counts.joint_refused += 1;
+    fn tally(&mut self, outcome: &IkOutcome) {
+        self.stats.kinematics_checks += 1;
+        self.stats.micp_solves += outcome.micp_solves as u64;
+        if outcome.joint_refused() {
+            self.stats.joint_refused += 1;
         }
-        if outcome.local_hit {
-            self.result_counts.local_hits += 1;
+        if outcome.local_hit() {
+            self.stats.local_hits += 1;
         }
         self.seconds.micp += outcome.micp_seconds;
         self.seconds.local += outcome.seconds - outcome.micp_seconds;
     }
 
     /// What a check proved.
-    fn verdict(outcome: Result<IkOutcome, String>) -> Checked {
-        let outcome = match outcome {
-            Ok(o) => o,
-            Err(_) => return Checked::Unproven,
-        };
-        // only refutations get a node limit
-        if outcome.node_limited {
-            return Checked::NotRefuted;
-        }
-        match (outcome.answer, outcome.unresolved) {
-            (Some(a), _) => Checked::Feasible(a),
-            (None, None) => Checked::Infeasible,
-            (None, Some(_)) => Checked::Unproven,
+    fn verdict(outcome: IkOutcome) -> Checked {
+        match outcome.verdict {
+            // only refutations get a node limit
+            IkVerdict::Unresolved { why } if why.at_node_limit() => Checked::NotRefuted,
+            IkVerdict::Unresolved { .. } => Checked::Unproven,
+            IkVerdict::Feasible { answer, .. } => Checked::Feasible(answer),
+            IkVerdict::Infeasible { .. } => Checked::Infeasible,
         }
     }
 
@@ -218,13 +222,8 @@ impl Search<'_> {
         if self.refute_min_tuples == 0 {
             return true;
         }
-        let share = refutation_share(
-            self.result_counts.refuted_internal,
-            self.result_counts.refutations,
-        ) * leaf_solve_share(
-            self.result_counts.leaf_solves,
-            self.result_counts.leaf_checks,
-        );
+        let share = refutation_share(self.stats.refuted_internal, self.stats.refutations)
+            * leaf_solve_share(self.stats.leaf_solves, self.stats.leaf_checks);
         let most = (self.refute_min_tuples as f64 / share)
             .ceil()
             .min(usize::MAX as f64) as usize;
@@ -284,10 +283,10 @@ impl Search<'_> {
     /// infeasible (the leaf or an ancestor), `None` unproven. Internal
     /// BBNodes holding fewer than `refute_min_tuples` tuples above `floor`
     /// are passed over (they stay unknown).
-    pub(super) fn bottom_up(&mut self, b: usize, floor: f64) -> Option<bool> {
+    pub(super) fn bottom_up(&mut self, b: usize, floor: f64) -> Result<Option<bool>, GraspError> {
         if self.cut_above(b) {
             self.bb[b].feasible = Some(false);
-            return Some(false);
+            return Ok(Some(false));
         }
         self.test_joint_ahead(b, floor);
         // the BBNodes of unknown feasibility from the leaf up, below the
@@ -306,7 +305,7 @@ impl Search<'_> {
             at = self.bb[c].parent;
         }
         if chain.is_empty() {
-            return Some(true);
+            return Ok(Some(true));
         }
         let warm = top.and_then(|t| self.bb[t].answer.clone());
         let width = self.threads.max(1);
@@ -335,31 +334,31 @@ impl Search<'_> {
                 Job::BbNode(c) => this.run_check(c, warm.as_ref()),
                 Job::Leaf(tuple) => this.check_tuple(tuple),
             };
-            let results: Vec<Result<IkOutcome, String>> = if jobs.len() <= 1 {
-                jobs.iter().map(work).collect()
+            let results: Vec<IkOutcome> = if jobs.len() <= 1 {
+                jobs.iter().map(work).collect::<Result<_, _>>()?
             } else {
-                jobs.par_iter().map(work).collect()
+                jobs.par_iter().map(work).collect::<Result<_, _>>()?
             };
             for result in &results {
                 self.tally(result);
             }
             let mut results = results.into_iter();
-            let mut outcomes: Vec<Result<IkOutcome, String>> = known.into_iter().collect();
+            let mut outcomes: Vec<IkOutcome> = known.into_iter().collect();
             outcomes.extend(results.by_ref().take(run.len()));
             for (tuple, outcome) in ahead.into_iter().zip(results) {
-                self.result_counts.checked_ahead += 1;
+                self.stats.checked_ahead += 1;
                 self.checked_ahead.insert(tuple, outcome);
             }
             for (k, outcome) in outcomes.into_iter().enumerate() {
                 let c = i + k;
                 if c > 0 {
-                    self.result_counts.refutations += 1;
+                    self.stats.refutations += 1;
                 } else {
-                    self.result_counts.leaf_checks += 1;
-                    let solved = outcome.as_ref().map_or(true, |o| {
-                        o.micp_solves > 0 || o.local_hit || o.unresolved.is_some()
-                    });
-                    self.result_counts.leaf_solves += u64::from(solved);
+                    self.stats.leaf_checks += 1;
+                    let solved = outcome.micp_solves > 0
+                        || outcome.local_hit()
+                        || outcome.unresolved().is_some();
+                    self.stats.leaf_solves += u64::from(solved);
                 }
                 match Self::verdict(outcome) {
                     Checked::Feasible(a) => {
@@ -368,29 +367,29 @@ impl Search<'_> {
                             self.bb[d].feasible = Some(true);
                             self.bb[d].answer = Some(a.clone());
                         }
-                        return self.bb[b].feasible;
+                        return Ok(self.bb[b].feasible);
                     }
                     Checked::NotRefuted => {
-                        self.result_counts.unrefuted_at_limit += 1;
+                        self.stats.unrefuted_at_limit += 1;
                         for &d in &chain[c..] {
                             self.bb[d].feasible = Some(true);
                         }
-                        return self.bb[b].feasible;
+                        return Ok(self.bb[b].feasible);
                     }
                     Checked::Infeasible => {
                         if c > 0 {
-                            self.result_counts.refuted_internal += 1;
+                            self.stats.refuted_internal += 1;
                         }
                         self.bb[chain[c]].feasible = Some(false);
                         // an infeasible ancestor settles the leaf
                         self.bb[b].feasible = Some(false);
                     }
                     Checked::Unproven => {
-                        self.unresolved += 1;
+                        self.stats.unresolved_checks += 1;
                         // passed over while the leaf has no proof: a BBNode
                         // further up may still prove it infeasible
                         if self.bb[b].feasible.is_some() {
-                            return self.bb[b].feasible;
+                            return Ok(self.bb[b].feasible);
                         }
                     }
                 }
@@ -400,7 +399,7 @@ impl Search<'_> {
                 break;
             }
         }
-        self.bb[b].feasible
+        Ok(self.bb[b].feasible)
     }
 }
 

@@ -28,10 +28,31 @@ use crate::error::GraspError;
 use crate::ik::local::solve_local;
 use crate::ik::model::IkAnswer;
 
+use super::result::Grasp;
+use super::search::Search;
 use super::tuples::TupleList;
-use super::{Grasp, Search};
 
 impl Search<'_> {
+    /// The seed's grasps, best first, with `budget` tuples at most (none
+    /// without the tuple list).
+    pub(super) fn seed_incumbent(
+        &mut self,
+        budget: usize,
+        best: usize,
+    ) -> Result<Vec<Grasp>, GraspError> {
+        match self.tuples.take() {
+            Some(list) if budget > 0 => {
+                let seeded = self.seed(&list, budget, best);
+                self.tuples = Some(list);
+                seeded
+            }
+            list => {
+                self.tuples = list;
+                Ok(Vec::new())
+            }
+        }
+    }
+
     /// Tries the local solve on up to `budget` leaf tuples, best first,
     /// until `best` of them pass; returns the grasps found, best first.
     pub(super) fn seed(
@@ -101,13 +122,13 @@ impl Search<'_> {
                 })
                 .collect();
             for ((_, tuple), answer) in batch.iter().zip(answers) {
-                self.result_counts.seed_local_solves += 1;
+                self.stats.seed_local_solves += 1;
                 match answer? {
                     None => {
                         self.local_failed.insert(tuple.clone());
                     }
                     Some(ik) => {
-                        self.result_counts.local_hits += 1;
+                        self.stats.local_hits += 1;
                         // the grasp's search value is the fixed-direction Q1 (the
                         // list's value may be tightened below it)
                         let mut distinct = tuple.clone();
@@ -127,7 +148,7 @@ impl Search<'_> {
                 }
             }
         }
-        super::rank(&mut grasps);
+        super::walk::rank(&mut grasps);
         let certifying = self.seconds.certify - certify_before;
         self.seconds.local += (clock.elapsed().as_secs_f64() - certifying).max(0.0);
         if grasps.is_empty() && considered >= budget {

@@ -50,10 +50,7 @@ pub fn bounding_sphere(points: &[Point3<f64>]) -> Result<Sphere, GraspError> {
         }
         _ => {}
     }
-    let solve_error = |message: String| GraspError::Solve {
-        what: "bounding sphere".to_string(),
-        message,
-    };
+    let what = "bounding sphere";
     let mut m = Model::new();
     let c: Vec<_> = (0..3)
         .map(|k| {
@@ -64,19 +61,22 @@ pub fn bounding_sphere(points: &[Point3<f64>]) -> Result<Sphere, GraspError> {
             )
         })
         .collect::<Result<_, _>>()
-        .map_err(|e| solve_error(e.to_string()))?;
+        .map_err(GraspError::model(what))?;
     let rho = m
         .add_var(VarDef::continuous().bounds(0.0, f64::INFINITY).named("rho"))
-        .map_err(|e| solve_error(e.to_string()))?;
+        .map_err(GraspError::model(what))?;
     for p in points {
         let diff: Vec<LinExpr> = (0..3).map(|k| c[k] - p[k]).collect();
         m.add(Constraint::soc(rho, diff))
-            .map_err(|e| solve_error(e.to_string()))?;
+            .map_err(GraspError::model(what))?;
     }
-    m.minimize(rho).map_err(|e| solve_error(e.to_string()))?;
-    let s = m.solve().map_err(|e| solve_error(e.to_string()))?;
+    m.minimize(rho).map_err(GraspError::model(what))?;
+    let s = m.solve().map_err(GraspError::solve(what))?;
     if s.status != Status::Optimal {
-        return Err(solve_error(format!("ended {}", s.status.as_str())));
+        return Err(GraspError::Unproven {
+            what: what.into(),
+            status: s.status,
+        });
     }
     let center = Point3::new(
         s.value(c[0]).unwrap_or(0.0),
@@ -123,10 +123,7 @@ pub fn normal_cone(normals: &[Vector3<f64>]) -> Result<NormalCone, GraspError> {
         }
         _ => {}
     }
-    let solve_error = |message: String| GraspError::Solve {
-        what: "normal cone".to_string(),
-        message,
-    };
+    let what = "normal cone";
     let mut model = Model::new();
     let m: Vec<_> = (0..3)
         .map(|k| {
@@ -137,21 +134,21 @@ pub fn normal_cone(normals: &[Vector3<f64>]) -> Result<NormalCone, GraspError> {
             )
         })
         .collect::<Result<_, _>>()
-        .map_err(|e| solve_error(e.to_string()))?;
+        .map_err(GraspError::model(what))?;
     let t = model
         .add_var(VarDef::continuous().bounds(-1.0, 1.0).named("t"))
-        .map_err(|e| solve_error(e.to_string()))?;
+        .map_err(GraspError::model(what))?;
     for n in normals {
         let dot: LinExpr = (0..3).map(|k| n[k] * m[k]).sum();
         model
             .add((dot - t).geq(0.0))
-            .map_err(|e| solve_error(e.to_string()))?;
+            .map_err(GraspError::model(what))?;
     }
     model
         .add(Constraint::soc(1.0, m.iter().map(|&v| LinExpr::from(v))))
-        .map_err(|e| solve_error(e.to_string()))?;
-    model.maximize(t).map_err(|e| solve_error(e.to_string()))?;
-    let s = model.solve().map_err(|e| solve_error(e.to_string()))?;
+        .map_err(GraspError::model(what))?;
+    model.maximize(t).map_err(GraspError::model(what))?;
+    let s = model.solve().map_err(GraspError::solve(what))?;
     let relaxed = (s.status == Status::Optimal)
         .then(|| {
             let v = Vector3::new(

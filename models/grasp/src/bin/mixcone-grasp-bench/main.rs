@@ -29,6 +29,7 @@ use mixcone_grasp::report::progress::Progress;
 use mixcone_grasp::{
     plan, Contact, DaiModel, Gripper, IkModel, IkOptions, MicpAlgorithm, Object, PlanOptions,
 };
+use mixcone_grasp::{PlanLimits, PlanProblem};
 use nalgebra::Vector3;
 
 #[derive(Parser)]
@@ -293,10 +294,16 @@ struct PlanArgs {
 impl PlanArgs {
     fn options(&self) -> PlanOptions {
         PlanOptions {
-            points: self.points,
-            cells: self.cells,
-            directions: self.directions,
-            time_limit: Some(self.time_limit),
+            problem: PlanProblem {
+                points: self.points,
+                cells: self.cells,
+                directions: self.directions,
+                ..Default::default()
+            },
+            limits: PlanLimits {
+                time_limit: Some(self.time_limit),
+                ..Default::default()
+            },
             ..Default::default()
         }
     }
@@ -344,10 +351,10 @@ fn plan_row(
         best.map_or("-".into(), |g| format!("{:.4}", g.q1)),
         r.gap.map_or("-".into(), |g| format!("{:.1e}", g)),
         best.map_or("-".into(), |g| format!("{:.4}", g.q1_search)),
-        r.nodes,
-        r.micp_solves,
-        r.unresolved_checks,
-        r.unverified,
+        r.stats.nodes,
+        r.stats.micp_solves,
+        r.stats.unresolved_checks,
+        r.stats.unverified,
         r.seconds.micp,
         r.seconds.total,
         100.0 * r.seconds.micp / r.seconds.total.max(1e-9),

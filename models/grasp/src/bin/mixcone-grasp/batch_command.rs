@@ -25,6 +25,7 @@ use mixcone_grasp::report::progress::Progress;
 
 use crate::output::HandSource;
 use crate::plan_command::result_json;
+use mixcone_grasp::{PlanLimits, SearchPolicy};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -130,8 +131,14 @@ fn run_job(job: &Job, base: &Path, time_limit: f64) -> Result<Value, GraspError>
     // the jobs are the batch's parallelism: a plan checks one BBNode at a
     // time unless its options ask for more (the plan is the same either way)
     let options = PlanOptions {
-        threads: job.options.threads.max(1),
-        time_limit: job.options.time_limit.or(Some(time_limit)),
+        limits: PlanLimits {
+            time_limit: job.options.limits.time_limit.or(Some(time_limit)),
+            ..job.options.limits.clone()
+        },
+        policy: SearchPolicy {
+            threads: job.options.policy.threads.max(1),
+            ..job.options.policy.clone()
+        },
         ..job.options.clone()
     };
     let result = plan(&object, &gripper, &options, &mut ())?;

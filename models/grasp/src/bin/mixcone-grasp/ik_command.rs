@@ -105,7 +105,7 @@ pub fn ik(args: &IkArgs) -> Result<(String, IkStatus), GraspError> {
                 let (a, exact) = polish(&g, &targets, object.as_ref(), a, args.eps)?;
                 (Some(a), exact, false, 1, 0, binaries, None)
             }
-            Err(e @ (GraspError::Limit { .. } | GraspError::Solve { .. })) => {
+            Err(e) if e.is_unproven_solve() => {
                 (None, false, false, 1, 0, binaries, Some(e.to_string()))
             }
             Err(e) => return Err(e),
@@ -132,13 +132,13 @@ pub fn ik(args: &IkArgs) -> Result<(String, IkStatus), GraspError> {
             binaries
         };
         (
-            o.answer,
-            o.exact,
-            o.local_hit,
+            o.answer().cloned(),
+            o.exact(),
+            o.local_hit(),
             o.micp_solves,
             o.collisions_added,
             binaries,
-            o.unresolved,
+            o.unresolved().map(|why| why.to_string()),
         )
     };
     let status = match (&answer, &unresolved) {

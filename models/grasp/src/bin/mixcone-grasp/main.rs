@@ -152,17 +152,23 @@ impl SpaceArgs {
     /// The planner's options with these settings.
     fn plan_options(&self) -> mixcone_grasp::PlanOptions {
         mixcone_grasp::PlanOptions {
-            points: self.points,
-            seed: self.seed,
-            cells: self.cells,
-            directions: self.directions,
-            eps: self.eps,
-            mu: self.mu,
-            local: !self.no_local,
-            algorithm: algorithm(self.backend),
-            pair_reach: !self.no_pair_reach,
-            reach_cells: self.reach_cells,
-            joint_reach: !self.no_joint_reach,
+            problem: mixcone_grasp::PlanProblem {
+                points: self.points,
+                seed: self.seed,
+                cells: self.cells,
+                directions: self.directions,
+                eps: self.eps,
+                mu: self.mu,
+                ..Default::default()
+            },
+            policy: mixcone_grasp::SearchPolicy {
+                local: !self.no_local,
+                algorithm: algorithm(self.backend),
+                pair_reach: !self.no_pair_reach,
+                reach_cells: self.reach_cells,
+                joint_reach: !self.no_joint_reach,
+                ..Default::default()
+            },
             ..Default::default()
         }
     }
@@ -201,14 +207,20 @@ impl SearchArgs {
     /// `options` with these settings.
     fn apply(&self, options: mixcone_grasp::PlanOptions) -> mixcone_grasp::PlanOptions {
         mixcone_grasp::PlanOptions {
-            threads: self.threads,
-            symmetry: !self.no_symmetry,
-            internal_collisions: self.internal_collisions,
-            refute_node_limit: (self.refute_node_limit > 0).then_some(self.refute_node_limit),
-            tuple_limit: self.tuple_limit,
-            seed_tuples: self.seed_tuples,
-            refute_min_tuples: self.refute_min_tuples,
-            q1_tolerance: self.q1_tolerance,
+            problem: mixcone_grasp::PlanProblem {
+                q1_tolerance: self.q1_tolerance,
+                ..options.problem.clone()
+            },
+            policy: mixcone_grasp::SearchPolicy {
+                threads: self.threads,
+                symmetry: !self.no_symmetry,
+                internal_collisions: self.internal_collisions,
+                refute_node_limit: (self.refute_node_limit > 0).then_some(self.refute_node_limit),
+                tuple_limit: self.tuple_limit,
+                seed_tuples: self.seed_tuples,
+                refute_min_tuples: self.refute_min_tuples,
+                ..options.policy.clone()
+            },
             ..options
         }
     }
@@ -496,12 +508,16 @@ fn main() -> ExitCode {
             object: scene.object,
             scale: scene.scale,
             gripper: scene.hand.source(scene.gripper),
-            options: mixcone_grasp::PlanOptions {
-                time_limit: Some(time_limit),
-                node_limit,
-                q_threshold,
-                best,
-                ..search.apply(space.plan_options())
+            options: {
+                let mut options = search.apply(space.plan_options());
+                options.problem.best = best;
+                options.limits = mixcone_grasp::PlanLimits {
+                    time_limit: Some(time_limit),
+                    node_limit,
+                    q_threshold,
+                    ..options.limits
+                };
+                options
             },
             out,
             json,

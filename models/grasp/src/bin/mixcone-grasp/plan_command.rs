@@ -58,7 +58,7 @@ pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
             })
         })
         .collect();
-    json!({
+    let mut v = json!({
         "status": r.status.as_str(),
         "q1": best.map(|g| g.q1),
         "q1_upper": best.map(|g| g.q1_upper),
@@ -66,39 +66,21 @@ pub fn result_json(r: &PlanResult, object: &str, gripper: &str) -> Value {
         "bound": r.bound,
         "gap": r.gap,
         "residuals": best.map(|g| residuals(&g.check)),
-        "not_force_closure": r.not_force_closure,
-        "uncertified": r.uncertified,
-        "unverified": r.unverified,
         "joints": best.map(|g| g.ik.joints.clone()),
         "gripper_pose": best.map(gripper_pose),
         "contacts": best.map(|g| contacts(&g.contacts)),
-        "nodes": r.nodes,
-        "cut_by_bound": r.cut_by_bound,
-        "cut_by_kinematics": r.cut_by_kinematics,
-        "micp_solves": r.micp_solves,
-        "local_hits": r.local_hits,
-        "unresolved_checks": r.unresolved_checks,
-        "kinematics_checks": r.kinematics_checks,
-        "cut_by_symmetry": r.cut_by_symmetry,
-        "refuted_internal": r.refuted_internal,
-        "refutations": r.refutations,
-        "joint_refused": r.joint_refused,
-        "unrefuted_at_limit": r.unrefuted_at_limit,
-        "seed_local_solves": r.seed_local_solves,
-        "checked_ahead": r.checked_ahead,
-        "reach_refused": r.reach_refused,
-        "seconds": {
-            "precompute": r.seconds.precompute,
-            "search": r.seconds.search,
-            "micp": r.seconds.micp,
-            "local": r.seconds.local,
-            "certify": r.seconds.certify,
-            "total": r.seconds.total,
-        },
+        "seconds": r.seconds,
         "grasps": grasps,
         "object": object,
         "gripper": gripper,
-    })
+    });
+    // the counts, one key each (`nodes`, `micp_solves`, ...)
+    if let (Some(out), Ok(Value::Object(stats))) =
+        (v.as_object_mut(), serde_json::to_value(r.stats))
+    {
+        out.extend(stats);
+    }
+    v
 }
 
 pub fn plan_command(args: &PlanArgs) -> Result<String, GraspError> {
@@ -108,7 +90,7 @@ pub fn plan_command(args: &PlanArgs) -> Result<String, GraspError> {
         clock: Instant::now(),
         shown: Progress::new(
             args.quiet,
-            args.options.time_limit.map(|t| t.ceil() as u64),
+            args.options.limits.time_limit.map(|t| t.ceil() as u64),
             "s",
         ),
     };
@@ -116,7 +98,7 @@ pub fn plan_command(args: &PlanArgs) -> Result<String, GraspError> {
     progress.shown.finish();
     let v = result_json(&result, &object_name, &gripper.name);
     if let Some(dir) = &args.out {
-        write_outputs(dir, &v, &result, &object, &gripper, args.options.mu)?;
+        write_outputs(dir, &v, &result, &object, &gripper, args.options.problem.mu)?;
     }
     Ok(if args.json {
         pretty(&v)
@@ -128,11 +110,11 @@ pub fn plan_command(args: &PlanArgs) -> Result<String, GraspError> {
             best.map_or("-".into(), |g| format!("{:.5}", g.q1)),
             result.gap.map_or("-".into(), |g| format!("{:.2e}", g)),
             best.map_or("-".into(), |g| format!("{:.5}", g.q1_search)),
-            result.nodes,
-            result.cut_by_bound,
-            result.cut_by_kinematics,
-            result.micp_solves,
-            result.local_hits,
+            result.stats.nodes,
+            result.stats.cut_by_bound,
+            result.stats.cut_by_kinematics,
+            result.stats.micp_solves,
+            result.stats.local_hits,
             result.seconds.total,
             args.out.as_ref().map_or(String::new(), |d| format!("; wrote {d}/result.json and pictures")),
         )

@@ -13,7 +13,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use crate::error::GraspError;
 use crate::hand::collision::finger_of_links;
-use crate::hand::gripper::{Gripper, Shape};
+use crate::hand::gripper::{box_corners, Gripper, Shape};
 use crate::math::rotation::perpendiculars;
 use crate::object::{from_parry, to_parry, Object};
 use crate::planner::Grasp;
@@ -184,15 +184,9 @@ pub fn shape_points(shape: &Shape, pose: &Isometry3<f64>) -> Vec<Point3<f64>> {
         Shape::Box {
             center,
             half_extents,
-        } => (0..8)
-            .map(|i| {
-                let sign = |bit: usize| if i & bit == 0 { -1.0 } else { 1.0 };
-                pose * Point3::new(
-                    center[0] + sign(1) * half_extents[0],
-                    center[1] + sign(2) * half_extents[1],
-                    center[2] + sign(4) * half_extents[2],
-                )
-            })
+        } => box_corners(center, half_extents)
+            .iter()
+            .map(|p| pose * p)
             .collect(),
         Shape::Hull { points } => points.iter().map(|p| pose * Point3::from(*p)).collect(),
     }
