@@ -16,7 +16,7 @@
 //! | [`reach`] | necessary conditions of reach ([`PairReach`], [`JointReach`]) |
 //! | [`ik`] | the IK MICP ([`IkModel`], Dai et al.'s [`DaiModel`]), collision rows, the local solve, the pipeline ([`solve_node_ik`]), the acceptance rule ([`GraspCheck`]) |
 //! | [`planner`] | the two-level branch-and-bound ([`plan`]) |
-//! | [`anneal`] | the annealing baseline ([`anneal()`]) |
+//! | [`mod@anneal`] | the annealing baseline ([`anneal()`]) |
 //! | [`report`] | progress, figures and scenes |
 //!
 //! The names re-exported here are for users; inside the crate every

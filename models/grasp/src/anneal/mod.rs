@@ -116,12 +116,12 @@ pub struct AnnealOptions {
     /// check is unresolved, never infeasible).
     pub check_time_limit: Option<f64>,
     /// The check tests the gripper's pairwise reach first, as the planner's
-    /// does ([`PlanOptions::pair_reach`]).
+    /// does ([`crate::planner::SearchPolicy::pair_reach`]).
     pub pair_reach: bool,
-    /// Joint grid cells of the pairwise reach ([`PlanOptions::reach_cells`]).
+    /// Joint grid cells of the pairwise reach ([`crate::planner::SearchPolicy::reach_cells`]).
     pub reach_cells: usize,
     /// The check tests the joint reach of all fingertips first, as the
-    /// planner's does ([`PlanOptions::joint_reach`]).
+    /// planner's does ([`crate::planner::SearchPolicy::joint_reach`]).
     pub joint_reach: bool,
     /// Where the contacts are: on the samples (the restricted space) or
     /// where the fingers close (GraspIt's setting).
@@ -480,7 +480,7 @@ fn check_options(options: &AnnealOptions, gripper: &Gripper) -> Result<(), Grasp
 /// for the seeds when no time limit cuts the steps short.
 ///
 /// ```no_run
-/// use mixcone_grasp::{anneal, AnnealOptions, Gripper, PlanOptions};
+/// use mixcone_grasp::{anneal, AnnealOptions, Gripper, PlanOptions, PlanProblem};
 /// let object = mixcone_grasp::object::catalogue::embedded(1.0).unwrap();
 /// let gripper = Gripper::builtin("three-finger").unwrap();
 /// let plan = PlanOptions { problem: PlanProblem { points: 12, cells: 2, ..Default::default() }, ..Default::default() };
