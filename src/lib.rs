@@ -37,6 +37,7 @@ mod expr;
 mod grid;
 pub mod io;
 mod lower;
+pub mod machine;
 mod model;
 pub mod schema;
 mod solve;

@@ -63,7 +63,7 @@ fn main() -> ExitCode {
         table,
         "Time limit {time_limit} s per solve. Regenerate with `cargo run --release --bin mixcone-bench -- {} --time-limit {time_limit}`.\n\nMachine: {}, release build.\n",
         shown.display(),
-        machine()
+        mixcone::machine::describe()
     );
     let _ = writeln!(
         table,
@@ -120,17 +120,3 @@ fn relative_to_current(path: &std::path::Path) -> PathBuf {
         .unwrap_or_else(|| path.to_path_buf())
 }
 
-/// The machine the table ran on: its cores and CPU model.
-fn machine() -> String {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|info| {
-            info.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|m| m.trim().to_string())
-        })
-        .unwrap_or_else(|| "an unnamed CPU".into());
-    format!("{cores} cores of {cpu}")
-}

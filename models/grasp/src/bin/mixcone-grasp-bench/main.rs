@@ -392,17 +392,7 @@ fn short_name(file: &str) -> String {
 
 /// The machine a table ran on: its cores and, where Linux says, the CPU.
 fn machine() -> String {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|info| {
-            info.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|m| m.trim().to_string())
-        })
-        .unwrap_or_else(|| "an unnamed CPU".into());
-    format!("{cores} cores of {cpu}")
+    mixcone::machine::describe()
 }
 
 fn table3(plan_args: &PlanArgs, set: &ObjectSet, out: &str) -> Result<(), String> {
