@@ -119,4 +119,3 @@ fn relative_to_current(path: &std::path::Path) -> PathBuf {
         .and_then(|dir| absolute.strip_prefix(dir).ok().map(PathBuf::from))
         .unwrap_or_else(|| path.to_path_buf())
 }
-
