@@ -95,12 +95,20 @@ impl BoundSession for LpSession<'_> {
         };
         self.set_bounds(&mut model, lower, upper)?;
         let mut solution = self.solve_instance(model, options)?;
-        if solution.status == Status::NumericalError {
+        let left = options
+            .time_limit
+            .map(|t| t - start.elapsed().as_secs_f64());
+        if solution.status == Status::NumericalError && left.is_none_or(|t| t > 0.0) {
             // the dual simplex from the last basis can end without a
             // verdict where a cold start decides (an unbounded box after a
-            // bounded one): solve once more from a new instance
+            // bounded one): solve once more from a new instance, within
+            // what is left of the time limit
             let cold = self.backend.build(&self.form, false)?;
-            solution = self.solve_instance(cold, options)?;
+            let rest = SolveOptions {
+                time_limit: left,
+                ..options.clone()
+            };
+            solution = self.solve_instance(cold, &rest)?;
         }
         solution.seconds = start.elapsed().as_secs_f64();
         Ok(solution)

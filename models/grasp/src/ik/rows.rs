@@ -12,19 +12,15 @@ use crate::error::GraspError;
 /// (`span`: the targets' distance from the object's origin plus the
 /// fingertips' reach from the palm, so no solution is cut off).
 pub(crate) fn translation(m: &mut Model, span: f64) -> Result<[Var; 3], GraspError> {
-    let err = GraspError::model("IK model");
-    let mut t = [None; 3];
-    for (c, slot) in t.iter_mut().enumerate() {
-        *slot = Some(
-            m.add_var(
-                VarDef::continuous()
-                    .bounds(-span, span)
-                    .named(format!("t{c}")),
-            )
-            .map_err(err)?,
-        );
-    }
-    Ok(t.map(|v| v.expect("three coordinates")))
+    let mut add = |c: usize| {
+        m.add_var(
+            VarDef::continuous()
+                .bounds(-span, span)
+                .named(format!("t{c}")),
+        )
+        .map_err(GraspError::model("IK model"))
+    };
+    Ok([add(0)?, add(1)?, add(2)?])
 }
 
 /// `tip - R p - t`, three expressions.

@@ -53,7 +53,7 @@ pub fn anneal_table(
          1e-3) of a configuration that passes the exact acceptance (`GraspCheck`); `-`: no grasp \
          found. The last column is the plan's Q1 minus the best surface baseline's.\n\n{header}\n{rule}\n",
         plan_args.describe(),
-        crate::machine(),
+        mixcone::machine::describe(),
         if longer {
             format!(" and for {factor} times it")
         } else {

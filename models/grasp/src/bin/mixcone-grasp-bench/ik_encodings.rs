@@ -8,7 +8,7 @@ use std::time::Instant;
 use mixcone::{EncodingOptions, SosEncoding};
 use mixcone_grasp::{Gripper, IkModel, IkOptions, MicpAlgorithm};
 
-use crate::{machine, median, targets, write_table};
+use crate::{median, targets, write_table};
 
 /// The settings of one run of the table.
 pub(crate) struct EncodingBench<'a> {
@@ -95,7 +95,7 @@ pub(crate) fn ik_encodings(bench: &EncodingBench<'_>) -> Result<(), String> {
         bench.time_limit,
         bench.gripper,
         bench.encodings.join(","),
-        machine(),
+        mixcone::machine::describe(),
         g.name,
         bench.export.map(|d| format!(" to `{d}`")).unwrap_or_default(),
     )

@@ -390,18 +390,13 @@ fn short_name(file: &str) -> String {
         .map_or_else(|| file.to_string(), |s| s.to_string_lossy().into_owned())
 }
 
-/// The machine a table ran on: its cores and, where Linux says, the CPU.
-fn machine() -> String {
-    mixcone::machine::describe()
-}
-
 fn table3(plan_args: &PlanArgs, set: &ObjectSet, out: &str) -> Result<(), String> {
     let grippers = set.load_grippers()?;
     let (flag, scaled) = set.describe(&grippers);
     let mut t = format!(
         "# The planner per object (Table III of Liu et al.)\n\nWritten by `mixcone-grasp-bench table3 {} {flag}` (release build) on {}. {scaled} Status `limit`: no proof, stopped by the time limit or with leaves left unproven (`unresolved` checks, or `unverified` answers that failed the exact acceptance); Q1 is then the best found. Q1 is the certified lower bound of the best grasp's Q1 and gap the relative gap of the search's certified bounds, `(bound - q1) / q1`.\n\n| object | gripper | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         plan_args.describe(),
-        machine()
+        mixcone::machine::describe()
     );
     let mut progress = rows_progress(set.objects.len() * grippers.len());
     let mut done = 0;
@@ -458,7 +453,7 @@ fn scale_table(
     let mut t = format!(
         "# One object scaled (Fig. 6 of Liu et al.)\n\nWritten by `mixcone-grasp-bench scale {} --object {object} --gripper {gripper} --size {size}` (release build) on {}. r_max at factor 1: {size} m. The figure `planner-scale.svg` (and `.png`) beside this file plots the total seconds against the factor.\n\n| factor | r_max m | {PLAN_HEADER}\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         plan_args.describe(),
-        machine()
+        mixcone::machine::describe()
     );
     let mut progress = rows_progress(factors.len());
     let mut seconds = Vec::new();
