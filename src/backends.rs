@@ -15,9 +15,9 @@ use mixcone_good_lp::GoodLpBackend;
 #[cfg(feature = "highs")]
 use mixcone_highs::HighsBackend;
 #[cfg(all(feature = "highs", feature = "clarabel"))]
-use mixcone_oa::OuterApproximation;
+use mixcone_oa::{OuterApproximation, TangentCuts};
 
-/// The names [`by_name`] knows in this build (all five with the default
+/// The names [`by_name`] knows in this build (all six with the default
 /// features).
 pub const NAMES: &[&str] = &[
     #[cfg(feature = "clarabel")]
@@ -30,6 +30,8 @@ pub const NAMES: &[&str] = &[
     "bnb",
     #[cfg(all(feature = "highs", feature = "clarabel"))]
     "oa",
+    #[cfg(all(feature = "highs", feature = "clarabel"))]
+    "oa_tree",
 ];
 
 /// Clarabel for LP and SOCP.
@@ -72,6 +74,19 @@ pub fn outer_approximation() -> Box<dyn Backend> {
     )
 }
 
+/// Single-tree outer approximation: one branch-and-bound tree over HiGHS
+/// linear programs (warm dual simplex; tangent cuts of the disaggregated
+/// cones added as rows at every node) with Clarabel's conic subproblems at
+/// the integral points outside the cones
+/// ([`BranchAndBound::single_tree`]).
+#[cfg(all(feature = "highs", feature = "clarabel"))]
+pub fn single_tree_outer_approximation() -> Box<dyn Backend> {
+    Box::new(BranchAndBound::single_tree(
+        Box::new(TangentCuts::new(highs())),
+        clarabel(),
+    ))
+}
+
 /// A backend by name (one of [`NAMES`]).
 ///
 /// ```
@@ -95,6 +110,8 @@ pub fn by_name(name: &str) -> Option<Box<dyn Backend>> {
         "bnb" => branch_and_bound(),
         #[cfg(all(feature = "highs", feature = "clarabel"))]
         "oa" => outer_approximation(),
+        #[cfg(all(feature = "highs", feature = "clarabel"))]
+        "oa_tree" => single_tree_outer_approximation(),
         _ => return None,
     })
 }

@@ -274,3 +274,104 @@ fn a_highs_session_decides_an_unbounded_box_after_a_warm_start() {
         assert_eq!(reused.status, fresh.status, "{lower:?} {upper:?}");
     }
 }
+
+/// A chain LP of `n` columns: minimise the sum subject to
+/// `x_j + x_{j+1} >= 1`, `x` in `[0, 2]`.
+fn chain(n: usize) -> StandardForm {
+    let mut triplets = Vec::new();
+    for j in 0..n - 1 {
+        triplets.push((j, j, 1.0));
+        triplets.push((j, j + 1, 1.0));
+    }
+    StandardForm {
+        objective: vec![1.0; n],
+        col_lower: vec![0.0; n],
+        col_upper: vec![2.0; n],
+        integer: vec![false; n],
+        rows: mixcone_api::CscMatrix::from_triplets(n - 1, n, &triplets).unwrap(),
+        row_lower: vec![1.0; n - 1],
+        row_upper: vec![f64::INFINITY; n - 1],
+        ..Default::default()
+    }
+}
+
+#[test]
+fn a_highs_session_gives_each_solve_the_whole_time_limit() {
+    // HiGHS's clock runs on across the solves of one instance: without a
+    // reset, the solves after the first few milliseconds would all end at
+    // the limit
+    let form = chain(400);
+    let highs = HighsBackend::default();
+    let options = SolveOptions {
+        time_limit: Some(0.05),
+        ..Default::default()
+    };
+    let mut session = highs.session(&form).unwrap();
+    let start = std::time::Instant::now();
+    let mut solves = 0;
+    while start.elapsed().as_secs_f64() < 0.5 || solves < 20 {
+        let (lower, mut upper) = (form.col_lower.clone(), form.col_upper.clone());
+        upper[solves % 400] = 0.0;
+        let s = session.solve_within(&lower, &upper, &options).unwrap();
+        assert_eq!(s.status, Status::Optimal, "solve {solves}");
+        solves += 1;
+    }
+}
+
+#[test]
+fn a_highs_row_session_answers_as_a_fresh_solve_with_the_rows() {
+    let form = chain(6);
+    let highs = HighsBackend::default();
+    let mut session = highs.row_session(&form).unwrap().unwrap();
+    let options = SolveOptions::default();
+    let (lower, upper) = (form.col_lower.clone(), form.col_upper.clone());
+    let before = session.solve_within(&lower, &upper, &options).unwrap();
+    assert!((before.objective.unwrap() - 3.0).abs() < 1e-9);
+    // sum x >= 4 and x_1 <= 0.2 raise the optimum to 4
+    let rows = [
+        mixcone_api::LinearRow {
+            terms: (0..6).map(|j| (j, 1.0)).collect(),
+            lower: 4.0,
+            upper: f64::INFINITY,
+        },
+        mixcone_api::LinearRow {
+            terms: vec![(1, 1.0)],
+            lower: f64::NEG_INFINITY,
+            upper: 0.2,
+        },
+    ];
+    session.add_rows(&rows).unwrap();
+    assert_eq!(session.num_rows(), 7);
+    let mut with_rows = form.clone();
+    let mut triplets: Vec<(usize, usize, f64)> = form.rows.triplets().collect();
+    for (k, row) in rows.iter().enumerate() {
+        triplets.extend(row.terms.iter().map(|&(j, a)| (5 + k, j, a)));
+        with_rows.row_lower.push(row.lower);
+        with_rows.row_upper.push(row.upper);
+    }
+    with_rows.rows = mixcone_api::CscMatrix::from_triplets(7, 6, &triplets).unwrap();
+    let fresh = highs.solve(&with_rows, &options).unwrap();
+    for (lo, up) in [
+        (lower.clone(), upper.clone()),
+        (lower.clone(), vec![1.0; 6]),
+    ] {
+        let reused = session.solve_within(&lo, &up, &options).unwrap();
+        let fresh = highs
+            .solve(&within(&with_rows, &lo, &up), &options)
+            .unwrap();
+        assert_eq!(reused.status, fresh.status);
+        assert!(
+            close(reused.objective, fresh.objective),
+            "{reused:?} vs {fresh:?}"
+        );
+    }
+    assert!(fresh.objective.unwrap() > before.objective.unwrap() + 0.1);
+    // a row naming a column beyond the program's is refused, and kept out
+    let bad = mixcone_api::LinearRow {
+        terms: vec![(6, 1.0)],
+        lower: 0.0,
+        upper: 1.0,
+    };
+    assert!(session.add_rows(&[bad]).is_err());
+    assert_eq!(session.num_rows(), 7);
+}

@@ -1,7 +1,7 @@
 //! Differential tests: every backend that can take a model agrees.
 //! Random bounded MILPs: HiGHS, good_lp (microlp) and branch-and-bound over
-//! Clarabel. Random pure-integer MISOCPs: branch-and-bound and outer
-//! approximation against enumeration.
+//! Clarabel. Random pure-integer MISOCPs: branch-and-bound and both outer
+//! approximations against enumeration.
 
 use mixcone::{Backend, Constraint, LinExpr, Model, SolveOptions, Status, Var};
 use mixcone_bnb::BranchAndBound;
@@ -122,7 +122,8 @@ proptest! {
             }
         }
         let oa = mixcone_oa::OuterApproximation::new(Box::new(HighsBackend::default()), Box::new(ClarabelBackend::default()));
-        for backend in [&bnb() as &dyn Backend, &oa] {
+        let tree = mixcone::backends::single_tree_outer_approximation();
+        for backend in [&bnb() as &dyn Backend, &oa, tree.as_ref()] {
             let s = m.solve_with(backend, &SolveOptions::default()).unwrap();
             match best {
                 None => prop_assert_eq!(s.status, Status::Infeasible, "{}", s.backend),
@@ -157,4 +158,122 @@ fn misocp_regression_ball_and_cut() {
     m.minimize(LinExpr::from(x[0]) * 2.0).unwrap();
     let s = m.solve_with(&bnb(), &SolveOptions::default()).unwrap();
     assert_eq!(s.status, Status::Optimal, "{s:?}");
+}
+
+/// The data of a mixed-integer SOCP: integers `z` in `[-2, 2]^2` and
+/// continuous `y` in `[-3, 3]^2` with `||z + y - centre|| <= radius`,
+/// `||y|| <= reach` and one row on `z`, minimising `c'z + d'y`.
+#[derive(Clone, Debug)]
+struct MixedSocp {
+    centre: Vec<f64>,
+    radius: f64,
+    reach: f64,
+    costs: Vec<i32>,
+    row: (Vec<i32>, i32),
+}
+
+/// The model of `p`; with `fixed`, the continuous SOCP whose `z` is that point.
+fn mixed_socp(p: &MixedSocp, fixed: Option<[i32; 2]>) -> Model {
+    let MixedSocp {
+        centre,
+        radius,
+        reach,
+        costs,
+        row,
+    } = p;
+    let (radius, reach) = (*radius, *reach);
+    let mut m = Model::new();
+    let z: Vec<Var> = (0..2)
+        .map(|i| match fixed {
+            Some(point) => m
+                .continuous(f64::from(point[i]), f64::from(point[i]))
+                .unwrap(),
+            None => m.integer(-2.0, 2.0).unwrap(),
+        })
+        .collect();
+    let y: Vec<Var> = (0..2).map(|_| m.continuous(-3.0, 3.0).unwrap()).collect();
+    let shifted = (0..2).map(|i| z[i] + y[i] - centre[i]);
+    m.add(Constraint::soc(radius, shifted)).unwrap();
+    m.add(Constraint::soc(reach, y.iter().map(|&v| LinExpr::from(v))))
+        .unwrap();
+    let r: LinExpr = z
+        .iter()
+        .zip(&row.0)
+        .map(|(&v, &a)| (v, f64::from(a)))
+        .collect();
+    m.add(r.leq(f64::from(row.1))).unwrap();
+    let vars: Vec<Var> = z.iter().chain(&y).copied().collect();
+    let obj: LinExpr = vars
+        .iter()
+        .zip(costs)
+        .map(|(&v, &c)| (v, f64::from(c)))
+        .collect();
+    m.minimize(obj).unwrap();
+    m
+}
+
+/// Single-tree outer approximation whose linear programs start from the
+/// initial cuts alone: the tree, not the root, has to do the work.
+fn single_tree_without_root_cuts() -> BranchAndBound {
+    let mut cuts = mixcone_oa::TangentCuts::new(Box::new(HighsBackend::default()));
+    cuts.root_rounds = 0;
+    BranchAndBound::single_tree(Box::new(cuts), Box::new(ClarabelBackend::default()))
+}
+
+/// The optimum of `p` by enumeration of its integers (`z` in `[-2, 2]^2`),
+/// each continuous SOCP solved by Clarabel; `None` when every one is proven
+/// infeasible. A solve without proof fails the test.
+fn optimum_by_enumeration(p: &MixedSocp) -> Option<f64> {
+    let mut best: Option<f64> = None;
+    for a in -2..=2 {
+        for b in -2..=2 {
+            let s = mixed_socp(p, Some([a, b]))
+                .solve_with(&ClarabelBackend::default(), &SolveOptions::default())
+                .unwrap();
+            match s.status {
+                Status::Optimal => {
+                    let v = s.objective.unwrap();
+                    best = Some(best.map_or(v, |w: f64| w.min(v)));
+                }
+                Status::Infeasible => {}
+                other => panic!("the subproblem at ({a}, {b}) ended {other}"),
+            }
+        }
+    }
+    best
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    #[test]
+    fn mixed_integer_socp_algorithms_match_enumeration(
+        centre in prop::collection::vec(-2.0..2.0f64, 2),
+        radius in 0.2..2.0f64,
+        reach in 0.1..1.5f64,
+        costs in prop::collection::vec(-3i32..4, 4),
+        row in (prop::collection::vec(-2i32..3, 2), -2i32..4),
+    ) {
+        let p = MixedSocp { centre, radius, reach, costs, row };
+        let m = mixed_socp(&p, None);
+        let best = optimum_by_enumeration(&p);
+        let backends: Vec<Box<dyn Backend>> = vec![
+            Box::new(bnb()),
+            mixcone::backends::outer_approximation(),
+            mixcone::backends::single_tree_outer_approximation(),
+            Box::new(single_tree_without_root_cuts()),
+        ];
+        for backend in &backends {
+            let s = m.solve_with(backend.as_ref(), &SolveOptions::default()).unwrap();
+            match best {
+                None => prop_assert_eq!(s.status, Status::Infeasible, "{}", s.backend),
+                Some(v) => {
+                    prop_assert_eq!(s.status, Status::Optimal, "{}", s.backend);
+                    let found = s.objective.unwrap();
+                    prop_assert!((found - v).abs() <= 1e-5 * (1.0 + v.abs()), "{}: {} vs enumeration {}", s.backend, found, v);
+                    prop_assert!(s.check.is_feasible(), "{}: {:?}", s.backend, s.check.violations);
+                }
+            }
+        }
+    }
 }

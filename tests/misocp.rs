@@ -137,7 +137,12 @@ fn instance(file: &str) -> PathBuf {
 /// relative of the reference, the bound below the objective, the point
 /// checked against the original model.
 fn solves_every_cblib_instance(backend: &dyn mixcone::Backend) {
-    for &(file, optimum) in CBLIB_OPTIMA {
+    solves_cblib_instances(backend, |_| true);
+}
+
+/// As [`solves_every_cblib_instance`], for the instances `take` keeps.
+fn solves_cblib_instances(backend: &dyn mixcone::Backend, take: impl Fn(&str) -> bool) {
+    for &(file, optimum) in CBLIB_OPTIMA.iter().filter(|(f, _)| take(f)) {
         let m = read_model(instance(file)).unwrap();
         let s = m.solve_with(backend, &SolveOptions::default()).unwrap();
         assert_eq!(s.status, Status::Optimal, "{file}");
@@ -193,4 +198,29 @@ fn oa() -> mixcone_oa::OuterApproximation {
 #[test]
 fn cblib_instances_solve_to_their_reference_optima_by_outer_approximation() {
     solves_every_cblib_instance(&oa());
+}
+
+/// Ten of the instances by single-tree outer approximation; sssd-weak-15-4,
+/// which it does not solve within a minute, under a node limit below.
+#[test]
+fn cblib_instances_solve_to_their_reference_optima_by_single_tree_outer_approximation() {
+    let tree = mixcone::backends::single_tree_outer_approximation();
+    solves_cblib_instances(tree.as_ref(), |f| !f.starts_with("sssd"));
+}
+
+#[test]
+fn sssd_under_a_node_limit_brackets_the_reference_in_the_single_tree() {
+    let m = read_model(instance("sssd-weak-15-4.cbf")).unwrap();
+    let opts = SolveOptions {
+        node_limit: Some(2000),
+        ..Default::default()
+    };
+    let tree = mixcone::backends::single_tree_outer_approximation();
+    let s = m.solve_with(tree.as_ref(), &opts).unwrap();
+    assert_eq!(s.status, Status::NodeLimit);
+    let reference = 327997.916;
+    assert!(s.bound.unwrap() <= reference * (1.0 + 1e-6));
+    let obj = s.objective.expect("an incumbent within 2000 nodes");
+    assert!(obj >= reference * (1.0 - 1e-6));
+    assert!(s.check.is_feasible(), "{:?}", s.check.violations);
 }

@@ -2,8 +2,9 @@
 //! and writes a Markdown table (instance, algorithm, status, objective, bound,
 //! nodes, seconds).
 //!
-//! `cargo run --release --bin mixcone-bench -- FOLDER [--time-limit S] [--out FILE]`
-//! (default out: docs/results/cblib.md).
+//! `cargo run --release --bin mixcone-bench -- FOLDER [--time-limit S] [--out FILE]
+//! [--algorithms NAME,NAME]` (default out: docs/results/cblib.md; default
+//! algorithms: all three).
 
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -11,12 +12,15 @@ use std::process::ExitCode;
 
 use mixcone::io::read_model;
 use mixcone::{Backend, SolveOptions};
-/// The MISOCP algorithms in the configuration `mixcone solve --backend` uses.
-fn algorithms() -> Vec<Box<dyn Backend>> {
-    vec![
-        mixcone::backends::branch_and_bound(),
-        mixcone::backends::outer_approximation(),
-    ]
+/// The MISOCP algorithms, in the configuration `mixcone solve --backend` uses.
+const ALGORITHMS: &[&str] = &["bnb", "oa", "oa_tree"];
+
+/// The backends of `names`, or the name that is none.
+fn algorithms(names: &[String]) -> Result<Vec<Box<dyn Backend>>, String> {
+    names
+        .iter()
+        .map(|n| mixcone::backends::by_name(n).ok_or_else(|| n.clone()))
+        .collect()
 }
 
 fn main() -> ExitCode {
@@ -24,8 +28,15 @@ fn main() -> ExitCode {
     let mut folder = None;
     let mut out = PathBuf::from("docs/results/cblib.md");
     let mut time_limit = 60.0;
+    let mut names: Vec<String> = ALGORITHMS.iter().map(|n| n.to_string()).collect();
     while let Some(a) = args.next() {
         match a.as_str() {
+            "--algorithms" => {
+                names = args
+                    .next()
+                    .map(|list| list.split(',').map(str::to_string).collect())
+                    .unwrap_or_default();
+            }
             "--out" => out = args.next().map(PathBuf::from).unwrap_or(out),
             "--time-limit" => match args.next().and_then(|t| t.parse().ok()) {
                 Some(t) => time_limit = t,
@@ -38,9 +49,18 @@ fn main() -> ExitCode {
         }
     }
     let Some(folder) = folder else {
-        eprintln!("usage: mixcone-bench FOLDER [--time-limit S] [--out FILE]");
+        eprintln!(
+            "usage: mixcone-bench FOLDER [--time-limit S] [--out FILE] [--algorithms NAME,NAME]"
+        );
         return ExitCode::from(2);
     };
+    if let Err(unknown) = algorithms(&names) {
+        eprintln!(
+            "mixcone-bench: no algorithm is named `{unknown}` (known: {})",
+            ALGORITHMS.join(", ")
+        );
+        return ExitCode::from(2);
+    }
     let mut files: Vec<PathBuf> = match std::fs::read_dir(&folder) {
         Ok(d) => d
             .filter_map(|e| e.ok().map(|e| e.path()))
@@ -81,7 +101,7 @@ fn main() -> ExitCode {
                 continue;
             }
         };
-        for alg in algorithms() {
+        for alg in algorithms(&names).unwrap_or_default() {
             let row = match model.solve_with(alg.as_ref(), &options) {
                 Ok(s) => format!(
                     "| {name} | {} | {} | {} | {} | {} | {:.2} |",

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::{BoundSession, ConeKind, FormError, FreshSolves, Solution, StandardForm};
+use crate::{BoundSession, ConeKind, FormError, FreshSolves, RowSession, Solution, StandardForm};
 
 /// What a backend can take.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -184,6 +184,17 @@ pub trait Backend {
         form.validate()?;
         self.ensure_supports(form)?;
         Ok(Box::new(FreshSolves::new(self, form)))
+    }
+
+    /// A session on the linear program `form` that also takes new rows
+    /// between solves ([`RowSession`]), for outer approximations; `None`
+    /// (the default) when the backend has none.
+    fn row_session<'a>(
+        &'a self,
+        form: &StandardForm,
+    ) -> Result<Option<Box<dyn RowSession + 'a>>, BackendError> {
+        let _ = form;
+        Ok(None)
     }
 
     /// Returns an error when `form` needs a capability this backend lacks.

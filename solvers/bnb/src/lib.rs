@@ -63,11 +63,18 @@
 mod branching;
 mod search;
 
-use mixcone_api::{Backend, BackendError, Capabilities, Solution, SolveOptions, StandardForm};
+use mixcone_api::{
+    Backend, BackendError, Capabilities, OuterRelaxation, Solution, SolveOptions, StandardForm,
+};
 
 /// Branch-and-bound over a continuous backend.
 pub struct BranchAndBound {
+    /// The conic relaxations: of every node, or with [`Self::outer`] of the
+    /// conic subproblems at integral nodes and of the polishes.
     relaxation: Box<dyn Backend>,
+    /// Single-tree outer approximation: the linear programs that relax the
+    /// node relaxations.
+    outer: Option<Box<dyn OuterRelaxation>>,
     /// A value within this of an integer counts as integral (default 1e-6).
     pub integrality_tolerance: f64,
     /// Largest violation, relative to the size of the point, an incumbent may have (default 1e-6).
@@ -86,10 +93,59 @@ impl BranchAndBound {
     pub fn new(relaxation: Box<dyn Backend>) -> Self {
         BranchAndBound {
             relaxation,
+            outer: None,
             integrality_tolerance: 1e-6,
             feasibility_tolerance: 1e-6,
             warm_start: None,
             propagation: true,
+        }
+    }
+
+    /// Single-tree outer approximation (LP/NLP-based branch-and-bound,
+    /// Quesada and Grossmann 1992; Bonmin's B-Hyb without its NLP nodes):
+    /// one tree whose node relaxations are the linear programs of `outer`
+    /// (tangent cuts of the cones, separated at every node and kept), with
+    /// the conic subproblem of `conic` solved only at nodes whose point is
+    /// integral but outside the cones. Its optimum gives tangent cuts and
+    /// an incumbent; the node is then solved again over the new cuts (or
+    /// split, after a few such rounds). A node whose integers are all
+    /// fixed is decided by its conic subproblem.
+    ///
+    /// ```
+    /// use mixcone_api::{Backend, ConeBlock, ConeKind, ConeRows, CscMatrix, Sense, SolveOptions,
+    ///     StandardForm, Status};
+    /// use mixcone_bnb::BranchAndBound;
+    /// use mixcone_clarabel::ClarabelBackend;
+    /// use mixcone_highs::HighsBackend;
+    /// use mixcone_oa::TangentCuts;
+    ///
+    /// // maximise x + y over integers with x^2 + y^2 <= 2.5^2 -> 3
+    /// let form = StandardForm {
+    ///     sense: Sense::Maximize,
+    ///     objective: vec![1.0, 1.0],
+    ///     col_lower: vec![-5.0, -5.0],
+    ///     col_upper: vec![5.0, 5.0],
+    ///     integer: vec![true, true],
+    ///     cones: ConeRows {
+    ///         matrix: CscMatrix::from_triplets(3, 2, &[(1, 0, 1.0), (2, 1, 1.0)]).unwrap(),
+    ///         offset: vec![2.5, 0.0, 0.0],
+    ///         blocks: vec![ConeBlock { kind: ConeKind::SecondOrder, dim: 3 }],
+    ///     },
+    ///     ..Default::default()
+    /// };
+    /// let tree = BranchAndBound::single_tree(
+    ///     Box::new(TangentCuts::new(Box::new(HighsBackend::default()))),
+    ///     Box::new(ClarabelBackend::default()),
+    /// );
+    /// assert_eq!(tree.name(), "oa_tree");
+    /// let sol = tree.solve(&form, &SolveOptions::default()).unwrap();
+    /// assert_eq!(sol.status, Status::Optimal);
+    /// assert!((sol.objective.unwrap() - 3.0).abs() < 1e-6);
+    /// ```
+    pub fn single_tree(outer: Box<dyn OuterRelaxation>, conic: Box<dyn Backend>) -> Self {
+        BranchAndBound {
+            outer: Some(outer),
+            ..BranchAndBound::new(conic)
         }
     }
 
@@ -102,7 +158,11 @@ impl BranchAndBound {
 
 impl Backend for BranchAndBound {
     fn name(&self) -> &str {
-        "bnb"
+        if self.outer.is_some() {
+            "oa_tree"
+        } else {
+            "bnb"
+        }
     }
 
     fn capabilities(&self) -> Capabilities {

@@ -6,12 +6,14 @@ use std::rc::Rc;
 use std::time::Instant;
 
 use mixcone_api::{
-    progress_line, BackendError, BoundPropagator, BoundSession, Solution, SolveOptions, SosSplit,
-    StandardForm, Status,
+    progress_line, Backend, BackendError, BoundPropagator, BoundSession, OuterSession, Solution,
+    SolveOptions, SosSplit, StandardForm, Status,
 };
 
 use crate::branching::{PseudoCosts, DOWN, UP};
 use crate::BranchAndBound;
+
+mod outer;
 
 /// One bound change on the path from the root, shared between siblings' descendants.
 struct Change {
@@ -36,6 +38,9 @@ struct Node {
     depth: usize,
     changes: Option<Rc<Change>>,
     origin: Option<Origin>,
+    /// How often the node's linear program was solved again after a
+    /// conic subproblem at its integral point (single-tree outer approximation).
+    retries: u8,
 }
 
 /// Heap entry: smallest bound first, deeper first on ties.
@@ -70,6 +75,11 @@ pub(crate) struct Search<'a> {
     relaxed: StandardForm,
     /// The relaxation backend's session on `relaxed`: nodes change only bounds.
     session: Box<dyn BoundSession + 'a>,
+    /// The linear outer approximation of `relaxed` whose programs relax
+    /// the nodes, in single-tree outer approximation.
+    outer: Option<Box<dyn OuterSession + 'a>>,
+    /// Conic subproblems solved at integral points of `outer`.
+    subproblems: u64,
     /// Bound propagation over the linear rows, when enabled.
     propagator: Option<BoundPropagator>,
     /// +1 to minimise, -1 to maximise: internal values are `sign * objective`.
@@ -140,6 +150,10 @@ impl<'a> Search<'a> {
         }
         relaxed.sos.clear(); // branched on here, never seen by the relaxation
         let session = bnb.relaxation.session(&relaxed)?;
+        let outer = match &bnb.outer {
+            Some(o) => Some(o.outer_session(&relaxed)?),
+            None => None,
+        };
         let propagator = bnb
             .propagation
             .then(|| BoundPropagator::new(form, bnb.integrality_tolerance));
@@ -149,6 +163,8 @@ impl<'a> Search<'a> {
             options,
             relaxed,
             session,
+            outer,
+            subproblems: 0,
             propagator,
             sign: form.sense.sign(),
             start: Instant::now(),
@@ -173,15 +189,14 @@ impl<'a> Search<'a> {
         let sign = self.sign;
         let incumbent = self.incumbent.as_ref().map(|(v, _)| sign * v);
         let bound = bound.is_finite().then_some(sign * bound);
+        let mut counters = vec![("nodes", self.nodes), ("open", open as u64)];
+        if let Some(outer) = &self.outer {
+            counters.push(("cuts", outer.cuts() as u64));
+            counters.push(("subproblems", self.subproblems));
+        }
         eprintln!(
             "{}",
-            progress_line(
-                "bnb",
-                &[("nodes", self.nodes), ("open", open as u64)],
-                incumbent,
-                bound,
-                now
-            )
+            progress_line(self.bnb.name(), &counters, incumbent, bound, now)
         );
     }
 
@@ -210,35 +225,61 @@ impl<'a> Search<'a> {
         let mut point = x.to_vec();
         self.form.round_integers(&mut point);
         if !self.point_is_feasible(&point) {
-            // polish: the continuous part re-solved with the integers fixed
-            let (mut lower, mut upper) = (
+            let (lower, upper) = (
                 self.relaxed.col_lower.clone(),
                 self.relaxed.col_upper.clone(),
             );
-            if !self
-                .form
-                .pin_discrete_choices(&point, &mut lower, &mut upper)
-            {
-                return Ok(false);
-            }
-            let s = self.relaxation_solve(&lower, &upper)?;
-            match (s.status, s.x) {
-                (Status::Optimal, Some(y)) => {
-                    point = y;
-                    self.form.round_integers(&mut point);
-                }
+            match self.polish_within(&point, &lower, &upper)? {
+                (Status::Optimal, Some(y)) => point = y,
                 _ => return Ok(false),
             }
-            if !self.point_is_feasible(&point) {
-                return Ok(false);
+        }
+        Ok(self.accept(point))
+    }
+
+    /// The continuous part re-solved with the discrete choices of `point`
+    /// fixed, within the box `[lower, upper]` tightened by propagation: its
+    /// status and its optimum, integers rounded. An outer approximation
+    /// learns the tangent cuts at that optimum.
+    fn polish_within(
+        &mut self,
+        point: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+    ) -> Result<(Status, Option<Vec<f64>>), BackendError> {
+        let (mut lower, mut upper) = (lower.to_vec(), upper.to_vec());
+        if !self
+            .form
+            .pin_discrete_choices(point, &mut lower, &mut upper)
+            || !self.propagate(&mut lower, &mut upper)
+        {
+            return Ok((Status::Infeasible, None));
+        }
+        let s = self.relaxation_solve(&lower, &upper)?;
+        match (s.status, s.x) {
+            (Status::Optimal, Some(mut y)) => {
+                self.form.round_integers(&mut y);
+                if let Some(outer) = self.outer.as_mut() {
+                    outer.cut_at(&y)?;
+                }
+                Ok((Status::Optimal, Some(y)))
             }
+            (status, _) => Ok((status, None)),
+        }
+    }
+
+    /// Takes `point` as the incumbent when it satisfies the form and is
+    /// better; whether it satisfies the form.
+    fn accept(&mut self, point: Vec<f64>) -> bool {
+        if !self.point_is_feasible(&point) {
+            return false;
         }
         let value = self.sign * self.form.objective_value(&point);
         if value < self.user_cutoff() && self.incumbent.as_ref().is_none_or(|(v, _)| value < *v) {
             self.incumbent = Some((value, point));
             self.improvements += 1;
         }
-        Ok(true)
+        true
     }
 
     /// Whether `x` satisfies the original form within the incumbent tolerance.
@@ -300,6 +341,7 @@ impl<'a> Search<'a> {
                 parent: node.changes.clone(),
             })),
             origin,
+            retries: 0,
         }
     }
 
@@ -343,6 +385,7 @@ impl<'a> Search<'a> {
             depth: node.depth + 1,
             changes,
             origin: None,
+            retries: 0,
         }
     }
 
@@ -466,6 +509,7 @@ impl<'a> Search<'a> {
                 depth: 0,
                 changes: None,
                 origin: None,
+                retries: 0,
             }),
         };
         let stop = loop {
@@ -532,7 +576,8 @@ impl<'a> Search<'a> {
             self.record_cutoff(node.origin);
             return Ok(()); // the rows or the SOS sets prove the box empty
         }
-        let s = self.relaxation_solve(&lower, &upper)?;
+        let at_root = node.depth == 0 && node.retries == 0;
+        let (s, in_cones) = self.node_relaxation(&lower, &upper, at_root)?;
         match (s.status, s.x.as_ref()) {
             (Status::Infeasible, _) => self.record_cutoff(node.origin),
             (Status::Optimal, Some(x)) => {
@@ -544,9 +589,9 @@ impl<'a> Search<'a> {
                 }
                 let fractional = self.fractional(x);
                 if fractional.is_empty() {
-                    self.integral_point(&node, bound, x, &lower, &upper, open)?;
+                    self.integral_point(&node, bound, x, &lower, &upper, in_cones, open)?;
                 } else {
-                    if node.depth == 0 {
+                    if at_root {
                         self.offer(x)?; // rounding heuristic at the root
                     }
                     self.branch_on_fraction(&node, bound, x, &fractional, open);
@@ -584,7 +629,10 @@ impl<'a> Search<'a> {
 
     /// An integral relaxation point: split a violated SOS set, else offer it
     /// as an incumbent; a point the form refutes proves nothing, so the box
-    /// is split (or, with every integer fixed, left unresolved).
+    /// is split (or, with every integer fixed, left unresolved). A point of
+    /// an outer approximation outside the cones (`in_cones` false) goes to
+    /// its conic subproblem ([`Search::outside_the_cones`]).
+    #[allow(clippy::too_many_arguments)]
     fn integral_point(
         &mut self,
         node: &Node,
@@ -592,6 +640,7 @@ impl<'a> Search<'a> {
         x: &[f64],
         lower: &[f64],
         upper: &[f64],
+        in_cones: bool,
         open: &mut Open,
     ) -> Result<(), BackendError> {
         if let Some((set, split)) = self.violated_sos(x) {
@@ -599,6 +648,9 @@ impl<'a> Search<'a> {
             open.heap.push(Queued(second));
             open.dive = Some(first);
             return Ok(());
+        }
+        if !in_cones {
+            return self.outside_the_cones(node, bound, x, lower, upper, open);
         }
         if !self.offer(x)? {
             self.split_widest(node, bound, lower, upper, &mut open.heap);

@@ -10,7 +10,9 @@
 //! HiGHS's `time_limit` and by an interrupt callback at the deadline, since
 //! HiGHS does not always stop a MIP at its own limit. A session on an LP
 //! ([`Backend::session`]) keeps one HiGHS instance and changes only its
-//! column bounds between solves, so each solve starts from the last basis.
+//! column bounds between solves, so each solve starts from the last basis;
+//! a row session ([`Backend::row_session`]) also takes new rows between
+//! solves (`Highs_addRows`, the basis kept), for outer approximations.
 //!
 //! ```
 //! use mixcone_api::{Backend, CscMatrix, Sense, SolveOptions, StandardForm, Status};
@@ -44,8 +46,8 @@ use deadline::Deadline;
 
 use highs::{ColProblem, HighsModelStatus, HighsOptionValue, HighsSolutionStatus, Row};
 use mixcone_api::{
-    Backend, BackendError, BoundSession, Capabilities, FreshSolves, Sense, Solution, SolveOptions,
-    StandardForm, Status,
+    Backend, BackendError, BoundSession, Capabilities, FreshSolves, RowSession, Sense, Solution,
+    SolveOptions, StandardForm, Status,
 };
 
 /// The HiGHS solver as a mixcone backend.
@@ -176,6 +178,11 @@ impl HighsBackend {
         // HiGHS's own time limit, and the interrupt callback for when it
         // does not stop there; declared before the solve so it outlives it
         let deadline = options.time_limit.and_then(Deadline::after);
+        // HiGHS's clock runs on across the solves of one instance and its
+        // time limit applies to the total: a session's later solves would
+        // stop early, as if at the limit, without it
+        // SAFETY: the model is live.
+        unsafe { highs_sys::Highs_zeroAllClocks(model.as_mut_ptr()) };
         if let Some(d) = &deadline {
             // SAFETY: the model is live, and `deadline` outlives its run below.
             unsafe { d.install(model.as_mut_ptr()) }.map_err(|e| self.error(e))?;
@@ -285,6 +292,18 @@ impl Backend for HighsBackend {
             return Ok(Box::new(FreshSolves::new(self, form)));
         }
         Ok(Box::new(session::LpSession::new(self, form)))
+    }
+
+    fn row_session<'a>(
+        &'a self,
+        form: &StandardForm,
+    ) -> Result<Option<Box<dyn RowSession + 'a>>, BackendError> {
+        form.validate()?;
+        self.ensure_supports(form)?;
+        if form.has_integers() || form.num_cols() == 0 {
+            return Ok(None);
+        }
+        Ok(Some(Box::new(session::LpSession::new(self, form))))
     }
 }
 

@@ -1,13 +1,15 @@
 //! A bound session on an LP: one HiGHS instance whose column bounds change
-//! between solves, so that each solve is a dual simplex from the last
-//! basis instead of a cold start (the node relaxations of branch-and-bound
-//! over HiGHS differ from their parent's by a few bounds).
+//! and whose rows grow between solves, so that each solve is a dual simplex
+//! from the last basis instead of a cold start (the node relaxations of
+//! branch-and-bound over HiGHS differ from their parent's by a few bounds;
+//! an outer approximation adds its cuts as rows).
 
 use std::os::raw::c_int;
 use std::time::Instant;
 
 use mixcone_api::{
-    empty_box, BackendError, BoundSession, Solution, SolveOptions, StandardForm, Status,
+    empty_box, BackendError, BoundSession, CscMatrix, LinearRow, RowSession, Solution,
+    SolveOptions, StandardForm, Status,
 };
 
 use crate::HighsBackend;
@@ -15,8 +17,11 @@ use crate::HighsBackend;
 pub(crate) struct LpSession<'a> {
     backend: &'a HighsBackend,
     form: StandardForm,
-    /// The instance, built at the first solve, with the bounds of `form`'s columns.
+    /// The instance, built at the first solve, with the bounds of `form`'s
+    /// columns and the rows of `form` and `added`.
     model: Option<highs::Model>,
+    /// The rows added after `form`'s, in order.
+    added: Vec<LinearRow>,
 }
 
 impl<'a> LpSession<'a> {
@@ -25,7 +30,71 @@ impl<'a> LpSession<'a> {
             backend,
             form: form.clone(),
             model: None,
+            added: Vec::new(),
         }
+    }
+
+    /// A new instance of the session's program: `form`'s rows, the added
+    /// rows, and the current column bounds.
+    fn build(&self) -> Result<highs::Model, BackendError> {
+        if self.added.is_empty() {
+            return self.backend.build(&self.form, false);
+        }
+        let mut full = self.form.clone();
+        let m0 = full.num_rows();
+        let mut triplets: Vec<(usize, usize, f64)> = full.rows.triplets().collect();
+        for (k, row) in self.added.iter().enumerate() {
+            triplets.extend(row.terms.iter().map(|&(j, a)| (m0 + k, j, a)));
+            full.row_lower.push(row.lower);
+            full.row_upper.push(row.upper);
+        }
+        full.rows = CscMatrix::from_triplets(m0 + self.added.len(), full.num_cols(), &triplets)
+            .map_err(|e| {
+                self.backend
+                    .error(format!("an added row is malformed: {e}"))
+            })?;
+        self.backend.build(&full, false)
+    }
+
+    /// Appends `rows` to the live instance.
+    fn add_to_instance(
+        &self,
+        model: &mut highs::Model,
+        rows: &[LinearRow],
+    ) -> Result<(), BackendError> {
+        let index = |v: usize| {
+            c_int::try_from(v).map_err(|_| self.backend.error("a row beyond HiGHS's size".into()))
+        };
+        let (mut starts, mut columns, mut values) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut lower, mut upper) = (Vec::new(), Vec::new());
+        for row in rows {
+            starts.push(index(columns.len())?);
+            for &(j, a) in &row.terms {
+                columns.push(index(j)?);
+                values.push(a);
+            }
+            lower.push(row.lower);
+            upper.push(row.upper);
+        }
+        // SAFETY: `model` owns a live HiGHS instance; every array outlives
+        // the call and has the length HiGHS reads (`rows.len()` bounds and
+        // starts, `columns.len()` entries).
+        let status = unsafe {
+            highs_sys::Highs_addRows(
+                model.as_mut_ptr(),
+                index(rows.len())?,
+                lower.as_ptr(),
+                upper.as_ptr(),
+                index(columns.len())?,
+                starts.as_ptr(),
+                columns.as_ptr(),
+                values.as_ptr(),
+            )
+        };
+        if status == highs_sys::STATUS_ERROR {
+            return Err(self.backend.error("HiGHS refused the added rows".into()));
+        }
+        Ok(())
     }
 
     /// Moves the instance's column bounds to `[lower, upper]`, changing only
@@ -90,7 +159,7 @@ impl BoundSession for LpSession<'_> {
             None => {
                 self.form.col_lower.copy_from_slice(lower);
                 self.form.col_upper.copy_from_slice(upper);
-                self.backend.build(&self.form, false)?
+                self.build()?
             }
         };
         self.set_bounds(&mut model, lower, upper)?;
@@ -103,7 +172,7 @@ impl BoundSession for LpSession<'_> {
             // verdict where a cold start decides (an unbounded box after a
             // bounded one): solve once more from a new instance, within
             // what is left of the time limit
-            let cold = self.backend.build(&self.form, false)?;
+            let cold = self.build()?;
             let rest = SolveOptions {
                 time_limit: left,
                 ..options.clone()
@@ -112,5 +181,35 @@ impl BoundSession for LpSession<'_> {
         }
         solution.seconds = start.elapsed().as_secs_f64();
         Ok(solution)
+    }
+}
+
+impl RowSession for LpSession<'_> {
+    fn add_rows(&mut self, rows: &[LinearRow]) -> Result<(), BackendError> {
+        let n = self.form.num_cols();
+        for (k, row) in rows.iter().enumerate() {
+            if let Some(&(j, _)) = row.terms.iter().find(|&&(j, _)| j >= n) {
+                return Err(self.backend.error(format!(
+                    "added row {k} names column {j} of a program with {n} columns"
+                )));
+            }
+            let finite = row.terms.iter().all(|t| t.1.is_finite());
+            if !finite || row.lower.is_nan() || row.upper.is_nan() {
+                return Err(self
+                    .backend
+                    .error(format!("added row {k} has a NaN or infinite coefficient")));
+            }
+        }
+        if let Some(mut model) = self.model.take() {
+            let added = self.add_to_instance(&mut model, rows);
+            self.model = Some(model);
+            added?;
+        }
+        self.added.extend_from_slice(rows);
+        Ok(())
+    }
+
+    fn num_rows(&self) -> usize {
+        self.form.num_rows() + self.added.len()
     }
 }

@@ -1,6 +1,6 @@
 //! Cone blocks in second-order form and their tangent cuts.
 
-use mixcone_api::{ConeKind, StandardForm};
+use mixcone_api::{ConeKind, CscMatrix, StandardForm};
 
 /// An affine function `a'x + c` as sparse terms.
 #[derive(Clone, Debug, Default)]
@@ -241,4 +241,28 @@ impl Cut {
             lower: -e.constant,
         }
     }
+}
+
+/// The linear part of `form` for a master or an LP relaxation: its rows
+/// and `cuts`, no cones, and the lifted columns of the disaggregated
+/// `cones` after its own (nonnegative, free of cost).
+pub(crate) fn linear_part(form: &StandardForm, cones: &[Soc], cuts: &[Cut]) -> StandardForm {
+    let mut f = form.clone();
+    f.cones = Default::default();
+    let lifted: usize = cones.iter().map(Soc::lifted_columns).sum();
+    f.objective.resize(f.objective.len() + lifted, 0.0);
+    f.col_lower.resize(f.col_lower.len() + lifted, 0.0);
+    f.col_upper
+        .resize(f.col_upper.len() + lifted, f64::INFINITY);
+    f.integer.resize(f.integer.len() + lifted, false);
+    let m0 = f.num_rows();
+    let mut triplets: Vec<(usize, usize, f64)> = form.rows.triplets().collect();
+    for (k, c) in cuts.iter().enumerate() {
+        triplets.extend(c.terms.iter().map(|&(j, a)| (m0 + k, j, a)));
+        f.row_lower.push(c.lower);
+        f.row_upper.push(f64::INFINITY);
+    }
+    f.rows = CscMatrix::from_triplets(m0 + cuts.len(), f.num_cols(), &triplets)
+        .expect("cut columns are columns of the form");
+    f
 }

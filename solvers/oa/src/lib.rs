@@ -53,15 +53,18 @@
 
 mod cones;
 mod feasibility;
+mod outer;
+
+pub use outer::TangentCuts;
 
 use std::time::Instant;
 
 use mixcone_api::{
-    progress_line, Backend, BackendError, BoundPropagator, BoundSession, Capabilities, CscMatrix,
-    Solution, SolveOptions, StandardForm, Status,
+    progress_line, Backend, BackendError, BoundPropagator, BoundSession, Capabilities, Solution,
+    SolveOptions, StandardForm, Status,
 };
 
-use cones::{Cut, Soc};
+use cones::{linear_part, Cut, Soc};
 
 /// Outer approximation over a MILP master and a continuous conic backend.
 pub struct OuterApproximation {
@@ -196,24 +199,7 @@ impl<'a> Run<'a> {
 
     /// The master: the form's rows and the cuts, no cones.
     fn master_form(&self) -> StandardForm {
-        let mut f = self.form.clone();
-        f.cones = Default::default();
-        let lifted: usize = self.cones.iter().map(Soc::lifted_columns).sum();
-        f.objective.resize(f.objective.len() + lifted, 0.0);
-        f.col_lower.resize(f.col_lower.len() + lifted, 0.0);
-        f.col_upper
-            .resize(f.col_upper.len() + lifted, f64::INFINITY);
-        f.integer.resize(f.integer.len() + lifted, false);
-        let m0 = f.num_rows();
-        let mut triplets: Vec<(usize, usize, f64)> = self.form.rows.triplets().collect();
-        for (k, c) in self.cuts.iter().enumerate() {
-            triplets.extend(c.terms.iter().map(|&(j, a)| (m0 + k, j, a)));
-            f.row_lower.push(c.lower);
-            f.row_upper.push(f64::INFINITY);
-        }
-        f.rows = CscMatrix::from_triplets(m0 + self.cuts.len(), f.num_cols(), &triplets)
-            .expect("cut columns are columns of the form");
-        f
+        linear_part(self.form, &self.cones, &self.cuts)
     }
 
     /// One progress line per iteration on stderr (at most one a second).

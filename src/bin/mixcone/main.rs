@@ -91,6 +91,8 @@ enum BackendChoice {
     Bnb,
     /// Outer approximation over a MILP master.
     Oa,
+    /// Single-tree outer approximation: one tree over warm LPs with tangent cuts.
+    OaTree,
     /// Clarabel (LP, SOCP).
     Clarabel,
     /// HiGHS (LP, MILP).
@@ -249,6 +251,7 @@ fn solve(
         BackendChoice::Bnb => mixcone::backends::branch_and_bound(),
         BackendChoice::GoodLp => mixcone::backends::by_name("good_lp").expect("a shipped backend"),
         BackendChoice::Oa => mixcone::backends::outer_approximation(),
+        BackendChoice::OaTree => mixcone::backends::single_tree_outer_approximation(),
     };
     model
         .solve_with_encoding(backend.as_ref(), options, encoding)

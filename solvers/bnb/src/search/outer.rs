@@ -1,0 +1,71 @@
+//! The parts of the search that single-tree outer approximation adds: node
+//! relaxations from the outer session, and the conic subproblem at an
+//! integral point outside the cones.
+
+use mixcone_api::{BackendError, Solution, Status};
+
+use super::{Node, Open, Search};
+
+/// How often a node's linear program is solved again, over the cuts of its
+/// conic subproblem, before the node is split instead.
+const RETRIES: u8 = 3;
+
+impl Search<'_> {
+    /// The relaxation of the node box `[lower, upper]`, and whether its
+    /// point lies in the cones: the conic relaxation's answer (always), or
+    /// the outer approximation's after its separation rounds.
+    pub(super) fn node_relaxation(
+        &mut self,
+        lower: &[f64],
+        upper: &[f64],
+        at_root: bool,
+    ) -> Result<(Solution, bool), BackendError> {
+        let options = self.options.for_inner_solve(self.elapsed());
+        let Some(outer) = self.outer.as_mut() else {
+            return Ok((self.relaxation_solve(lower, upper)?, true));
+        };
+        let s = outer.solve_within(lower, upper, at_root, &options)?;
+        self.iterations += s.solution.iterations;
+        Ok((s.solution, s.in_cones))
+    }
+
+    /// An integral point of the outer approximation that violates the
+    /// cones. Its conic subproblem (the node's box with the point's
+    /// integers fixed) gives an incumbent and tangent cuts at its optimum.
+    /// When the node's integers were all fixed already, that decides the
+    /// node; otherwise the node is solved again over the new cuts, or after
+    /// [`RETRIES`] such rounds split on an integer.
+    pub(super) fn outside_the_cones(
+        &mut self,
+        node: &Node,
+        bound: f64,
+        x: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        open: &mut Open,
+    ) -> Result<(), BackendError> {
+        let every_integer_fixed = self.form.sos.is_empty()
+            && (0..lower.len()).all(|j| !self.form.integer[j] || lower[j] == upper[j]);
+        self.subproblems += 1;
+        let decided = match self.polish_within(x, lower, upper)? {
+            (Status::Optimal, Some(y)) => self.accept(y) && every_integer_fixed,
+            (Status::Infeasible, _) => every_integer_fixed,
+            _ => false,
+        };
+        if decided {
+            return Ok(());
+        }
+        if node.retries < RETRIES {
+            open.dive = Some(Node {
+                bound,
+                depth: node.depth,
+                changes: node.changes.clone(),
+                origin: None,
+                retries: node.retries + 1,
+            });
+        } else {
+            self.split_widest(node, bound, lower, upper, &mut open.heap);
+        }
+        Ok(())
+    }
+}
