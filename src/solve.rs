@@ -82,10 +82,12 @@ pub struct Registry {
 
 impl Default for Registry {
     /// The default registry, in this order: Clarabel for LP and SOCP, HiGHS for
-    /// MILP, outer approximation (HiGHS master, Clarabel subproblems) for
-    /// MISOCP — the faster of our two algorithms on the CBLIB benchmark set
-    /// (`docs/results/cblib.md`) — then branch-and-bound over Clarabel;
-    /// each as far as its Cargo features are on.
+    /// MILP, single-tree outer approximation (one tree over warm HiGHS linear
+    /// programs, Clarabel subproblems) for MISOCP — the fastest of our three
+    /// algorithms on the CBLIB benchmark set by shifted geometric mean
+    /// (`docs/results/cblib.md`) — then outer approximation over MILP
+    /// masters and branch-and-bound over Clarabel; each as far as its Cargo
+    /// features are on.
     fn default() -> Self {
         Registry {
             backends: vec![
@@ -93,6 +95,8 @@ impl Default for Registry {
                 crate::backends::clarabel(),
                 #[cfg(feature = "highs")]
                 crate::backends::highs(),
+                #[cfg(all(feature = "highs", feature = "clarabel"))]
+                crate::backends::single_tree_outer_approximation(),
                 #[cfg(all(feature = "highs", feature = "clarabel"))]
                 crate::backends::outer_approximation(),
                 #[cfg(feature = "clarabel")]

@@ -219,7 +219,8 @@ fn progress_goes_to_stderr_unless_quiet() {
     for (backend, head) in [
         ("bnb", "bnb: nodes"),
         ("oa", "oa: iterations"),
-        ("auto", "oa: iterations"),
+        ("oa_tree", "oa_tree: nodes"),
+        ("auto", "oa_tree: nodes"),
     ] {
         let (code, out, err) = mixcone(&["solve", &file, "--backend", backend, "--json"]);
         assert_eq!(code, 0);
@@ -256,7 +257,7 @@ fn every_backend_flag_runs() {
         let obj = objective_with(&instance("sos/ex1sos.mps"), backend);
         assert!((obj + 9.0).abs() < 1e-6, "{backend}: {obj}");
     }
-    for backend in ["bnb", "oa"] {
+    for backend in ["bnb", "oa", "oa_tree"] {
         let obj = objective_with(&instance("cblib/estein4_A.cbf"), backend);
         assert!((obj - 0.801365494).abs() < 1e-4, "{backend}: {obj}");
     }

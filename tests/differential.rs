@@ -262,6 +262,7 @@ proptest! {
             mixcone::backends::outer_approximation(),
             mixcone::backends::single_tree_outer_approximation(),
             Box::new(single_tree_without_root_cuts()),
+            Box::new(BranchAndBound { strong_branching: 8, ..bnb() }),
         ];
         for backend in &backends {
             let s = m.solve_with(backend.as_ref(), &SolveOptions::default()).unwrap();

@@ -25,7 +25,7 @@ fn integer_point_in_a_disc() {
     m.maximize(3.0 * x + 2.0 * y).unwrap();
     let s = m.solve().unwrap();
     assert_eq!(s.status, Status::Optimal);
-    assert_eq!(s.backend, "oa");
+    assert_eq!(s.backend, "oa_tree");
     assert!(
         (s.objective.unwrap() - 11.0).abs() < 1e-6,
         "{:?}",

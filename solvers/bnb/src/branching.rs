@@ -22,6 +22,10 @@ pub(crate) struct PseudoCosts {
     cutoffs: Vec<[u32; 2]>,
 }
 
+/// Observations per direction after which a variable's pseudo-costs are
+/// trusted and strong branching skips it.
+const RELIABLE: u32 = 1;
+
 /// Down (towards floor) or up (towards ceil).
 pub(crate) const DOWN: usize = 0;
 pub(crate) const UP: usize = 1;
@@ -53,6 +57,12 @@ impl PseudoCosts {
             self.sum[col][dir] += gain.max(0.0) / distance;
             self.count[col][dir] += 1;
         }
+    }
+
+    /// Whether both directions of `col` have been observed
+    /// [`RELIABLE`] times.
+    pub(crate) fn reliable(&self, col: usize) -> bool {
+        self.count[col].iter().all(|&c| c >= RELIABLE)
     }
 
     fn mean(&self, col: usize, dir: usize) -> Option<f64> {

@@ -86,6 +86,11 @@ pub struct BranchAndBound {
     /// relaxation (default true): proves some nodes infeasible without a
     /// solve and fixes the integers the rows force.
     pub propagation: bool,
+    /// Strong branching at a node solves both children of up to this many
+    /// fractional candidates whose pseudo-costs have not yet seen both
+    /// directions (default 0, off; 8 in [`BranchAndBound::single_tree`],
+    /// whose warm linear programs make it cheap).
+    pub strong_branching: usize,
 }
 
 impl BranchAndBound {
@@ -98,6 +103,7 @@ impl BranchAndBound {
             feasibility_tolerance: 1e-6,
             warm_start: None,
             propagation: true,
+            strong_branching: 0,
         }
     }
 
@@ -109,7 +115,10 @@ impl BranchAndBound {
     /// integral but outside the cones. Its optimum gives tangent cuts and
     /// an incumbent; the node is then solved again over the new cuts (or
     /// split, after a few such rounds). A node whose integers are all
-    /// fixed is decided by its conic subproblem.
+    /// fixed is decided by its conic subproblem. Strong branching starts
+    /// the pseudo-costs ([`BranchAndBound::strong_branching`] 8): on the
+    /// CBLIB set it took sssd-weak-15-4 from over 30 s to 25 s and changed
+    /// the others by little.
     ///
     /// ```
     /// use mixcone_api::{Backend, ConeBlock, ConeKind, ConeRows, CscMatrix, Sense, SolveOptions,
@@ -145,6 +154,7 @@ impl BranchAndBound {
     pub fn single_tree(outer: Box<dyn OuterRelaxation>, conic: Box<dyn Backend>) -> Self {
         BranchAndBound {
             outer: Some(outer),
+            strong_branching: 8,
             ..BranchAndBound::new(conic)
         }
     }

@@ -14,6 +14,7 @@ use crate::branching::{PseudoCosts, DOWN, UP};
 use crate::BranchAndBound;
 
 mod outer;
+mod strong;
 
 /// One bound change on the path from the root, shared between siblings' descendants.
 struct Change {
@@ -80,6 +81,8 @@ pub(crate) struct Search<'a> {
     outer: Option<Box<dyn OuterSession + 'a>>,
     /// Conic subproblems solved at integral points of `outer`.
     subproblems: u64,
+    /// Relaxations of children solved by strong branching.
+    strong_solves: u64,
     /// Bound propagation over the linear rows, when enabled.
     propagator: Option<BoundPropagator>,
     /// +1 to minimise, -1 to maximise: internal values are `sign * objective`.
@@ -165,6 +168,7 @@ impl<'a> Search<'a> {
             session,
             outer,
             subproblems: 0,
+            strong_solves: 0,
             propagator,
             sign: form.sense.sign(),
             start: Instant::now(),
@@ -193,6 +197,9 @@ impl<'a> Search<'a> {
         if let Some(outer) = &self.outer {
             counters.push(("cuts", outer.cuts() as u64));
             counters.push(("subproblems", self.subproblems));
+        }
+        if self.strong_solves > 0 {
+            counters.push(("strong", self.strong_solves));
         }
         eprintln!(
             "{}",
@@ -594,6 +601,12 @@ impl<'a> Search<'a> {
                     if at_root {
                         self.offer(x)?; // rounding heuristic at the root
                     }
+                    if let Some(b) = self.strong_branching(bound, &fractional, &lower, &upper)? {
+                        // both children of a candidate are proven empty or cut off
+                        self.record_cutoff(node.origin);
+                        self.pruned = self.pruned.min(b);
+                        return Ok(());
+                    }
                     self.branch_on_fraction(&node, bound, x, &fractional, open);
                 }
             }
@@ -606,16 +619,21 @@ impl<'a> Search<'a> {
     /// and its verified dual bound, less a safety margin, and never below
     /// the parent's), recorded in the pseudo-costs.
     fn relaxation_bound(&mut self, node: &Node, s: &Solution) -> f64 {
-        let value = self.sign * s.objective.unwrap_or(f64::NAN);
-        let dual = s.bound.map_or(value, |b| self.sign * b);
-        let mut bound = value.min(dual);
-        bound -= 1e-9 * (1.0 + bound.abs());
-        let bound = bound.max(node.bound);
+        let bound = self.proven_bound(s).max(node.bound);
         if let Some(o) = node.origin {
             self.pseudo
                 .record(o.col, o.dir, o.distance, bound - o.parent_bound);
         }
         bound
+    }
+
+    /// The bound an optimal relaxation proves (internal sense): the lesser
+    /// of its value and its verified dual bound, less a safety margin.
+    fn proven_bound(&self, s: &Solution) -> f64 {
+        let value = self.sign * s.objective.unwrap_or(f64::NAN);
+        let dual = s.bound.map_or(value, |b| self.sign * b);
+        let bound = value.min(dual);
+        bound - 1e-9 * (1.0 + bound.abs())
     }
 
     /// The integer columns whose relaxed values are fractional.

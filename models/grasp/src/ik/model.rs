@@ -34,7 +34,7 @@ pub struct IkOptions {
     pub cells: usize,
     /// Normal threshold eps of Eq. 7 (squared chord; default 0.05).
     pub eps: f64,
-    /// The mixed-integer conic algorithm (default: the registry's choice).
+    /// The mixed-integer conic algorithm (default: [`MicpAlgorithm::Auto`]).
     pub algorithm: MicpAlgorithm,
     /// Seconds per solve (default none). A solve stopped by it is an error,
     /// never taken for infeasible.
@@ -92,9 +92,9 @@ impl IkOptions {
 #[serde(rename_all = "snake_case")]
 pub enum MicpAlgorithm {
     /// For our formulation, branch-and-bound up to [`AUTO_BNB_MAX_CELLS`]
-    /// cells per axis and outer approximation (the default registry's
-    /// choice) beyond: the faster of the two in `docs/results/ik-table2.md`.
-    /// For Dai et al.'s formulation, always outer approximation.
+    /// cells per axis and outer approximation over MILP masters beyond:
+    /// the faster of the two in `docs/results/ik-table2.md`. For Dai et
+    /// al.'s formulation, always outer approximation.
     #[default]
     Auto,
     /// Branch-and-bound over Clarabel relaxations.
@@ -107,14 +107,14 @@ pub enum MicpAlgorithm {
 pub const AUTO_BNB_MAX_CELLS: usize = 4;
 
 impl MicpAlgorithm {
-    /// The backend; `None` for the default registry. `small` says that
-    /// `Auto` should take branch-and-bound (our model on a small grid).
-    fn backend(self, small: bool) -> Option<Box<dyn mixcone::Backend>> {
+    /// The backend. `small` says that `Auto` should take branch-and-bound
+    /// (our model on a small grid).
+    fn backend(self, small: bool) -> Box<dyn mixcone::Backend> {
         match self {
-            MicpAlgorithm::Auto if small => Some(mixcone::backends::branch_and_bound()),
-            MicpAlgorithm::Auto => None,
-            MicpAlgorithm::Bnb => Some(mixcone::backends::branch_and_bound()),
-            MicpAlgorithm::Oa => Some(mixcone::backends::outer_approximation()),
+            MicpAlgorithm::Auto if small => mixcone::backends::branch_and_bound(),
+            MicpAlgorithm::Auto => mixcone::backends::outer_approximation(),
+            MicpAlgorithm::Bnb => mixcone::backends::branch_and_bound(),
+            MicpAlgorithm::Oa => mixcone::backends::outer_approximation(),
         }
     }
 }
@@ -330,7 +330,7 @@ pub(crate) fn solve_model(
         ..Default::default()
     };
     let s = model
-        .solve_configured(backend.as_deref(), &solve_options, &encoding, start)
+        .solve_configured(Some(backend.as_ref()), &solve_options, &encoding, start)
         .map_err(GraspError::solve("IK"))?;
     match s.status {
         Status::Optimal => {
@@ -377,7 +377,7 @@ impl IkModel {
     }
 }
 
-/// Builds and solves the IK model with the default registry; `None` when the
+/// Builds and solves the IK model with the default options; `None` when the
 /// model is proven infeasible, an error when the solve ends without proof.
 pub fn solve_ik(
     gripper: &Gripper,

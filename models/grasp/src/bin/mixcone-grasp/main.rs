@@ -448,7 +448,7 @@ enum Formulation {
 /// Which mixed-integer conic algorithm solves it.
 #[derive(Clone, Copy, ValueEnum)]
 enum MicpBackend {
-    /// The default registry's choice (outer approximation).
+    /// Branch-and-bound on small grids, outer approximation beyond.
     Auto,
     /// Branch-and-bound over Clarabel relaxations.
     Bnb,

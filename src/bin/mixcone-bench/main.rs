@@ -3,8 +3,12 @@
 //! nodes, seconds).
 //!
 //! `cargo run --release --bin mixcone-bench -- FOLDER [--time-limit S] [--out FILE]
-//! [--algorithms NAME,NAME]` (default out: docs/results/cblib.md; default
-//! algorithms: all three).
+//! [--algorithms NAME,NAME] [--scip TABLE]` (default out:
+//! docs/results/cblib.md; default algorithms: all three). A summary follows
+//! the table: shifted geometric means, and with `--scip` (the table that
+//! `benches/scip/cblib_scip.py` prints) SCIP's times beside ours.
+
+mod summary;
 
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -29,8 +33,10 @@ fn main() -> ExitCode {
     let mut out = PathBuf::from("docs/results/cblib.md");
     let mut time_limit = 60.0;
     let mut names: Vec<String> = ALGORITHMS.iter().map(|n| n.to_string()).collect();
+    let mut scip_table = None;
     while let Some(a) = args.next() {
         match a.as_str() {
+            "--scip" => scip_table = args.next().map(PathBuf::from),
             "--algorithms" => {
                 names = args
                     .next()
@@ -50,9 +56,19 @@ fn main() -> ExitCode {
     }
     let Some(folder) = folder else {
         eprintln!(
-            "usage: mixcone-bench FOLDER [--time-limit S] [--out FILE] [--algorithms NAME,NAME]"
+            "usage: mixcone-bench FOLDER [--time-limit S] [--out FILE] [--algorithms NAME,NAME] [--scip TABLE]"
         );
         return ExitCode::from(2);
+    };
+    let scip = match &scip_table {
+        Some(path) => match std::fs::read_to_string(path) {
+            Ok(text) => Some((path.clone(), text)),
+            Err(e) => {
+                eprintln!("mixcone-bench: {}: {e}", path.display());
+                return ExitCode::from(2);
+            }
+        },
+        None => None,
     };
     if let Err(unknown) = algorithms(&names) {
         eprintln!(
@@ -79,9 +95,12 @@ fn main() -> ExitCode {
     let mut table = String::new();
     let shown = relative_to_current(&folder);
     let _ = writeln!(table, "# MISOCP benchmark: {}\n", shown.display());
+    let scip_flag = scip_table.as_ref().map_or(String::new(), |p| {
+        format!(" --scip {}", relative_to_current(p).display())
+    });
     let _ = writeln!(
         table,
-        "Time limit {time_limit} s per solve. Regenerate with `cargo run --release --bin mixcone-bench -- {} --time-limit {time_limit}`.\n\nMachine: {}, release build.\n",
+        "Time limit {time_limit} s per solve. Regenerate with `cargo run --release --bin mixcone-bench -- {} --time-limit {time_limit}{scip_flag}`.\n\nMachine: {}, release build.\n",
         shown.display(),
         mixcone::machine::describe()
     );
@@ -90,6 +109,7 @@ fn main() -> ExitCode {
         "| instance | algorithm | status | objective | bound | nodes | seconds |"
     );
     let _ = writeln!(table, "|---|---|---|---|---|---|---|");
+    let mut timings = Vec::new();
     for file in &files {
         let name = file
             .file_name()
@@ -103,21 +123,48 @@ fn main() -> ExitCode {
         };
         for alg in algorithms(&names).unwrap_or_default() {
             let row = match model.solve_with(alg.as_ref(), &options) {
-                Ok(s) => format!(
-                    "| {name} | {} | {} | {} | {} | {} | {:.2} |",
-                    alg.name(),
-                    s.status,
-                    s.objective.map_or("-".into(), |v| format!("{v:.9}")),
-                    s.bound.map_or("-".into(), |v| format!("{v:.9}")),
-                    s.nodes,
-                    s.seconds
-                ),
+                Ok(s) => {
+                    timings.push(summary::Timing {
+                        instance: name.clone(),
+                        algorithm: alg.name().to_string(),
+                        proven: s.status.is_definitive(),
+                        seconds: if s.status.is_definitive() {
+                            s.seconds
+                        } else {
+                            time_limit
+                        },
+                    });
+                    format!(
+                        "| {name} | {} | {} | {} | {} | {} | {:.2} |",
+                        alg.name(),
+                        s.status,
+                        s.objective.map_or("-".into(), |v| format!("{v:.9}")),
+                        s.bound.map_or("-".into(), |v| format!("{v:.9}")),
+                        s.nodes,
+                        s.seconds
+                    )
+                }
                 Err(e) => format!("| {name} | {} | error: {e} | - | - | - | - |", alg.name()),
             };
             eprintln!("{row}");
             let _ = writeln!(table, "{row}");
         }
     }
+    let scip_times = scip
+        .as_ref()
+        .map(|(_, text)| summary::read_scip_table(text));
+    if let Some((path, text)) = &scip {
+        let version = text
+            .lines()
+            .find(|l| l.starts_with("SCIP "))
+            .map_or("SCIP", |l| l.split(", time limit").next().unwrap_or(l));
+        let _ = writeln!(
+            table,
+            "\nSCIP's times ({version}) are read from `{}`, which says how it was made.",
+            relative_to_current(path).display(),
+        );
+    }
+    summary::write(&mut table, &timings, &names, scip_times.as_ref());
     if let Some(dir) = out.parent() {
         let _ = std::fs::create_dir_all(dir);
     }
