@@ -212,6 +212,13 @@ fn mixed_socp(p: &MixedSocp, fixed: Option<[i32; 2]>) -> Model {
     m
 }
 
+/// Branch-and-bound over Clarabel with a strong-branching start.
+fn bnb_with_strong_branching() -> BranchAndBound {
+    let mut b = bnb();
+    b.strong_branching = 8;
+    b
+}
+
 /// Single-tree outer approximation whose linear programs start from the
 /// initial cuts alone: the tree, not the root, has to do the work.
 fn single_tree_without_root_cuts() -> BranchAndBound {
@@ -262,7 +269,7 @@ proptest! {
             mixcone::backends::outer_approximation(),
             mixcone::backends::single_tree_outer_approximation(),
             Box::new(single_tree_without_root_cuts()),
-            Box::new(BranchAndBound { strong_branching: 8, ..bnb() }),
+            Box::new(bnb_with_strong_branching()),
         ];
         for backend in &backends {
             let s = m.solve_with(backend.as_ref(), &SolveOptions::default()).unwrap();

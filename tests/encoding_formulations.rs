@@ -200,7 +200,8 @@ proptest! {
             let opts = EncodingOptions { sos: encoding, ..Default::default() };
             let s = m.solve_with_encoding(&HighsBackend::default(), &SolveOptions::default(), &opts).unwrap();
             prop_assert_eq!(s.status, Status::Optimal, "{:?}", encoding);
-            prop_assert!((s.objective.unwrap() - best).abs() < 1e-6, "{:?}: {} vs {}", encoding, s.objective.unwrap(), best);
+            // HiGHS's feasibility tolerances let its optimum sit a little below
+            prop_assert!((s.objective.unwrap() - best).abs() < 1e-6 * (1.0 + best.abs()), "{:?}: {} vs {}", encoding, s.objective.unwrap(), best);
         }
         let native = EncodingOptions { sos: SosEncoding::Native, ..Default::default() };
         for name in ["bnb", "oa"] {

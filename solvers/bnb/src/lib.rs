@@ -29,6 +29,10 @@
 //!   cumulative `|x|` of its nonzero members passes half, one child fixing
 //!   the members after the split to zero and the other those before it.
 //!   Node boxes also go through SOS propagation.
+//! - With [`BranchAndBound::single_tree`] the node relaxations are linear
+//!   programs over tangent cuts of the cones (single-tree outer
+//!   approximation), and conic subproblems are solved only at integral
+//!   points outside the cones.
 //! - [`SolveOptions::cutoff`] prunes from the start: with nothing better found
 //!   the answer is [`mixcone_api::Status::Cutoff`].
 //!   [`SolveOptions::solution_limit`] stops after that many improving incumbents.

@@ -236,7 +236,7 @@ impl<'a> Search<'a> {
                 self.relaxed.col_lower.clone(),
                 self.relaxed.col_upper.clone(),
             );
-            match self.polish_within(&point, &lower, &upper)? {
+            match self.polish_within(&point, &lower, &upper, false)? {
                 (Status::Optimal, Some(y)) => point = y,
                 _ => return Ok(false),
             }
@@ -245,20 +245,22 @@ impl<'a> Search<'a> {
     }
 
     /// The continuous part re-solved with the discrete choices of `point`
-    /// fixed, within the box `[lower, upper]` tightened by propagation: its
-    /// status and its optimum, integers rounded. An outer approximation
+    /// fixed, within the box `[lower, upper]` (tightened by propagation
+    /// when `propagated`, as the subproblems of outer approximation are):
+    /// its status and its optimum, integers rounded. An outer approximation
     /// learns the tangent cuts at that optimum.
     fn polish_within(
         &mut self,
         point: &[f64],
         lower: &[f64],
         upper: &[f64],
+        propagated: bool,
     ) -> Result<(Status, Option<Vec<f64>>), BackendError> {
         let (mut lower, mut upper) = (lower.to_vec(), upper.to_vec());
         if !self
             .form
             .pin_discrete_choices(point, &mut lower, &mut upper)
-            || !self.propagate(&mut lower, &mut upper)
+            || (propagated && !self.propagate(&mut lower, &mut upper))
         {
             return Ok((Status::Infeasible, None));
         }

@@ -101,6 +101,8 @@ pub enum MicpAlgorithm {
     Bnb,
     /// Outer approximation over a HiGHS master.
     Oa,
+    /// Single-tree outer approximation: one tree over warm HiGHS LPs.
+    OaTree,
 }
 
 /// The largest grid for which [`MicpAlgorithm::Auto`] picks branch-and-bound.
@@ -115,6 +117,7 @@ impl MicpAlgorithm {
             MicpAlgorithm::Auto => mixcone::backends::outer_approximation(),
             MicpAlgorithm::Bnb => mixcone::backends::branch_and_bound(),
             MicpAlgorithm::Oa => mixcone::backends::outer_approximation(),
+            MicpAlgorithm::OaTree => mixcone::backends::single_tree_outer_approximation(),
         }
     }
 }

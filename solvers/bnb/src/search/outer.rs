@@ -47,7 +47,7 @@ impl Search<'_> {
         let every_integer_fixed = self.form.sos.is_empty()
             && (0..lower.len()).all(|j| !self.form.integer[j] || lower[j] == upper[j]);
         self.subproblems += 1;
-        let decided = match self.polish_within(x, lower, upper)? {
+        let decided = match self.polish_within(x, lower, upper, true)? {
             (Status::Optimal, Some(y)) => self.accept(y) && every_integer_fixed,
             (Status::Infeasible, _) => every_integer_fixed,
             _ => false,

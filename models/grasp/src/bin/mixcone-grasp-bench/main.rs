@@ -72,7 +72,7 @@ enum Command {
         #[arg(long, default_value = "three-finger")]
         gripper: String,
         /// Which formulation-and-algorithm pairs run, comma-separated:
-        /// ours-oa, ours-bnb, dai.
+        /// ours-oa, ours-oa_tree, ours-bnb, dai.
         #[arg(long, default_value = "ours-oa,ours-bnb,dai", value_delimiter = ',')]
         variants: Vec<String>,
         /// Where the table goes.
@@ -494,7 +494,13 @@ struct Variant {
     algorithm: MicpAlgorithm,
 }
 
-const VARIANTS: [Variant; 3] = [
+const VARIANTS: [Variant; 4] = [
+    Variant {
+        key: "ours-oa_tree",
+        name: "ours, single-tree outer approximation",
+        dai: false,
+        algorithm: MicpAlgorithm::OaTree,
+    },
     Variant {
         key: "ours-oa",
         name: "ours, outer approximation",
@@ -596,7 +602,7 @@ fn ik_table2(
         .find(|k| VARIANTS.iter().all(|v| v.key != k.as_str()))
     {
         return Err(format!(
-            "unknown variant {k} (known: ours-oa, ours-bnb, dai)"
+            "unknown variant {k} (known: ours-oa, ours-oa_tree, ours-bnb, dai)"
         ));
     }
     let variants: Vec<Variant> = VARIANTS

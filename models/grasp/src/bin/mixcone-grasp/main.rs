@@ -454,6 +454,9 @@ enum MicpBackend {
     Bnb,
     /// Outer approximation over a HiGHS master.
     Oa,
+    /// Single-tree outer approximation over warm HiGHS LPs.
+    #[value(name = "oa_tree")]
+    OaTree,
 }
 
 fn algorithm(b: MicpBackend) -> mixcone_grasp::MicpAlgorithm {
@@ -461,6 +464,7 @@ fn algorithm(b: MicpBackend) -> mixcone_grasp::MicpAlgorithm {
         MicpBackend::Auto => mixcone_grasp::MicpAlgorithm::Auto,
         MicpBackend::Bnb => mixcone_grasp::MicpAlgorithm::Bnb,
         MicpBackend::Oa => mixcone_grasp::MicpAlgorithm::Oa,
+        MicpBackend::OaTree => mixcone_grasp::MicpAlgorithm::OaTree,
     }
 }
 
