@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::{ConeKind, ConeRows, CscMatrix, SosSet};
+use crate::{ConeKind, ConeRows, CscError, CscMatrix, LinearRow, SosSet};
 
 /// Whether the objective is minimised or maximised.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
@@ -173,6 +173,31 @@ impl StandardForm {
             }
         }
         lower.iter().zip(upper.iter()).all(|(l, u)| l <= u)
+    }
+
+    /// This form with `rows` appended after its own rows (the cuts of an
+    /// outer approximation); an error when a row names a column the form
+    /// does not have.
+    ///
+    /// ```
+    /// use mixcone_api::{LinearRow, StandardForm};
+    /// let form = StandardForm { objective: vec![1.0; 2], col_lower: vec![0.0; 2],
+    ///     col_upper: vec![1.0; 2], integer: vec![false; 2], ..Default::default() };
+    /// let row = LinearRow { terms: vec![(0, 1.0), (1, 1.0)], lower: 1.0, upper: f64::INFINITY };
+    /// let cut = form.with_rows(&[row]).unwrap();
+    /// assert_eq!((cut.num_rows(), cut.row_lower[0]), (1, 1.0));
+    /// ```
+    pub fn with_rows(&self, rows: &[LinearRow]) -> Result<StandardForm, CscError> {
+        let mut f = self.clone();
+        let m0 = f.num_rows();
+        let mut triplets: Vec<(usize, usize, f64)> = self.rows.triplets().collect();
+        for (k, row) in rows.iter().enumerate() {
+            triplets.extend(row.terms.iter().map(|&(j, a)| (m0 + k, j, a)));
+            f.row_lower.push(row.lower);
+            f.row_upper.push(row.upper);
+        }
+        f.rows = CscMatrix::from_triplets(m0 + rows.len(), f.num_cols(), &triplets)?;
+        Ok(f)
     }
 
     /// Number of columns (variables).

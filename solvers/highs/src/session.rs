@@ -8,8 +8,8 @@ use std::os::raw::c_int;
 use std::time::Instant;
 
 use mixcone_api::{
-    empty_box, BackendError, BoundSession, CscMatrix, LinearRow, RowSession, Solution,
-    SolveOptions, StandardForm, Status,
+    empty_box, BackendError, BoundSession, LinearRow, RowSession, Solution, SolveOptions,
+    StandardForm, Status,
 };
 
 use crate::HighsBackend;
@@ -40,19 +40,10 @@ impl<'a> LpSession<'a> {
         if self.added.is_empty() {
             return self.backend.build(&self.form, false);
         }
-        let mut full = self.form.clone();
-        let m0 = full.num_rows();
-        let mut triplets: Vec<(usize, usize, f64)> = full.rows.triplets().collect();
-        for (k, row) in self.added.iter().enumerate() {
-            triplets.extend(row.terms.iter().map(|&(j, a)| (m0 + k, j, a)));
-            full.row_lower.push(row.lower);
-            full.row_upper.push(row.upper);
-        }
-        full.rows = CscMatrix::from_triplets(m0 + self.added.len(), full.num_cols(), &triplets)
-            .map_err(|e| {
-                self.backend
-                    .error(format!("an added row is malformed: {e}"))
-            })?;
+        let full = self.form.with_rows(&self.added).map_err(|e| {
+            self.backend
+                .error(format!("an added row is malformed: {e}"))
+        })?;
         self.backend.build(&full, false)
     }
 

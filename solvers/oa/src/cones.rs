@@ -1,6 +1,6 @@
 //! Cone blocks in second-order form and their tangent cuts.
 
-use mixcone_api::{ConeKind, CscMatrix, StandardForm};
+use mixcone_api::{ConeKind, LinearRow, StandardForm};
 
 /// An affine function `a'x + c` as sparse terms.
 #[derive(Clone, Debug, Default)]
@@ -224,6 +224,15 @@ impl Soc {
 }
 
 impl Cut {
+    /// The cut as a row `a'x >= b`.
+    pub(crate) fn row(&self) -> LinearRow {
+        LinearRow {
+            terms: self.terms.clone(),
+            lower: self.lower,
+            upper: f64::INFINITY,
+        }
+    }
+
     /// `e(x) >= 0`.
     fn from_affine(e: &Affine) -> Cut {
         let mut terms = e.terms.clone();
@@ -255,14 +264,7 @@ pub(crate) fn linear_part(form: &StandardForm, cones: &[Soc], cuts: &[Cut]) -> S
     f.col_upper
         .resize(f.col_upper.len() + lifted, f64::INFINITY);
     f.integer.resize(f.integer.len() + lifted, false);
-    let m0 = f.num_rows();
-    let mut triplets: Vec<(usize, usize, f64)> = form.rows.triplets().collect();
-    for (k, c) in cuts.iter().enumerate() {
-        triplets.extend(c.terms.iter().map(|&(j, a)| (m0 + k, j, a)));
-        f.row_lower.push(c.lower);
-        f.row_upper.push(f64::INFINITY);
-    }
-    f.rows = CscMatrix::from_triplets(m0 + cuts.len(), f.num_cols(), &triplets)
-        .expect("cut columns are columns of the form");
-    f
+    let rows: Vec<LinearRow> = cuts.iter().map(Cut::row).collect();
+    f.with_rows(&rows)
+        .expect("cut columns are columns of the form")
 }

@@ -162,13 +162,9 @@ impl CutSession<'_> {
 
     fn learn(&mut self, cuts: Vec<Cut>) -> Result<(), BackendError> {
         let rows: Vec<LinearRow> = cuts
-            .into_iter()
+            .iter()
             .filter(|c| c.terms.iter().all(|t| t.1.is_finite()) && c.lower.is_finite())
-            .map(|c| LinearRow {
-                terms: c.terms,
-                lower: c.lower,
-                upper: f64::INFINITY,
-            })
+            .map(Cut::row)
             .collect();
         self.learnt += rows.len();
         self.lp.add_rows(&rows)
