@@ -4,6 +4,8 @@
 //! `clarabel` is on too), `good_lp`; all are on by default.
 
 use mixcone_api::Backend;
+#[cfg(all(feature = "highs", feature = "clarabel"))]
+use mixcone_api::{Race, Racer};
 #[cfg(feature = "clarabel")]
 use mixcone_bnb::BranchAndBound;
 #[cfg(feature = "clarabel")]
@@ -17,7 +19,7 @@ use mixcone_highs::HighsBackend;
 #[cfg(all(feature = "highs", feature = "clarabel"))]
 use mixcone_oa::{OuterApproximation, TangentCuts};
 
-/// The names [`by_name`] knows in this build (all six with the default
+/// The names [`by_name`] knows in this build (all seven with the default
 /// features).
 pub const NAMES: &[&str] = &[
     #[cfg(feature = "clarabel")]
@@ -32,6 +34,8 @@ pub const NAMES: &[&str] = &[
     "oa",
     #[cfg(all(feature = "highs", feature = "clarabel"))]
     "oa_tree",
+    #[cfg(all(feature = "highs", feature = "clarabel"))]
+    "race",
 ];
 
 /// Clarabel for LP and SOCP.
@@ -87,6 +91,29 @@ pub fn single_tree_outer_approximation() -> Box<dyn Backend> {
     ))
 }
 
+/// Branch-and-bound over Clarabel and the single tree over HiGHS, raced on
+/// two threads ([`mixcone_api::Race`]): the proof that takes the fewer
+/// nodes wins, a Clarabel node counting for two of the single tree's (their
+/// ratio of times per node on the IK models and the CBLIB set), so the
+/// answer is the same on every run and machine. Both searches are
+/// heavy-tailed on feasibility models, and rarely on the same ones.
+#[cfg(all(feature = "highs", feature = "clarabel"))]
+pub fn race() -> Box<dyn Backend> {
+    Box::new(Race::new(
+        "race",
+        vec![
+            Racer {
+                make: branch_and_bound,
+                node_work: 2,
+            },
+            Racer {
+                make: single_tree_outer_approximation,
+                node_work: 1,
+            },
+        ],
+    ))
+}
+
 /// A backend by name (one of [`NAMES`]).
 ///
 /// ```
@@ -112,6 +139,8 @@ pub fn by_name(name: &str) -> Option<Box<dyn Backend>> {
         "oa" => outer_approximation(),
         #[cfg(all(feature = "highs", feature = "clarabel"))]
         "oa_tree" => single_tree_outer_approximation(),
+        #[cfg(all(feature = "highs", feature = "clarabel"))]
+        "race" => race(),
         _ => return None,
     })
 }

@@ -29,6 +29,7 @@
 #![warn(missing_docs)]
 
 pub mod backends;
+pub mod benchmark;
 mod check;
 mod constraint;
 mod encode;

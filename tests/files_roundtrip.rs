@@ -201,7 +201,12 @@ proptest! {
         let m = build(&r, false, true);
         let text = to_text(&m, Format::Cbf, &EncodingOptions::default()).unwrap();
         let back = parse(&text, Format::Cbf).unwrap();
-        prop_assert_eq!(to_text(&back, Format::Cbf, &EncodingOptions::default()).unwrap(), text.clone());
+        // rows on one variable come back as bounds, so the text is a fixed
+        // point from its first reading on
+        let again = to_text(&back, Format::Cbf, &EncodingOptions::default()).unwrap();
+        let back_again = parse(&again, Format::Cbf).unwrap();
+        prop_assert_eq!(to_text(&back_again, Format::Cbf, &EncodingOptions::default()).unwrap(), again);
+        prop_assert_eq!(back_again.stats(), back.stats());
         prop_assert_eq!(back.stats().all_cones(), m.stats().all_cones());
         prop_assert_eq!(back.stats().integers + back.stats().binaries, m.stats().integers + m.stats().binaries);
         same_meaning(&m, &back, &pts)?;
@@ -316,4 +321,30 @@ fn cbf_refuses_sets_left_native() {
         let e = to_text(&m, Format::Cbf, &options).unwrap_err();
         assert!(e.to_string().contains("CBF cannot hold SOS sets"), "{e}");
     }
+}
+
+/// CBF states bounds other than a variable domain's as rows on one
+/// variable: the reader makes those with a coefficient of one bounds again
+/// (an integer in [0, 1] is then a binary), and keeps the others as rows.
+#[test]
+fn cbf_rows_on_one_variable_become_bounds() {
+    let text = "VER\n3\nOBJSENSE\nMIN\nVAR\n2 1\nF 2\nINT\n1\n0\n\
+                CON\n4 3\nL+ 2\nL- 1\nL+ 1\n\
+                ACOORD\n5\n0 0 1\n1 0 -1\n2 1 2\n3 0 1\n3 1 1\n\
+                BCOORD\n3\n1 1\n2 -4\n3 -1\n";
+    let m = parse(text, Format::Cbf).unwrap();
+    let x0 = m.var_def(m.var_at(0).unwrap()).unwrap();
+    assert_eq!((x0.lower, x0.upper), (0.0, 1.0));
+    let x1 = m.var_def(m.var_at(1).unwrap()).unwrap();
+    assert_eq!((x1.lower, x1.upper), (f64::NEG_INFINITY, f64::INFINITY));
+    let s = m.stats();
+    assert_eq!((s.binaries, s.integers, s.rows), (1, 0, 2));
+
+    // rows that leave a variable no value stay rows, for a solver to refute
+    let empty = "VER\n3\nVAR\n1 1\nF 1\nCON\n2 2\nL+ 1\nL- 1\n\
+                 ACOORD\n2\n0 0 1\n1 0 1\nBCOORD\n2\n0 -2\n1 -1\n";
+    let m = parse(empty, Format::Cbf).unwrap();
+    let x = m.var_def(m.var_at(0).unwrap()).unwrap();
+    assert_eq!((x.lower, x.upper), (f64::NEG_INFINITY, f64::INFINITY));
+    assert_eq!(m.stats().rows, 2);
 }

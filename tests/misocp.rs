@@ -224,3 +224,110 @@ fn sssd_under_a_node_limit_brackets_the_reference_in_the_single_tree() {
     assert!(obj >= reference * (1.0 - 1e-6));
     assert!(s.check.is_feasible(), "{:?}", s.check.violations);
 }
+
+/// Ten of the instances by the race of branch-and-bound and the single tree.
+#[test]
+fn cblib_instances_solve_to_their_reference_optima_by_the_race() {
+    let race = mixcone::backends::race();
+    solves_cblib_instances(race.as_ref(), |f| !f.starts_with("sssd"));
+}
+
+/// The race returns what the racer whose proof takes the least work
+/// (nodes times its node work: 2 for branch-and-bound, 1 for the single
+/// tree) returns alone, node for node, whatever the threads' timing.
+#[test]
+fn the_race_returns_the_proof_of_least_work() {
+    for file in [
+        "classical_20_0.cbf",
+        "estein5_A.cbf",
+        "tls2.cbf",
+        "robust_20_0.cbf",
+    ] {
+        let m = read_model(instance(file)).unwrap();
+        let o = SolveOptions::default();
+        let alone = [
+            (
+                2,
+                m.solve_with(mixcone::backends::branch_and_bound().as_ref(), &o)
+                    .unwrap(),
+            ),
+            (
+                1,
+                m.solve_with(
+                    mixcone::backends::single_tree_outer_approximation().as_ref(),
+                    &o,
+                )
+                .unwrap(),
+            ),
+        ];
+        let (_, expected) = alone.iter().min_by_key(|(work, s)| s.nodes * work).unwrap();
+        for _ in 0..2 {
+            let raced = m
+                .solve_with(mixcone::backends::race().as_ref(), &o)
+                .unwrap();
+            assert_eq!(raced.status, Status::Optimal, "{file}");
+            assert_eq!(raced.nodes, expected.nodes, "{file}");
+            assert_eq!(raced.values, expected.values, "{file}");
+            assert_eq!(raced.backend, "race");
+        }
+    }
+}
+
+#[test]
+fn the_race_proves_infeasibility_and_brackets_under_a_node_limit() {
+    let race = mixcone::backends::race();
+    let s = no_integer_in_interval()
+        .solve_with(race.as_ref(), &SolveOptions::default())
+        .unwrap();
+    assert_eq!(s.status, Status::Infeasible);
+
+    // neither racer proves anything in 300 nodes: the best incumbent and
+    // the tightest bound of the two, both still bracketing the optimum
+    let m = read_model(instance("sssd-weak-15-4.cbf")).unwrap();
+    let opts = SolveOptions {
+        node_limit: Some(300),
+        ..Default::default()
+    };
+    let s = m.solve_with(race.as_ref(), &opts).unwrap();
+    assert_eq!(s.status, Status::NodeLimit);
+    let reference = 327997.916;
+    assert!(s.bound.unwrap() <= reference * (1.0 + 1e-6));
+    if let Some(obj) = s.objective {
+        assert!(obj >= reference * (1.0 - 1e-6));
+        assert!(s.check.is_feasible(), "{:?}", s.check.violations);
+    }
+}
+
+/// A model whose linear outer approximation is unbounded until the cones
+/// are cut, though the model itself is bounded: `t >= ||(y1, y2, y3)||`
+/// makes `1.45 t - y2 - y3 >= 0`, but the initial cuts of the disaggregated
+/// cone only give `|y2| + |y3| <= 1.5 t` as `t` grows. With `y1` in {1, 2}
+/// every node of the single tree has an unbounded linear program, which
+/// proves nothing; the node's conic relaxation answers it. The optimum is
+/// at `y1 = 1`: `min 1.45 ||(1, y2, y3)|| - y2 - y3 = sqrt(1.45^2 - 2)`.
+#[test]
+fn a_bounded_model_with_an_unbounded_outer_approximation_is_solved() {
+    let mut m = Model::new();
+    let y1 = m.integer(1.0, 2.0).unwrap();
+    let y2 = m.continuous(f64::NEG_INFINITY, f64::INFINITY).unwrap();
+    let y3 = m.continuous(f64::NEG_INFINITY, f64::INFINITY).unwrap();
+    let t = m.continuous(0.0, f64::INFINITY).unwrap();
+    m.add(Constraint::soc(t, [y1.into(), y2.into(), y3.into()])).unwrap();
+    m.minimize(1.45 * t - y2 - y3).unwrap();
+    let optimum = (1.45f64 * 1.45 - 2.0).sqrt();
+    // the single tree's linear programs from the initial cuts alone
+    let mut cuts = mixcone_oa::TangentCuts::new(Box::new(mixcone_highs::HighsBackend::default()));
+    cuts.root_rounds = 0;
+    let bare_tree = BranchAndBound::single_tree(Box::new(cuts), Box::new(ClarabelBackend::default()));
+    let mut backends: Vec<(&str, Box<dyn mixcone::Backend>)> = ["bnb", "oa", "oa_tree", "race"]
+        .into_iter()
+        .map(|n| (n, mixcone::backends::by_name(n).unwrap()))
+        .collect();
+    backends.push(("oa_tree without root cuts", Box::new(bare_tree)));
+    for (name, backend) in &backends {
+        let s = m.solve_with(backend.as_ref(), &SolveOptions::default()).unwrap();
+        assert_eq!(s.status, Status::Optimal, "{name}");
+        assert!(s.check.is_feasible(), "{name}: {:?}", s.check.violations);
+        assert!((s.objective.unwrap() - optimum).abs() <= 1e-6, "{name}: {:?}", s.values);
+    }
+}

@@ -4,7 +4,8 @@
 //!
 //! Semantics (CBLIB): constraints are `g = A x + b` in the CON domains;
 //! `Q`: `g1 >= ||g2..||`; `QR`: `2 g1 g2 >= ||g3..||^2`, `g1, g2 >= 0`.
-//! Variable domains become bounds (`L+`, `L-`, `L=`) or cones over the variables.
+//! Variable domains become bounds (`L+`, `L-`, `L=`) or cones over the variables,
+//! and linear rows on one variable (how CBF writes other bounds) become bounds.
 
 use super::cbf_domain::Domain;
 use super::error::{ParseError, ParseErrorKind as K};
@@ -351,20 +352,32 @@ fn build(f: Cbf) -> Result<Model, crate::ModelError> {
             }
         }
     };
+    let domain_bounds = |k: usize| {
+        m.var_def(var(k))
+            .map_or((f64::NEG_INFINITY, f64::INFINITY), |d| (d.lower, d.upper))
+    };
+    let bound_rows = bound_rows(&f.cons, &rows, domain_bounds);
+    for (&k, &(lower, upper)) in &bound_rows.bounds {
+        m.set_bounds(var(k), lower, upper)?;
+    }
     let mut i = 0;
-    let mut rows = rows.into_iter();
+    let mut rows = rows.into_iter().enumerate();
     for &(dom, dim) in &f.cons {
-        let block: Vec<LinExpr> = rows.by_ref().take(dim).collect();
+        let block: Vec<(usize, LinExpr)> = rows.by_ref().take(dim).collect();
         match dom {
             Domain::Soc | Domain::RotatedSoc => {
+                let mut block: Vec<LinExpr> = block.into_iter().map(|(_, g)| g).collect();
                 if block.len() == 1 && dom == Domain::Soc {
-                    m.add(block[0].clone().geq(0.0))?;
+                    m.add(block.remove(0).geq(0.0))?;
                 } else {
                     m.add(cone(dom, block))?;
                 }
             }
             _ => {
-                for g in block {
+                for (r, g) in block {
+                    if bound_rows.absorbed.contains(&r) {
+                        continue;
+                    }
                     let row = match dom {
                         Domain::Free => g.between(f64::NEG_INFINITY, f64::INFINITY),
                         Domain::NonNeg => g.geq(0.0),
@@ -392,6 +405,89 @@ fn build(f: Cbf) -> Result<Model, crate::ModelError> {
     objective.add_constant(f.objective_constant);
     m.set_objective(f.sense, objective)?;
     Ok(m)
+}
+
+/// Linear rows on a single variable (`±x + b` in `L+`, `L-` or `L=`), which
+/// is how CBF writes bounds other than a variable domain's, and the bounds
+/// they make. A variable whose rows would leave it an empty interval keeps
+/// them as rows, so the model stays what the file says and a solver proves
+/// it infeasible.
+struct BoundRows {
+    /// Per variable: the bounds of its own domain met with its rows'.
+    bounds: std::collections::BTreeMap<usize, (f64, f64)>,
+    /// The rows taken as bounds.
+    absorbed: std::collections::BTreeSet<usize>,
+}
+
+fn bound_rows(
+    cons: &[(Domain, usize)],
+    rows: &[LinExpr],
+    domain_bounds: impl Fn(usize) -> (f64, f64),
+) -> BoundRows {
+    let mut found: std::collections::BTreeMap<usize, (f64, f64, Vec<usize>)> = Default::default();
+    let mut r = 0;
+    for &(dom, dim) in cons {
+        for g in &rows[r..r + dim] {
+            if let Some((k, lower, upper)) = single_variable_bound(dom, g) {
+                let entry = found.entry(k).or_insert_with(|| {
+                    let (l, u) = domain_bounds(k);
+                    (l, u, Vec::new())
+                });
+                entry.0 = entry.0.max(lower);
+                entry.1 = entry.1.min(upper);
+                entry.2.push(r);
+            }
+            r += 1;
+        }
+    }
+    let mut out = BoundRows {
+        bounds: Default::default(),
+        absorbed: Default::default(),
+    };
+    for (k, (lower, upper, from)) in found {
+        if lower <= upper {
+            out.bounds.insert(k, (lower, upper));
+            out.absorbed.extend(from);
+        }
+    }
+    out
+}
+
+/// The bounds `[lower, upper]` on variable `k` that row `g` in `dom` states
+/// when `g = a x_k + b` with `a = ±1`.
+fn single_variable_bound(dom: Domain, g: &LinExpr) -> Option<(usize, f64, f64)> {
+    let terms = g.merged_terms();
+    // a coefficient of one keeps the row's violation the bound's
+    let [(v, a)] = terms.as_slice() else {
+        return None;
+    };
+    if a.abs() != 1.0 {
+        return None;
+    }
+    let at = -g.constant() / a;
+    let (nonneg, nonpos) = match dom {
+        Domain::NonNeg => (true, false),
+        Domain::NonPos => (false, true),
+        Domain::Zero => (true, true),
+        _ => return None,
+    };
+    // a x + b >= 0 is x >= at for a > 0 and x <= at for a < 0
+    let (mut lower, mut upper) = (f64::NEG_INFINITY, f64::INFINITY);
+    if nonneg {
+        if *a > 0.0 {
+            lower = at;
+        } else {
+            upper = at;
+        }
+    }
+    if nonpos {
+        if *a > 0.0 {
+            upper = upper.min(at);
+        } else {
+            lower = lower.max(at);
+        }
+    }
+    at.is_finite().then_some((v.index(), lower, upper))
 }
 
 /// The most variables or constraint rows a CBF file may declare: sizes are

@@ -107,6 +107,36 @@ pub struct SolveOptions {
     /// with [`Status::SolutionLimit`](crate::Status::SolutionLimit); an
     /// accepted start may count as the first (default: none).
     pub solution_limit: Option<u64>,
+    /// Asked before every branch-and-bound node with the number of nodes
+    /// processed so far; when it answers `false` the search stops as at its
+    /// node limit. [`Race`](crate::Race) stops its losers through it.
+    /// Backends without nodes ignore it; not serialised (default: none).
+    #[serde(skip)]
+    pub pace: Option<Pace>,
+}
+
+/// The callback of [`SolveOptions::pace`]: nodes processed so far in, whether
+/// to go on out.
+#[derive(Clone)]
+pub struct Pace(pub std::sync::Arc<dyn Fn(u64) -> bool + Send + Sync>);
+
+impl Pace {
+    /// Whether a search that has processed `nodes` nodes goes on.
+    pub fn go_on(&self, nodes: u64) -> bool {
+        (self.0)(nodes)
+    }
+}
+
+impl std::fmt::Debug for Pace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Pace(..)")
+    }
+}
+
+impl PartialEq for Pace {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
+    }
 }
 
 impl SolveOptions {
@@ -133,6 +163,7 @@ impl Default for SolveOptions {
             start: None,
             cutoff: None,
             solution_limit: None,
+            pace: None,
         }
     }
 }

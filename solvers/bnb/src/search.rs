@@ -567,6 +567,14 @@ impl<'a> Search<'a> {
         }
         if self
             .options
+            .pace
+            .as_ref()
+            .is_some_and(|p| !p.go_on(self.nodes))
+        {
+            return Some(Stop::Nodes);
+        }
+        if self
+            .options
             .solution_limit
             .is_some_and(|n| self.improvements >= n.max(1))
         {

@@ -152,7 +152,7 @@ fn main() -> ExitCode {
     }
     let scip_times = scip
         .as_ref()
-        .map(|(_, text)| summary::read_scip_table(text));
+        .map(|(_, text)| mixcone::benchmark::read_scip_table(text));
     if let Some((path, text)) = &scip {
         let version = text
             .lines()

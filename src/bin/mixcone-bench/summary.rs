@@ -4,9 +4,7 @@
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
-/// The shift of the shifted geometric mean, in seconds (as in Mittelmann's
-/// benchmarks and the SCIP papers: small times count for less).
-const SHIFT: f64 = 1.0;
+use mixcone::benchmark::{shifted_geomean, SHIFT};
 
 /// One solve: its instance, algorithm, whether it was proven, and its
 /// seconds (the time limit for a solve without proof).
@@ -15,28 +13,6 @@ pub struct Timing {
     pub algorithm: String,
     pub proven: bool,
     pub seconds: f64,
-}
-
-/// `exp(mean(ln(t + shift))) - shift`.
-fn shifted_geomean(times: &[f64]) -> f64 {
-    let logs: f64 = times.iter().map(|t| (t + SHIFT).ln()).sum();
-    (logs / times.len().max(1) as f64).exp() - SHIFT
-}
-
-/// SCIP's seconds per instance from the Markdown table that
-/// `benches/scip/cblib_scip.py` prints (instance, status, objective,
-/// bound, nodes, seconds); rows that do not parse are skipped.
-pub fn read_scip_table(text: &str) -> BTreeMap<String, (bool, f64)> {
-    text.lines()
-        .filter_map(|line| {
-            let cells: Vec<&str> = line.split('|').map(str::trim).collect();
-            if cells.len() < 8 || !cells[1].ends_with(".cbf") {
-                return None;
-            }
-            let seconds: f64 = cells[6].parse().ok()?;
-            Some((cells[1].to_string(), (cells[2] == "optimal", seconds)))
-        })
-        .collect()
 }
 
 /// The summary section: per algorithm (and SCIP), instances proven and the

@@ -93,6 +93,8 @@ enum BackendChoice {
     Oa,
     /// Single-tree outer approximation: one tree over warm LPs with tangent cuts.
     OaTree,
+    /// bnb and oa_tree raced on two threads; the proof in fewer nodes wins (deterministic).
+    Race,
     /// Clarabel (LP, SOCP).
     Clarabel,
     /// HiGHS (LP, MILP).
@@ -252,6 +254,7 @@ fn solve(
         BackendChoice::GoodLp => mixcone::backends::by_name("good_lp").expect("a shipped backend"),
         BackendChoice::Oa => mixcone::backends::outer_approximation(),
         BackendChoice::OaTree => mixcone::backends::single_tree_outer_approximation(),
+        BackendChoice::Race => mixcone::backends::race(),
     };
     model
         .solve_with_encoding(backend.as_ref(), options, encoding)

@@ -31,7 +31,7 @@ use nalgebra::{Matrix3, Rotation3, Unit, UnitQuaternion, Vector3};
 
 use crate::error::GraspError;
 use crate::hand::gripper::{Gripper, JointKind};
-use crate::ik::model::{answer_at, IkAnswer, IkOptions};
+use crate::ik::model::{answer_at, IkAnswer, IkOptions, MicpAlgorithm};
 use crate::ik::rows;
 use crate::object::contact::Contact;
 
@@ -372,13 +372,18 @@ impl DaiModel {
         crate::ik::model::encoded_binaries(&self.model, "Dai et al. IK model")
     }
 
-    /// Solves with `options`' algorithm: `Some` when feasible, `None` when
-    /// proven infeasible, an error without proof.
+    /// Solves with `options`' algorithm (`Auto`: outer approximation):
+    /// `Some` when feasible, `None` when proven infeasible, an error
+    /// without proof.
     pub fn solve(
         &self,
         options: &IkOptions,
     ) -> Result<Option<(Vec<f64>, ModelSolution)>, GraspError> {
-        crate::ik::model::solve_model(&self.model, options, false, None)
+        let mut options = options.clone();
+        if options.algorithm == MicpAlgorithm::Auto {
+            options.algorithm = MicpAlgorithm::Oa;
+        }
+        crate::ik::model::solve_model(&self.model, &options, false, None)
     }
 }
 

@@ -92,9 +92,13 @@ impl IkOptions {
 #[serde(rename_all = "snake_case")]
 pub enum MicpAlgorithm {
     /// For our formulation, branch-and-bound up to [`AUTO_BNB_MAX_CELLS`]
-    /// cells per axis and outer approximation over MILP masters beyond:
-    /// the faster of the two in `docs/results/ik-table2.md`. For Dai et
-    /// al.'s formulation, always outer approximation.
+    /// cells per axis (the fastest in `docs/results/ik-table2.md`) and the
+    /// race of branch-and-bound and the single tree beyond (median 3.8 s
+    /// at N = 8 against 9.3 s and 15.6 s for either alone,
+    /// `docs/results/ik-race.md`). The planner's checks take
+    /// branch-and-bound or outer approximation instead (its two threads of
+    /// checks keep both cores busy). For Dai et al.'s formulation, always
+    /// outer approximation.
     #[default]
     Auto,
     /// Branch-and-bound over Clarabel relaxations.
@@ -103,21 +107,37 @@ pub enum MicpAlgorithm {
     Oa,
     /// Single-tree outer approximation: one tree over warm HiGHS LPs.
     OaTree,
+    /// Branch-and-bound and the single tree raced on two threads
+    /// ([`mixcone::backends::race`]): the same answer on every run.
+    Race,
 }
 
 /// The largest grid for which [`MicpAlgorithm::Auto`] picks branch-and-bound.
 pub const AUTO_BNB_MAX_CELLS: usize = 4;
 
 impl MicpAlgorithm {
+    /// The backend that solves our formulation's model at `cells` cells per
+    /// axis (`Auto` resolved as [`MicpAlgorithm::Auto`] says).
+    ///
+    /// ```
+    /// use mixcone_grasp::MicpAlgorithm;
+    /// assert_eq!(MicpAlgorithm::Auto.backend_for(4).name(), "bnb");
+    /// assert_eq!(MicpAlgorithm::Auto.backend_for(8).name(), "race");
+    /// ```
+    pub fn backend_for(self, cells: usize) -> Box<dyn mixcone::Backend> {
+        self.backend(cells <= AUTO_BNB_MAX_CELLS)
+    }
+
     /// The backend. `small` says that `Auto` should take branch-and-bound
     /// (our model on a small grid).
     fn backend(self, small: bool) -> Box<dyn mixcone::Backend> {
         match self {
             MicpAlgorithm::Auto if small => mixcone::backends::branch_and_bound(),
-            MicpAlgorithm::Auto => mixcone::backends::outer_approximation(),
+            MicpAlgorithm::Auto => mixcone::backends::race(),
             MicpAlgorithm::Bnb => mixcone::backends::branch_and_bound(),
             MicpAlgorithm::Oa => mixcone::backends::outer_approximation(),
             MicpAlgorithm::OaTree => mixcone::backends::single_tree_outer_approximation(),
+            MicpAlgorithm::Race => mixcone::backends::race(),
         }
     }
 }

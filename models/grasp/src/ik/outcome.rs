@@ -130,6 +130,9 @@ pub struct IkOutcome {
     pub seconds: f64,
     /// Of which in MICP solves.
     pub micp_seconds: f64,
+    /// Of which in the first MICP solve, before any collision row: the
+    /// rest of `seconds` after the local solve is the collision loop's.
+    pub first_micp_seconds: f64,
     /// The bodies that collided in the last MICP answer, when the check
     /// ends without a configuration (`f1_proximal / f2_proximal`, or a link
     /// and `object part K`); empty otherwise.
@@ -147,6 +150,7 @@ impl IkOutcome {
             binaries: 0,
             seconds: 0.0,
             micp_seconds: 0.0,
+            first_micp_seconds: 0.0,
             colliding: Vec::new(),
         }
     }

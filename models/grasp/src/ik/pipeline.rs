@@ -192,7 +192,11 @@ fn collision_loop(
         }
         let micp_clock = Instant::now();
         let solved = ik.solve_from(&micp_options, last.as_deref());
-        outcome.micp_seconds += micp_clock.elapsed().as_secs_f64();
+        let micp_seconds = micp_clock.elapsed().as_secs_f64();
+        outcome.micp_seconds += micp_seconds;
+        if outcome.micp_solves == 1 {
+            outcome.first_micp_seconds = micp_seconds;
+        }
         let values = match solved {
             Ok(Some((values, _))) => values,
             Ok(None) => {

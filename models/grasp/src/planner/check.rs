@@ -130,11 +130,17 @@ impl Search<'_> {
         // (PlanOptions::internal_collisions, refute_node_limit)
         request.refute_only = !leaf && !self.internal_collisions;
         let limited = request.refute_only && self.refute_node_limit.is_some();
-        if request.ik.algorithm == MicpAlgorithm::Auto && (leaf || limited) {
-            // point targets are mostly infeasible in a plan, and
-            // branch-and-bound proves that faster; its node limit is
-            // deterministic (see PlanOptions::algorithm)
-            request.ik.algorithm = MicpAlgorithm::Bnb;
+        if request.ik.algorithm == MicpAlgorithm::Auto {
+            request.ik.algorithm = if leaf || limited || request.ik.cells <= AUTO_BNB_MAX_CELLS {
+                // point targets are mostly infeasible in a plan, and
+                // branch-and-bound proves that faster; its node limit is
+                // deterministic (see PlanOptions::algorithm)
+                MicpAlgorithm::Bnb
+            } else {
+                // not the race of `ik`: its two threads would compete with
+                // the plan's own two threads of checks
+                MicpAlgorithm::Oa
+            };
         }
         if tuple.is_some_and(|t| !self.leaf_local || self.local_failed.contains(t)) {
             // the seed ran this local solve already, or found the local

@@ -13,7 +13,8 @@ const RETRIES: u8 = 3;
 impl Search<'_> {
     /// The relaxation of the node box `[lower, upper]`, and whether its
     /// point lies in the cones: the conic relaxation's answer (always), or
-    /// the outer approximation's after its separation rounds.
+    /// the outer approximation's after its separation rounds (the conic
+    /// relaxation's where the linear program is unbounded).
     pub(super) fn node_relaxation(
         &mut self,
         lower: &[f64],
@@ -26,6 +27,11 @@ impl Search<'_> {
         };
         let s = outer.solve_within(lower, upper, at_root, &options)?;
         self.iterations += s.solution.iterations;
+        if s.solution.status == Status::Unbounded {
+            // the cuts do not bound the linear program yet, which proves
+            // nothing of the cones: the node's conic relaxation answers
+            return Ok((self.relaxation_solve(lower, upper)?, true));
+        }
         Ok((s.solution, s.in_cones))
     }
 

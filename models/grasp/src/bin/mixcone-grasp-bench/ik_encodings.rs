@@ -1,5 +1,5 @@
 //! `ik-encodings`: the IK MICP under each SOS2 encoding (and native SOS
-//! branching), solved by both of our algorithms, with every binary
+//! branching), solved by each of our algorithms, with every binary
 //! encoding's model written as CBF for SCIP.
 
 use std::fmt::Write as _;
@@ -8,7 +8,7 @@ use std::time::Instant;
 use mixcone::{EncodingOptions, SosEncoding};
 use mixcone_grasp::{Gripper, IkModel, IkOptions, MicpAlgorithm};
 
-use crate::{median, targets, write_table};
+use crate::{join, median, targets, write_table};
 
 /// The settings of one run of the table.
 pub(crate) struct EncodingBench<'a> {
@@ -17,6 +17,7 @@ pub(crate) struct EncodingBench<'a> {
     pub time_limit: f64,
     pub gripper: &'a str,
     pub encodings: &'a [String],
+    pub algorithms: &'a [String],
     pub export: Option<&'a str>,
     pub out: &'a str,
 }
@@ -48,6 +49,22 @@ impl Tally {
     }
 }
 
+/// The algorithms by their `--backend` names, each with its name in the table.
+fn parse_algorithms(names: &[String]) -> Result<Vec<(&'static str, MicpAlgorithm)>, String> {
+    names
+        .iter()
+        .map(|n| match n.as_str() {
+            "oa" => Ok(("outer approximation", MicpAlgorithm::Oa)),
+            "bnb" => Ok(("branch-and-bound", MicpAlgorithm::Bnb)),
+            "oa_tree" => Ok(("single-tree outer approximation", MicpAlgorithm::OaTree)),
+            "race" => Ok(("race of bnb and oa_tree", MicpAlgorithm::Race)),
+            other => Err(format!(
+                "unknown algorithm {other} (known: oa, bnb, oa_tree, race)"
+            )),
+        })
+        .collect()
+}
+
 fn parse_encodings(names: &[String]) -> Result<Vec<SosEncoding>, String> {
     names
         .iter()
@@ -58,12 +75,16 @@ fn parse_encodings(names: &[String]) -> Result<Vec<SosEncoding>, String> {
         .collect()
 }
 
-/// Writes `model` under `encoding` as CBF into `dir`, for SCIP.
+/// Writes `model` under `encoding` as CBF into `dir`, for SCIP, and the
+/// model itself (its grids and SOS sets unencoded) as JSON, for `mixcone solve`.
 fn export(model: &IkModel, encoding: SosEncoding, n: usize, dir: &str) -> Result<(), String> {
-    if encoding == SosEncoding::Native {
-        return Ok(()); // CBF holds no SOS sets
-    }
     std::fs::create_dir_all(dir).map_err(|e| format!("{dir}: {e}"))?;
+    if encoding == SosEncoding::Native {
+        // CBF holds no SOS sets; the JSON keeps them
+        let path = format!("{dir}/ik-n{n}.json");
+        return mixcone::io::write_model(&model.model, &path, &EncodingOptions::default())
+            .map_err(|e| e.to_string());
+    }
     let path = format!("{dir}/ik-n{n}-{}.cbf", encoding.name());
     let options = EncodingOptions {
         sos: encoding,
@@ -75,26 +96,26 @@ fn export(model: &IkModel, encoding: SosEncoding, n: usize, dir: &str) -> Result
 pub(crate) fn ik_encodings(bench: &EncodingBench<'_>) -> Result<(), String> {
     let g = Gripper::named_or_file(bench.gripper).map_err(|e| e.to_string())?;
     let encodings = parse_encodings(bench.encodings)?;
-    let algorithms = [
-        ("outer approximation", MicpAlgorithm::Oa),
-        ("branch-and-bound", MicpAlgorithm::Bnb),
-    ];
+    let algorithms = parse_algorithms(bench.algorithms)?;
     let mut table = String::new();
     writeln!(table, "# The IK MICP under each SOS2 encoding\n").unwrap();
     writeln!(
         table,
-        "Written by `mixcone-grasp-bench ik-encodings --trials {} --cells {} --time-limit {} --gripper {} --encodings {}` \
+        "Written by `mixcone-grasp-bench ik-encodings --trials {} --cells {} --time-limit {} --gripper {} --encodings {} --algorithms {}{} --out {}` \
          (release build) on {}. Each trial: the fingertips of a random collision-free configuration of the {} gripper \
          under a random object pose as targets (the targets of `ik-table2`), eps = 0.05, one MICP solve of Liu et al.'s \
          formulation (no local solve, no collision rows), the same model under every encoding. `integers` counts the \
          binaries and general integers the encoding adds to the model. A solve stopped by the time limit counts at the \
          limit, so a median or mean with stopped solves is a lower bound. The models of the first trial are written as \
-         CBF{} for SCIP (`scip -c \"read FILE optimize quit\"`); this machine has no SCIP.\n",
+         CBF{} for SCIP (`python3 benches/scip/cblib_scip.py FOLDER`).\n",
         bench.trials,
         join(bench.cells),
         bench.time_limit,
         bench.gripper,
         bench.encodings.join(","),
+        bench.algorithms.join(","),
+        bench.export.map(|d| format!(" --export {d}")).unwrap_or_default(),
+        bench.out,
         mixcone::machine::describe(),
         g.name,
         bench.export.map(|d| format!(" to `{d}`")).unwrap_or_default(),
@@ -199,7 +220,7 @@ pub(crate) fn ik_encodings(bench: &EncodingBench<'_>) -> Result<(), String> {
     write_table(bench.out, &table)
 }
 
-/// Whether one encoding wins clearly (fastest for both algorithms at every
+/// Whether one encoding wins clearly (fastest for every algorithm at every
 /// N where a solve finished), and what the IK's default is.
 fn verdict(winners: &[Vec<SosEncoding>]) -> String {
     let default = IkOptions::default().encoding;
@@ -207,26 +228,18 @@ fn verdict(winners: &[Vec<SosEncoding>]) -> String {
     let clear = first.filter(|&e| winners.iter().flatten().all(|&w| w == e));
     match clear {
         Some(e) if e == default || (default == SosEncoding::Auto && e == SosEncoding::Logarithmic) => format!(
-            "`{}` is fastest for both algorithms at every N where a solve finished, and is the IK's default (`IkOptions::encoding` = `{}`).",
+            "`{}` is fastest for every algorithm at every N where a solve finished, and is the IK's default (`IkOptions::encoding` = `{}`).",
             e.name(),
             default.name()
         ),
         Some(e) => format!(
-            "`{}` is fastest for both algorithms at every N where a solve finished, but the IK's default is `{}`.",
+            "`{}` is fastest for every algorithm at every N where a solve finished, but the IK's default is `{}`.",
             e.name(),
             default.name()
         ),
         None => format!(
-            "No encoding is fastest for both algorithms at every N where a solve finished, so none wins clearly and the IK's default stays `{}` (the logarithmic encoding).",
+            "No encoding is fastest for every algorithm at every N where a solve finished, so none wins clearly and the IK's default stays `{}` (the logarithmic encoding).",
             default.name()
         ),
     }
-}
-
-fn join(values: &[usize]) -> String {
-    values
-        .iter()
-        .map(|v| v.to_string())
-        .collect::<Vec<_>>()
-        .join(",")
 }

@@ -7,6 +7,7 @@
 //! mixcone-grasp-bench scale  [--points 100 --cells 8 --time-limit 600] [--object duck_vhacd.obj] [--factors 1,2,4,8]
 //! mixcone-grasp-bench anneal [--points 100 --cells 8 --time-limit 600] [--objects a.obj,...] [--grippers ...] [--factor 10] [--iterations 45000]
 //! mixcone-grasp-bench ik-encodings [--trials 3] [--cells 4,8,16] [--time-limit 30] [--encodings log,linear,...] [--export DIR]
+//! mixcone-grasp-bench ik-end-to-end [--trials 10] [--cells 2,4,8] [--time-limit 60] [--algorithm auto] [--scip FILE]
 //! ```
 //! `ik-table2` is Table II of Liu et al.: random IK trials with the
 //! 3-finger gripper (targets by forward kinematics of a random collision-free
@@ -16,6 +17,7 @@
 
 mod anneal_table;
 mod ik_encodings;
+mod ik_end_to_end;
 
 use std::fmt::Write as _;
 use std::process::ExitCode;
@@ -72,14 +74,14 @@ enum Command {
         #[arg(long, default_value = "three-finger")]
         gripper: String,
         /// Which formulation-and-algorithm pairs run, comma-separated:
-        /// ours-oa, ours-oa_tree, ours-bnb, dai.
+        /// ours-oa, ours-oa_tree, ours-bnb, ours-race, dai.
         #[arg(long, default_value = "ours-oa,ours-bnb,dai", value_delimiter = ',')]
         variants: Vec<String>,
         /// Where the table goes.
         #[arg(long, default_value = "docs/results/ik-table2.md")]
         out: String,
     },
-    /// The IK MICP under each SOS2 encoding and native branching, both algorithms; models exported as CBF.
+    /// The IK MICP under each SOS2 encoding and native branching, by each algorithm; models exported as CBF.
     IkEncodings {
         /// Trials per N.
         #[arg(long, default_value_t = 3)]
@@ -100,11 +102,41 @@ enum Command {
             value_delimiter = ','
         )]
         encodings: Vec<String>,
+        /// The algorithms, comma-separated (`--backend` names: oa, bnb, oa_tree).
+        #[arg(long, default_value = "oa,bnb", value_delimiter = ',')]
+        algorithms: Vec<String>,
         /// Where the first trial's models go as CBF, for SCIP.
         #[arg(long, default_value = "target/ik-encodings")]
         export: String,
         /// Where the table goes.
         #[arg(long, default_value = "docs/results/ik-encodings.md")]
+        out: String,
+    },
+    /// The IK end to end (MICP and collision loop) beside the MICP alone, in process, from its CBF file and by SCIP.
+    IkEndToEnd {
+        /// Trials per N.
+        #[arg(long, default_value_t = 10)]
+        trials: usize,
+        /// The grid sizes N, comma-separated.
+        #[arg(long, default_value = "2,4,8", value_delimiter = ',')]
+        cells: Vec<usize>,
+        /// Seconds per solve and for each end-to-end run; a run stopped by it counts at the limit.
+        #[arg(long, default_value_t = 60.0)]
+        time_limit: f64,
+        /// The gripper.
+        #[arg(long, default_value = "three-finger")]
+        gripper: String,
+        /// The IK's algorithm (`--backend` of `mixcone-grasp ik`: auto, bnb, oa, oa_tree, race).
+        #[arg(long, default_value = "auto")]
+        algorithm: String,
+        /// Where the models go as CBF (for SCIP).
+        #[arg(long, default_value = "target/ik-end-to-end")]
+        export: String,
+        /// SCIP's table on the exported files (`benches/scip/cblib_scip.py EXPORT`).
+        #[arg(long)]
+        scip: Option<String>,
+        /// Where the table goes.
+        #[arg(long, default_value = "docs/results/ik-end-to-end.md")]
         out: String,
     },
     /// Table III: the planner on every object (scaled to the gripper) with each gripper.
@@ -374,6 +406,31 @@ fn figure_stem(out: &str, suffix: &str) -> std::path::PathBuf {
 
 const PLAN_HEADER: &str = "status | Q1 (certified) | gap | Q1 (search) | nodes | MICP solves | unresolved | unverified | MICP s | total s | share in MICP |";
 
+/// Comma-separated values, as the command lines print them.
+fn join(values: &[usize]) -> String {
+    values
+        .iter()
+        .map(|v| v.to_string())
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// An IK algorithm by its `mixcone-grasp ik --backend` name.
+fn micp_algorithm(name: &str) -> Result<MicpAlgorithm, String> {
+    Ok(match name {
+        "auto" => MicpAlgorithm::Auto,
+        "bnb" => MicpAlgorithm::Bnb,
+        "oa" => MicpAlgorithm::Oa,
+        "oa_tree" => MicpAlgorithm::OaTree,
+        "race" => MicpAlgorithm::Race,
+        other => {
+            return Err(format!(
+                "unknown algorithm {other} (known: auto, bnb, oa, oa_tree, race)"
+            ))
+        }
+    })
+}
+
 fn write_table(out: &str, table: &str) -> Result<(), String> {
     if let Some(dir) = std::path::Path::new(out).parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -494,7 +551,13 @@ struct Variant {
     algorithm: MicpAlgorithm,
 }
 
-const VARIANTS: [Variant; 4] = [
+const VARIANTS: [Variant; 5] = [
+    Variant {
+        key: "ours-race",
+        name: "ours, race of branch-and-bound and the single tree",
+        dai: false,
+        algorithm: MicpAlgorithm::Race,
+    },
     Variant {
         key: "ours-oa_tree",
         name: "ours, single-tree outer approximation",
@@ -602,7 +665,7 @@ fn ik_table2(
         .find(|k| VARIANTS.iter().all(|v| v.key != k.as_str()))
     {
         return Err(format!(
-            "unknown variant {k} (known: ours-oa, ours-oa_tree, ours-bnb, dai)"
+            "unknown variant {k} (known: ours-oa, ours-oa_tree, ours-bnb, ours-race, dai)"
         ));
     }
     let variants: Vec<Variant> = VARIANTS
@@ -692,6 +755,7 @@ fn main() -> ExitCode {
             time_limit,
             gripper,
             encodings,
+            algorithms,
             export,
             out,
         } => ik_encodings::ik_encodings(&ik_encodings::EncodingBench {
@@ -700,8 +764,31 @@ fn main() -> ExitCode {
             time_limit,
             gripper: &gripper,
             encodings: &encodings,
+            algorithms: &algorithms,
             export: Some(&export),
             out: &out,
+        }),
+        Command::IkEndToEnd {
+            trials,
+            cells,
+            time_limit,
+            gripper,
+            algorithm,
+            export,
+            scip,
+            out,
+        } => micp_algorithm(&algorithm).and_then(|a| {
+            ik_end_to_end::ik_end_to_end(&ik_end_to_end::EndToEndBench {
+                trials,
+                cells: &cells,
+                time_limit,
+                gripper: &gripper,
+                algorithm: a,
+                algorithm_name: &algorithm,
+                export: &export,
+                scip: scip.as_deref(),
+                out: &out,
+            })
         }),
         Command::Table3 { plan, set, out } => table3(&plan, &set, &out),
         Command::Scale {

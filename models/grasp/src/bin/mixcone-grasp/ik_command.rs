@@ -93,23 +93,32 @@ pub fn ik(args: &IkArgs) -> Result<(String, IkStatus), GraspError> {
         }
     };
     let mut colliding: Vec<String> = Vec::new();
-    // (answer, exact, local_hit, micp_solves, collisions_added, binaries, unresolved)
-    let (answer, exact, local_hit, solves, collisions, binaries, unresolved) = if args.dai {
+    let run = if args.dai {
         let d = DaiModel::build(&g, &targets, &options)?;
         export(&d.model)?;
         let binaries = d.binaries()?;
-        match d.solve(&options) {
-            Ok(None) => (None, false, false, 1, 0, binaries, None),
+        let micp_clock = std::time::Instant::now();
+        let solved = d.solve(&options);
+        let micp_seconds = micp_clock.elapsed().as_secs_f64();
+        let mut run = IkRun {
+            micp_solves: 1,
+            binaries,
+            micp_seconds,
+            first_micp_seconds: micp_seconds,
+            ..IkRun::default()
+        };
+        match solved {
+            Ok(None) => {}
             Ok(Some((values, _))) => {
                 let a = d.reconstruct(&g, &targets, &values)?;
                 let (a, exact) = polish(&g, &targets, object.as_ref(), a, args.eps)?;
-                (Some(a), exact, false, 1, 0, binaries, None)
+                run.answer = Some(a);
+                run.exact = exact;
             }
-            Err(e) if e.is_unproven_solve() => {
-                (None, false, false, 1, 0, binaries, Some(e.to_string()))
-            }
+            Err(e) if e.is_unproven_solve() => run.unresolved = Some(e.to_string()),
             Err(e) => return Err(e),
         }
+        run
     } else {
         let model = IkModel::build(&g, &targets, &options)?;
         export(&model.model)?;
@@ -126,21 +135,33 @@ pub fn ik(args: &IkArgs) -> Result<(String, IkStatus), GraspError> {
         };
         let o = solve_grasp_ik(&g, object.as_ref(), &targets, &request)?;
         colliding.clone_from(&o.colliding);
-        let binaries = if o.micp_solves > 0 {
-            o.binaries
-        } else {
-            binaries
-        };
-        (
-            o.answer().cloned(),
-            o.exact(),
-            o.local_hit(),
-            o.micp_solves,
-            o.collisions_added,
-            binaries,
-            o.unresolved().map(|why| why.to_string()),
-        )
+        IkRun {
+            answer: o.answer().cloned(),
+            exact: o.exact(),
+            local_hit: o.local_hit(),
+            micp_solves: o.micp_solves,
+            collisions_added: o.collisions_added,
+            binaries: if o.micp_solves > 0 {
+                o.binaries
+            } else {
+                binaries
+            },
+            unresolved: o.unresolved().map(|why| why.to_string()),
+            micp_seconds: o.micp_seconds,
+            first_micp_seconds: o.first_micp_seconds,
+        }
     };
+    let IkRun {
+        answer,
+        exact,
+        local_hit,
+        micp_solves: solves,
+        collisions_added: collisions,
+        binaries,
+        unresolved,
+        micp_seconds,
+        first_micp_seconds,
+    } = run;
     let status = match (&answer, &unresolved) {
         (Some(_), _) => IkStatus::Feasible,
         (None, None) => IkStatus::Infeasible,
@@ -171,6 +192,8 @@ pub fn ik(args: &IkArgs) -> Result<(String, IkStatus), GraspError> {
         "exact": exact,
         "local_hit": local_hit,
         "micp_solves": solves,
+        "micp_seconds": micp_seconds,
+        "first_micp_seconds": first_micp_seconds,
         "formulation": if args.dai { "dai" } else { "ours" },
         "gripper": g.name,
     });
@@ -180,6 +203,22 @@ pub fn ik(args: &IkArgs) -> Result<(String, IkStatus), GraspError> {
         summary(&v, answer.as_ref(), unresolved.as_deref())
     };
     Ok((text, status))
+}
+
+/// What one `ik` run found and did.
+#[derive(Default)]
+struct IkRun {
+    answer: Option<IkAnswer>,
+    exact: bool,
+    local_hit: bool,
+    micp_solves: usize,
+    collisions_added: usize,
+    binaries: usize,
+    unresolved: Option<String>,
+    /// Seconds in MICP solves, and in the first of them (before any
+    /// collision row).
+    micp_seconds: f64,
+    first_micp_seconds: f64,
 }
 
 /// The local solve from a relaxed answer: the exact configuration when it converges.

@@ -448,7 +448,7 @@ enum Formulation {
 /// Which mixed-integer conic algorithm solves it.
 #[derive(Clone, Copy, ValueEnum)]
 enum MicpBackend {
-    /// Branch-and-bound on small grids, outer approximation beyond.
+    /// Branch-and-bound on small grids, the race of branch-and-bound and the single tree beyond.
     Auto,
     /// Branch-and-bound over Clarabel relaxations.
     Bnb,
@@ -457,6 +457,8 @@ enum MicpBackend {
     /// Single-tree outer approximation over warm HiGHS LPs.
     #[value(name = "oa_tree")]
     OaTree,
+    /// Branch-and-bound and the single tree raced on two threads (deterministic).
+    Race,
 }
 
 fn algorithm(b: MicpBackend) -> mixcone_grasp::MicpAlgorithm {
@@ -465,6 +467,7 @@ fn algorithm(b: MicpBackend) -> mixcone_grasp::MicpAlgorithm {
         MicpBackend::Bnb => mixcone_grasp::MicpAlgorithm::Bnb,
         MicpBackend::Oa => mixcone_grasp::MicpAlgorithm::Oa,
         MicpBackend::OaTree => mixcone_grasp::MicpAlgorithm::OaTree,
+        MicpBackend::Race => mixcone_grasp::MicpAlgorithm::Race,
     }
 }
 

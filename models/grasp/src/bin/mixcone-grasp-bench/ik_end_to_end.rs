@@ -1,0 +1,263 @@
+//! `ik-end-to-end`: the IK as `mixcone-grasp ik --no-local` runs it (the
+//! MICP, then the lazy collision loop), beside the same MICP alone, in
+//! process and from its exported CBF file, and SCIP's time on that file.
+
+use std::fmt::Write as _;
+use std::time::Instant;
+
+use mixcone::{EncodingOptions, SolveOptions, Status};
+use mixcone_grasp::{solve_grasp_ik, Gripper, IkModel, IkOptions, IkRequest, MicpAlgorithm};
+
+use crate::{median, targets, write_table};
+
+/// The settings of one run of the table.
+pub(crate) struct EndToEndBench<'a> {
+    pub trials: usize,
+    pub cells: &'a [usize],
+    pub time_limit: f64,
+    pub gripper: &'a str,
+    pub algorithm: MicpAlgorithm,
+    pub algorithm_name: &'a str,
+    pub export: &'a str,
+    pub scip: Option<&'a str>,
+    pub out: &'a str,
+}
+
+/// One trial's seconds; a solve stopped by the limit counts at the limit
+/// and is marked.
+struct Trial {
+    file: String,
+    micp: Timed,
+    file_auto: Timed,
+    file_same: Timed,
+    end_to_end: Timed,
+    first_micp: f64,
+    micp_solves: usize,
+    collisions: usize,
+    verdict: &'static str,
+}
+
+#[derive(Clone, Copy)]
+struct Timed {
+    seconds: f64,
+    proven: bool,
+}
+
+impl Timed {
+    fn cell(self) -> String {
+        let mark = if self.proven { "" } else { ">= " };
+        format!("{mark}{:.3}", self.seconds)
+    }
+}
+
+/// Solves `file` (the exported model) with `backend` as `mixcone solve` does.
+fn solve_file(
+    file: &str,
+    backend: &dyn mixcone::Backend,
+    time_limit: f64,
+) -> Result<Timed, String> {
+    let model = mixcone::io::read_model(file).map_err(|e| e.to_string())?;
+    let options = SolveOptions {
+        time_limit: Some(time_limit),
+        ..SolveOptions::default()
+    };
+    let clock = Instant::now();
+    let s = model
+        .solve_with(backend, &options)
+        .map_err(|e| e.to_string())?;
+    Ok(Timed {
+        seconds: clock.elapsed().as_secs_f64().min(time_limit),
+        proven: matches!(s.status, Status::Optimal | Status::Infeasible),
+    })
+}
+
+fn run_trial(
+    bench: &EndToEndBench<'_>,
+    g: &Gripper,
+    n: usize,
+    trial: usize,
+) -> Result<Trial, String> {
+    let ts = targets(g, 1000 * n as u64 + trial as u64)
+        .ok_or("no collision-free configuration found")?;
+    let options = IkOptions {
+        cells: n,
+        algorithm: bench.algorithm,
+        time_limit: Some(bench.time_limit),
+        ..Default::default()
+    };
+    // the MICP alone, in process (its build included, as in ik-table2)
+    let clock = Instant::now();
+    let model = IkModel::build(g, &ts, &options).map_err(|e| e.to_string())?;
+    let alone = model.solve_from(&options, None);
+    let micp = Timed {
+        seconds: clock.elapsed().as_secs_f64().min(bench.time_limit),
+        proven: alone.is_ok(),
+    };
+    // the exported file, by `mixcone solve`'s default and by the same algorithm
+    std::fs::create_dir_all(bench.export).map_err(|e| format!("{}: {e}", bench.export))?;
+    let file = format!("{}/ik-n{n}-t{trial}.cbf", bench.export);
+    mixcone::io::write_model(&model.model, &file, &EncodingOptions::default())
+        .map_err(|e| e.to_string())?;
+    let auto = mixcone::Registry::default();
+    let file_auto = {
+        let model = mixcone::io::read_model(&file).map_err(|e| e.to_string())?;
+        let options = SolveOptions {
+            time_limit: Some(bench.time_limit),
+            ..SolveOptions::default()
+        };
+        let clock = Instant::now();
+        let s = model.solve_in(&auto, &options).map_err(|e| e.to_string())?;
+        Timed {
+            seconds: clock.elapsed().as_secs_f64().min(bench.time_limit),
+            proven: matches!(s.status, Status::Optimal | Status::Infeasible),
+        }
+    };
+    let file_same = solve_file(
+        &file,
+        bench.algorithm.backend_for(n).as_ref(),
+        bench.time_limit,
+    )?;
+    // end to end: the MICP and the collision loop between the fingers
+    let request = IkRequest {
+        ik: options.clone(),
+        local: None,
+        time_budget: Some(bench.time_limit),
+        ..Default::default()
+    };
+    let clock = Instant::now();
+    let outcome = solve_grasp_ik(g, None, &ts, &request).map_err(|e| e.to_string())?;
+    let verdict = match outcome.feasible() {
+        Some(true) => "feasible",
+        Some(false) => "infeasible",
+        None => "limit",
+    };
+    Ok(Trial {
+        file: format!("ik-n{n}-t{trial}.cbf"),
+        micp,
+        file_auto,
+        file_same,
+        end_to_end: Timed {
+            seconds: clock.elapsed().as_secs_f64().min(bench.time_limit),
+            proven: outcome.feasible().is_some(),
+        },
+        first_micp: outcome.first_micp_seconds,
+        micp_solves: outcome.micp_solves,
+        collisions: outcome.collisions_added,
+        verdict,
+    })
+}
+
+pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
+    let g = Gripper::named_or_file(bench.gripper).map_err(|e| e.to_string())?;
+    let scip = match bench.scip {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+            Some(mixcone::benchmark::read_scip_table(&text))
+        }
+        None => None,
+    };
+    let mut table = String::new();
+    writeln!(
+        table,
+        "# The IK end to end: the MICP and its collision loop\n"
+    )
+    .unwrap();
+    writeln!(
+        table,
+        "Written by `mixcone-grasp-bench ik-end-to-end --trials {} --cells {} --time-limit {} --gripper {} --algorithm {} --export {}{}` \
+         (release build) on {}. Each trial: the fingertips of a random collision-free configuration of the {} gripper \
+         under a random object pose as targets (the targets of `ik-table2`), eps = 0.05, Liu et al.'s formulation.\n\n\
+         - *MICP*: the model built and solved once in process (no collision rows), as in `ik-table2`.\n\
+         - *file, auto* and *file, {}*: the model exported as CBF (logarithmic encoding), read back and solved \
+         as `mixcone solve FILE` does with `--backend auto` and with the IK's algorithm.\n\
+         - *end to end*: `solve_grasp_ik` without the local solve, as `mixcone-grasp ik --no-local`: the MICP, \
+         the exact collision queries between the fingers' links at its answer, the lazy rows of Eqs. 9-10 and the \
+         MICP again, each answer polished by the local solve. *loop* is its time after the first MICP solve, \
+         *solves* its MICP solves.\n\
+         - *SCIP*: SCIP 10 on the exported file, one thread (`python3 benches/scip/cblib_scip.py {} --time-limit {}`).\n\n\
+         `>=` marks a solve stopped by the time limit; medians with such solves are lower bounds.\n",
+        bench.trials,
+        crate::join(bench.cells),
+        bench.time_limit,
+        bench.gripper,
+        bench.algorithm_name,
+        bench.export,
+        bench.scip.map(|s| format!(" --scip {s}")).unwrap_or_default(),
+        mixcone::machine::describe(),
+        g.name,
+        bench.algorithm_name,
+        bench.export,
+        bench.time_limit,
+    )
+    .unwrap();
+    let mut summary = String::new();
+    writeln!(
+        summary,
+        "| N | MICP | file, auto | file, {} | end to end | loop | SCIP | end to end at the limit |",
+        bench.algorithm_name
+    )
+    .unwrap();
+    writeln!(summary, "|---|---|---|---|---|---|---|---|").unwrap();
+    let mut rows = String::new();
+    writeln!(rows, "| file | MICP | file, auto | file, {} | end to end | loop | solves | collision rows | verdict | SCIP |", bench.algorithm_name).unwrap();
+    writeln!(rows, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
+    for &n in bench.cells {
+        let mut trials = Vec::new();
+        for trial in 0..bench.trials {
+            let t = run_trial(bench, &g, n, trial)?;
+            eprintln!(
+                "N = {n}, trial {trial}: MICP {:.3} s, file {:.3} / {:.3} s, end to end {:.3} s ({} solves)",
+                t.micp.seconds, t.file_auto.seconds, t.file_same.seconds, t.end_to_end.seconds, t.micp_solves
+            );
+            trials.push(t);
+        }
+        let scip_of = |t: &Trial| scip.as_ref().and_then(|s| s.get(&t.file).copied());
+        for t in &trials {
+            let scip_cell = scip_of(t).map_or("-".to_string(), |(proven, s)| {
+                Timed { seconds: s, proven }.cell()
+            });
+            writeln!(
+                rows,
+                "| {} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {scip_cell} |",
+                t.file,
+                t.micp.cell(),
+                t.file_auto.cell(),
+                t.file_same.cell(),
+                t.end_to_end.cell(),
+                (t.end_to_end.seconds - t.first_micp).max(0.0),
+                t.micp_solves,
+                t.collisions,
+                t.verdict
+            )
+            .unwrap();
+        }
+        let med = |f: &dyn Fn(&Trial) -> f64| median(&trials.iter().map(f).collect::<Vec<_>>());
+        let scip_times: Vec<f64> = trials
+            .iter()
+            .filter_map(|t| scip_of(t).map(|s| s.1))
+            .collect();
+        let scip_median = if scip_times.len() == trials.len() && !trials.is_empty() {
+            format!("{:.3}", median(&scip_times))
+        } else {
+            "-".into()
+        };
+        writeln!(
+            summary,
+            "| {n} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {scip_median} | {} of {} |",
+            med(&|t| t.micp.seconds),
+            med(&|t| t.file_auto.seconds),
+            med(&|t| t.file_same.seconds),
+            med(&|t| t.end_to_end.seconds),
+            med(&|t| (t.end_to_end.seconds - t.first_micp).max(0.0)),
+            trials.iter().filter(|t| !t.end_to_end.proven).count(),
+            trials.len()
+        )
+        .unwrap();
+    }
+    writeln!(
+        table,
+        "Medians (seconds):\n\n{summary}\nPer trial (seconds):\n\n{rows}"
+    )
+    .unwrap();
+    write_table(bench.out, &table)
+}

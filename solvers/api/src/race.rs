@@ -1,0 +1,215 @@
+//! Racing: several backends solve the same form at once, one thread each,
+//! and the proof that took the least work wins.
+//!
+//! Work is counted in branch-and-bound nodes, each racer's weighted by
+//! [`Racer::node_work`], never in seconds, so the answer does not depend on
+//! the machine's timing: a racer is stopped (through
+//! [`SolveOptions::pace`]) only once another has proven its answer in no
+//! more work than the stopped one has already done, and of the proofs that
+//! finish, the one with the least work wins, ties to the racer listed
+//! first. The racer whose proof takes the least work is never stopped, so
+//! every run returns its answer. When no racer proves anything, the answer
+//! is the best incumbent any racer found with the best bound any proved.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+
+use crate::backend::{Backend, BackendError, Capabilities, Pace, SolveOptions};
+use crate::form::{Sense, StandardForm};
+use crate::solution::Solution;
+
+/// One racer: how to make its backend, and the work one of its nodes counts for.
+#[derive(Clone, Copy, Debug)]
+pub struct Racer {
+    /// Makes the racer's backend, inside the racer's own thread (backends
+    /// need not be `Send`).
+    pub make: fn() -> Box<dyn Backend>,
+    /// Work units one node of this racer counts for (at least 1): the ratio
+    /// of the racers' times per node, so that a slower node is not
+    /// outnumbered by a faster racer's cheaper ones.
+    pub node_work: u64,
+}
+
+/// A backend that races others (see the module documentation).
+///
+/// ```
+/// use mixcone_api::{Backend, Race, Racer};
+/// // a race needs at least one racer; here none can take anything
+/// let race = Race::new("race", Vec::new());
+/// assert_eq!(race.name(), "race");
+/// assert!(!race.capabilities().integer);
+/// ```
+pub struct Race {
+    name: String,
+    racers: Vec<Racer>,
+    capabilities: Capabilities,
+}
+
+impl Race {
+    /// A race of `racers`, in order of preference on ties. It takes what
+    /// every racer takes.
+    pub fn new(name: impl Into<String>, racers: Vec<Racer>) -> Race {
+        let capabilities = racers
+            .iter()
+            .map(|r| (r.make)().capabilities())
+            .reduce(|a, b| Capabilities {
+                integer: a.integer && b.integer,
+                soc: a.soc && b.soc,
+                rsoc: a.rsoc && b.rsoc,
+                sos: a.sos && b.sos,
+            })
+            .unwrap_or_default();
+        Race {
+            name: name.into(),
+            racers,
+            capabilities,
+        }
+    }
+}
+
+impl Backend for Race {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        self.capabilities
+    }
+
+    fn solve(&self, form: &StandardForm, options: &SolveOptions) -> Result<Solution, BackendError> {
+        self.ensure_supports(form)?;
+        if self.racers.is_empty() {
+            return Err(BackendError::Solver {
+                backend: self.name.clone(),
+                message: "a race needs at least one racer".into(),
+            });
+        }
+        let clock = Instant::now();
+        // the least work of a proof so far
+        let least = Arc::new(AtomicU64::new(u64::MAX));
+        let finished: Vec<Finish> = std::thread::scope(|scope| {
+            let runs: Vec<_> = self
+                .racers
+                .iter()
+                .enumerate()
+                .map(|(i, racer)| {
+                    let paced = racer_options(options, i, racer.node_work, &least);
+                    let least = Arc::clone(&least);
+                    let work = racer.node_work.max(1);
+                    scope.spawn(move || {
+                        let result = (racer.make)().solve(form, &paced);
+                        if let Ok(s) = &result {
+                            if s.status.is_definitive() {
+                                least.fetch_min(s.nodes.saturating_mul(work), Ordering::SeqCst);
+                            }
+                        }
+                        Finish { result, work }
+                    })
+                })
+                .collect();
+            runs.into_iter()
+                .map(|run| {
+                    run.join().unwrap_or_else(|_| Finish {
+                        result: Err(BackendError::Solver {
+                            backend: self.name.clone(),
+                            message: "a racer panicked".into(),
+                        }),
+                        work: 1,
+                    })
+                })
+                .collect()
+        });
+        let mut answer = winner(finished, form.sense)?;
+        answer.seconds = clock.elapsed().as_secs_f64();
+        Ok(answer)
+    }
+}
+
+/// A racer's result and the work one of its nodes counts for.
+struct Finish {
+    result: Result<Solution, BackendError>,
+    work: u64,
+}
+
+/// Racer `i`'s options: the race's own, with progress from the first racer
+/// only and a pace that stops it once a proof took no more work than it has
+/// done (and whenever the race's own pace says so).
+fn racer_options(
+    options: &SolveOptions,
+    i: usize,
+    node_work: u64,
+    least: &Arc<AtomicU64>,
+) -> SolveOptions {
+    let mut paced = options.clone();
+    paced.progress = options.progress && i == 0;
+    let outer = options.pace.clone();
+    let least = Arc::clone(least);
+    let work = node_work.max(1);
+    paced.pace = Some(Pace(Arc::new(move |nodes: u64| {
+        // having done `nodes` nodes, this racer's proof would take more work
+        // than `nodes * work`: it cannot beat a proof of at most that
+        nodes.saturating_mul(work) < least.load(Ordering::SeqCst)
+            && outer.as_ref().is_none_or(|p| p.go_on(nodes))
+    })));
+    paced
+}
+
+/// The proof with the least work (ties to the first racer); with no proof,
+/// the best incumbent with the best bound; with no result at all, the first
+/// error.
+fn winner(finished: Vec<Finish>, sense: Sense) -> Result<Solution, BackendError> {
+    let proof = finished
+        .iter()
+        .enumerate()
+        .filter_map(|(i, f)| match &f.result {
+            Ok(s) if s.status.is_definitive() => Some((s.nodes.saturating_mul(f.work), i)),
+            _ => None,
+        })
+        .min();
+    if let Some((_, i)) = proof {
+        return finished
+            .into_iter()
+            .nth(i)
+            .map(|f| f.result)
+            .expect("the index is one of the racers'");
+    }
+    let mut first_error = None;
+    let mut best: Option<Solution> = None;
+    let mut bound: Option<f64> = None;
+    let mut nodes = 0;
+    let better = |a: f64, b: f64| match sense {
+        Sense::Minimize => a < b,
+        Sense::Maximize => a > b,
+    };
+    for f in finished {
+        match f.result {
+            Err(e) => {
+                first_error.get_or_insert(e);
+            }
+            Ok(s) => {
+                nodes += s.nodes;
+                if let Some(b) = s.bound {
+                    // each racer's bound is valid, so the tightest one is
+                    bound = Some(bound.map_or(b, |c| if better(c, b) { b } else { c }));
+                }
+                let improves = match (&best, s.objective) {
+                    (None, _) => true,
+                    (Some(_), None) => false,
+                    (Some(c), Some(v)) => c.objective.is_none_or(|w| better(v, w)),
+                };
+                if improves {
+                    best = Some(s);
+                }
+            }
+        }
+    }
+    match best {
+        Some(mut s) => {
+            s.bound = bound;
+            s.nodes = nodes;
+            Ok(s)
+        }
+        None => Err(first_error.expect("a race has at least one racer")),
+    }
+}
