@@ -20,7 +20,8 @@ pub fn shifted_geomean(times: &[f64]) -> f64 {
 
 /// SCIP's result per CBF file from the Markdown table that
 /// `benches/scip/cblib_scip.py` prints (instance, status, objective,
-/// bound, nodes, seconds): whether it was proven optimal, and its seconds.
+/// bound, nodes, seconds): whether it ended with a proof (optimal or
+/// infeasible), and its seconds.
 /// Rows that do not parse are skipped.
 ///
 /// ```
@@ -37,7 +38,8 @@ pub fn read_scip_table(text: &str) -> BTreeMap<String, (bool, f64)> {
                 return None;
             }
             let seconds: f64 = cells[6].parse().ok()?;
-            Some((cells[1].to_string(), (cells[2] == "optimal", seconds)))
+            let proven = matches!(cells[2], "optimal" | "infeasible");
+            Some((cells[1].to_string(), (proven, seconds)))
         })
         .collect()
 }

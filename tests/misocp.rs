@@ -312,22 +312,30 @@ fn a_bounded_model_with_an_unbounded_outer_approximation_is_solved() {
     let y2 = m.continuous(f64::NEG_INFINITY, f64::INFINITY).unwrap();
     let y3 = m.continuous(f64::NEG_INFINITY, f64::INFINITY).unwrap();
     let t = m.continuous(0.0, f64::INFINITY).unwrap();
-    m.add(Constraint::soc(t, [y1.into(), y2.into(), y3.into()])).unwrap();
+    m.add(Constraint::soc(t, [y1.into(), y2.into(), y3.into()]))
+        .unwrap();
     m.minimize(1.45 * t - y2 - y3).unwrap();
     let optimum = (1.45f64 * 1.45 - 2.0).sqrt();
     // the single tree's linear programs from the initial cuts alone
     let mut cuts = mixcone_oa::TangentCuts::new(Box::new(mixcone_highs::HighsBackend::default()));
     cuts.root_rounds = 0;
-    let bare_tree = BranchAndBound::single_tree(Box::new(cuts), Box::new(ClarabelBackend::default()));
+    let bare_tree =
+        BranchAndBound::single_tree(Box::new(cuts), Box::new(ClarabelBackend::default()));
     let mut backends: Vec<(&str, Box<dyn mixcone::Backend>)> = ["bnb", "oa", "oa_tree", "race"]
         .into_iter()
         .map(|n| (n, mixcone::backends::by_name(n).unwrap()))
         .collect();
     backends.push(("oa_tree without root cuts", Box::new(bare_tree)));
     for (name, backend) in &backends {
-        let s = m.solve_with(backend.as_ref(), &SolveOptions::default()).unwrap();
+        let s = m
+            .solve_with(backend.as_ref(), &SolveOptions::default())
+            .unwrap();
         assert_eq!(s.status, Status::Optimal, "{name}");
         assert!(s.check.is_feasible(), "{name}: {:?}", s.check.violations);
-        assert!((s.objective.unwrap() - optimum).abs() <= 1e-6, "{name}: {:?}", s.values);
+        assert!(
+            (s.objective.unwrap() - optimum).abs() <= 1e-6,
+            "{name}: {:?}",
+            s.values
+        );
     }
 }

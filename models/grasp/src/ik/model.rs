@@ -93,9 +93,9 @@ impl IkOptions {
 pub enum MicpAlgorithm {
     /// For our formulation, branch-and-bound up to [`AUTO_BNB_MAX_CELLS`]
     /// cells per axis (the fastest in `docs/results/ik-table2.md`) and the
-    /// race of branch-and-bound and the single tree beyond (median 3.8 s
-    /// at N = 8 against 9.3 s and 15.6 s for either alone,
-    /// `docs/results/ik-race.md`). The planner's checks take
+    /// race of branch-and-bound and the single tree beyond (at N = 8 a
+    /// median of 6.1 s against 8.3 s, 8.8 s and 9.4 s for branch-and-bound,
+    /// the single tree and outer approximation alone). The planner's checks take
     /// branch-and-bound or outer approximation instead (its two threads of
     /// checks keep both cores busy). For Dai et al.'s formulation, always
     /// outer approximation.

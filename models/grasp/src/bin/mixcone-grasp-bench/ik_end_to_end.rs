@@ -168,8 +168,9 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
          (release build) on {}. Each trial: the fingertips of a random collision-free configuration of the {} gripper \
          under a random object pose as targets (the targets of `ik-table2`), eps = 0.05, Liu et al.'s formulation.\n\n\
          - *MICP*: the model built and solved once in process (no collision rows), as in `ik-table2`.\n\
-         - *file, auto* and *file, {}*: the model exported as CBF (logarithmic encoding), read back and solved \
-         as `mixcone solve FILE` does with `--backend auto` and with the IK's algorithm.\n\
+         - *file, mixcone solve* and *file, the IK's {}*: the model exported as CBF (logarithmic encoding), read \
+         back and solved as `mixcone solve FILE` does (its `auto`: the single tree for MISOCP) and by the IK's \
+         algorithm (its `auto`: branch-and-bound up to N = 4, the race beyond).\n\
          - *end to end*: `solve_grasp_ik` without the local solve, as `mixcone-grasp ik --no-local`: the MICP, \
          the exact collision queries between the fingers' links at its answer, the lazy rows of Eqs. 9-10 and the \
          MICP again, each answer polished by the local solve. *loop* is its time after the first MICP solve, \
@@ -193,13 +194,13 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
     let mut summary = String::new();
     writeln!(
         summary,
-        "| N | MICP | file, auto | file, {} | end to end | loop | SCIP | end to end at the limit |",
+        "| N | MICP | file, mixcone solve | file, the IK's {} | end to end | loop | SCIP | end to end at the limit |",
         bench.algorithm_name
     )
     .unwrap();
     writeln!(summary, "|---|---|---|---|---|---|---|---|").unwrap();
     let mut rows = String::new();
-    writeln!(rows, "| file | MICP | file, auto | file, {} | end to end | loop | solves | collision rows | verdict | SCIP |", bench.algorithm_name).unwrap();
+    writeln!(rows, "| file | MICP | file, mixcone solve | file, the IK's {} | end to end | loop | solves | collision rows | verdict | SCIP |", bench.algorithm_name).unwrap();
     writeln!(rows, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
     for &n in bench.cells {
         let mut trials = Vec::new();
