@@ -10,6 +10,7 @@
 //! first. The racer whose proof takes the least work is never stopped, so
 //! every run returns its answer. When no racer proves anything, the answer
 //! is the best incumbent any racer found with the best bound any proved.
+//! Progress lines, when asked for, come from the first racer.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
