@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release --bin mixcone-bench -- FOLDER [--time-limit S] [--out FILE]
 //! [--algorithms NAME,NAME] [--scip TABLE]` (default out:
-//! docs/results/cblib.md; default algorithms: all three). A summary follows
+//! docs/results/cblib.md; default algorithms: bnb, oa, oa_tree and race). A summary follows
 //! the table: shifted geometric means, and with `--scip` (the table that
 //! `benches/scip/cblib_scip.py` prints) SCIP's times beside ours.
 
@@ -17,7 +17,7 @@ use std::process::ExitCode;
 use mixcone::io::read_model;
 use mixcone::{Backend, SolveOptions};
 /// The MISOCP algorithms, in the configuration `mixcone solve --backend` uses.
-const ALGORITHMS: &[&str] = &["bnb", "oa", "oa_tree"];
+const ALGORITHMS: &[&str] = &["bnb", "oa", "oa_tree", "race"];
 
 /// The backends of `names`, or the name that is none.
 fn algorithms(names: &[String]) -> Result<Vec<Box<dyn Backend>>, String> {
