@@ -95,9 +95,9 @@ impl Backend for Race {
                 .iter()
                 .enumerate()
                 .map(|(i, racer)| {
-                    let paced = racer_options(options, i, racer.node_work, &least);
-                    let least = Arc::clone(&least);
                     let work = racer.node_work.max(1);
+                    let paced = racer_options(options, i, work, &least);
+                    let least = Arc::clone(&least);
                     scope.spawn(move || {
                         let result = (racer.make)().solve(form, &paced);
                         if let Ok(s) = &result {
@@ -135,18 +135,17 @@ struct Finish {
 
 /// Racer `i`'s options: the race's own, with progress from the first racer
 /// only and a pace that stops it once a proof took no more work than it has
-/// done (and whenever the race's own pace says so).
+/// done, counting `work` per node (and whenever the race's own pace says so).
 fn racer_options(
     options: &SolveOptions,
     i: usize,
-    node_work: u64,
+    work: u64,
     least: &Arc<AtomicU64>,
 ) -> SolveOptions {
     let mut paced = options.clone();
     paced.progress = options.progress && i == 0;
     let outer = options.pace.clone();
     let least = Arc::clone(least);
-    let work = node_work.max(1);
     paced.pace = Some(Pace(Arc::new(move |nodes: u64| {
         // having done `nodes` nodes, this racer's proof would take more work
         // than `nodes * work`: it cannot beat a proof of at most that

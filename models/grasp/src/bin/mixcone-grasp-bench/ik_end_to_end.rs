@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 use std::time::Instant;
 
-use mixcone::{EncodingOptions, SolveOptions, Status};
+use mixcone::{EncodingOptions, SolveOptions};
 use mixcone_grasp::{solve_grasp_ik, Gripper, IkModel, IkOptions, IkRequest, MicpAlgorithm};
 
 use crate::{median, targets, write_table};
@@ -50,11 +50,12 @@ impl Timed {
     }
 }
 
-/// Solves `file` (the exported model) with `backend` as `mixcone solve` does.
+/// Reads `file` (the exported model) back and times `solve` on it, as
+/// `mixcone solve` does.
 fn solve_file(
     file: &str,
-    backend: &dyn mixcone::Backend,
     time_limit: f64,
+    solve: impl Fn(&mixcone::Model, &SolveOptions) -> Result<mixcone::ModelSolution, String>,
 ) -> Result<Timed, String> {
     let model = mixcone::io::read_model(file).map_err(|e| e.to_string())?;
     let options = SolveOptions {
@@ -62,12 +63,10 @@ fn solve_file(
         ..SolveOptions::default()
     };
     let clock = Instant::now();
-    let s = model
-        .solve_with(backend, &options)
-        .map_err(|e| e.to_string())?;
+    let s = solve(&model, &options)?;
     Ok(Timed {
         seconds: clock.elapsed().as_secs_f64().min(time_limit),
-        proven: matches!(s.status, Status::Optimal | Status::Infeasible),
+        proven: s.status.is_definitive(),
     })
 }
 
@@ -99,24 +98,13 @@ fn run_trial(
     mixcone::io::write_model(&model.model, &file, &EncodingOptions::default())
         .map_err(|e| e.to_string())?;
     let auto = mixcone::Registry::default();
-    let file_auto = {
-        let model = mixcone::io::read_model(&file).map_err(|e| e.to_string())?;
-        let options = SolveOptions {
-            time_limit: Some(bench.time_limit),
-            ..SolveOptions::default()
-        };
-        let clock = Instant::now();
-        let s = model.solve_in(&auto, &options).map_err(|e| e.to_string())?;
-        Timed {
-            seconds: clock.elapsed().as_secs_f64().min(bench.time_limit),
-            proven: matches!(s.status, Status::Optimal | Status::Infeasible),
-        }
-    };
-    let file_same = solve_file(
-        &file,
-        bench.algorithm.backend_for(n).as_ref(),
-        bench.time_limit,
-    )?;
+    let file_auto = solve_file(&file, bench.time_limit, |m, o| {
+        m.solve_in(&auto, o).map_err(|e| e.to_string())
+    })?;
+    let same = bench.algorithm.backend_for(n);
+    let file_same = solve_file(&file, bench.time_limit, |m, o| {
+        m.solve_with(same.as_ref(), o).map_err(|e| e.to_string())
+    })?;
     // end to end: the MICP and the collision loop between the fingers
     let request = IkRequest {
         ik: options.clone(),
