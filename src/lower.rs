@@ -163,6 +163,7 @@ impl Model {
                 blocks: cones.blocks,
             },
             sos,
+            branch_priority: self.branch_priorities(),
         };
         Ok(Lowered {
             form,
@@ -170,6 +171,15 @@ impl Model {
             row_constraint: rows.origin,
             cone_constraint: cones.origin,
         })
+    }
+
+    /// The variables' branching priorities, or none when all are 0.
+    fn branch_priorities(&self) -> Vec<i32> {
+        if self.vars.iter().all(|d| d.priority == 0) {
+            Vec::new()
+        } else {
+            self.vars.iter().map(|d| d.priority).collect()
+        }
     }
 }
 

@@ -75,13 +75,15 @@ impl VarKind {
     }
 }
 
-/// The definition of a variable: kind, bounds and an optional name.
+/// The definition of a variable: kind, bounds, an optional name and a
+/// branching priority.
 ///
 /// ```
 /// use mixcone::{Model, VarDef};
 /// let mut m = Model::new();
-/// let n = m.add_var(VarDef::integer().bounds(0.0, 5.0).named("n")).unwrap();
+/// let n = m.add_var(VarDef::integer().bounds(0.0, 5.0).named("n").priority(1)).unwrap();
 /// assert_eq!(m.var_name(n), "n");
+/// assert_eq!(m.var_def(n).map(|d| d.priority), Some(1));
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct VarDef {
@@ -95,6 +97,16 @@ pub struct VarDef {
     pub upper: f64,
     /// Name, unique within the model; generated (`x<index>`) when absent.
     pub name: Option<String>,
+    /// Branching priority (default 0): among the fractional integers of a
+    /// relaxation, branch-and-bound branches on one of the highest
+    /// priority. Only a search order, never a constraint; backends without
+    /// priorities ignore it.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub priority: i32,
+}
+
+fn is_zero(p: &i32) -> bool {
+    *p == 0
 }
 
 impl VarDef {
@@ -105,6 +117,7 @@ impl VarDef {
             lower: f64::NEG_INFINITY,
             upper: f64::INFINITY,
             name: None,
+            priority: 0,
         }
     }
 
@@ -122,7 +135,7 @@ impl VarDef {
             kind: VarKind::Binary,
             lower: 0.0,
             upper: 1.0,
-            name: None,
+            ..VarDef::continuous()
         }
     }
 
@@ -148,6 +161,12 @@ impl VarDef {
     /// Sets the name.
     pub fn named(mut self, name: impl Into<String>) -> Self {
         self.name = Some(name.into());
+        self
+    }
+
+    /// Sets the branching priority (higher is branched on first).
+    pub fn priority(mut self, priority: i32) -> Self {
+        self.priority = priority;
         self
     }
 }

@@ -353,3 +353,37 @@ fn logarithmic_independent_branching_triangulates_a_grid_cell() {
         ]
     );
 }
+
+#[test]
+fn logarithmic_bits_are_ranked_for_branching_from_the_highest_bit() {
+    for encoding in [
+        SosEncoding::Logarithmic,
+        SosEncoding::DisaggregatedLogarithmic,
+    ] {
+        let opts = EncodingOptions {
+            sos: encoding,
+            ..Default::default()
+        };
+        let enc = model().encode(&opts).unwrap();
+        let bits: Vec<(String, i32)> = enc
+            .model
+            .vars()
+            .filter(|&v| enc.model.var_def(v).unwrap().kind == VarKind::Binary)
+            .map(|v| (enc.model.var_name(v).to_string(), enc.model.var_def(v).unwrap().priority))
+            .collect();
+        assert_eq!(
+            bits,
+            [("s.y0".to_string(), -1), ("s.y1".to_string(), 0)],
+            "{encoding:?}"
+        );
+        let form = enc.model.lower().unwrap().form;
+        let ranked: Vec<i32> = form
+            .integer
+            .iter()
+            .enumerate()
+            .filter(|(_, &int)| int)
+            .map(|(j, _)| form.priority(j))
+            .collect();
+        assert_eq!(ranked, [-1, 0], "{encoding:?}");
+    }
+}

@@ -348,3 +348,19 @@ fn cbf_rows_on_one_variable_become_bounds() {
     assert_eq!((x.lower, x.upper), (f64::NEG_INFINITY, f64::INFINITY));
     assert_eq!(m.stats().rows, 2);
 }
+
+#[test]
+fn json_keeps_branching_priorities_and_cbf_drops_them() {
+    let mut m = Model::new();
+    let x = m.add_var(VarDef::binary().named("x").priority(2)).unwrap();
+    let y = m.add_var(VarDef::binary().named("y")).unwrap();
+    m.add((x + y).leq(1.0)).unwrap();
+    let json = to_text(&m, Format::Json, &EncodingOptions::default()).unwrap();
+    assert!(json.contains("\"priority\": 2"), "{json}");
+    let back = parse(&json, Format::Json).unwrap();
+    assert_eq!(back.lower().unwrap().form.branch_priority, vec![2, 0]);
+    // CBF has no place for them: the file solves with all priorities 0
+    let cbf = to_text(&m, Format::Cbf, &EncodingOptions::default()).unwrap();
+    let from_cbf = parse(&cbf, Format::Cbf).unwrap();
+    assert!(from_cbf.lower().unwrap().form.branch_priority.is_empty());
+}

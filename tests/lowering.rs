@@ -47,6 +47,7 @@ fn rows_bounds_integrality_and_objective() {
             blocks: vec![],
         },
         sos: vec![],
+        branch_priority: vec![],
     };
     assert_eq!(low.form, expected);
     assert_eq!(low.row_constraint, vec![0, 1, 2, 3]);

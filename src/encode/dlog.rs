@@ -17,7 +17,7 @@ use crate::error::ModelError;
 use crate::{LinExpr, Var};
 
 use super::gray::bits_for;
-use super::sos::{binaries, fractions, sum};
+use super::sos::{fractions, ranked_bits, sum};
 use super::Encoder;
 
 /// SOS2 over `members` (convex weights, in weight order).
@@ -51,7 +51,7 @@ pub(crate) fn encode_sos1(enc: &mut Encoder<'_>, members: &[Var]) -> Result<(), 
 
 /// `sum_{s: bit j of s is 1} masses_s = y_j` for every bit `j`.
 fn code_rows(enc: &mut Encoder<'_>, masses: &[LinExpr]) -> Result<(), ModelError> {
-    let y = binaries(enc, bits_for(masses.len()), "y")?;
+    let y = ranked_bits(enc, bits_for(masses.len()), "y")?;
     for (j, &yj) in y.iter().enumerate() {
         let coded: LinExpr = masses
             .iter()

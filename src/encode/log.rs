@@ -16,7 +16,7 @@ use crate::{LinExpr, Var};
 
 use super::gray::{bits_for, sos1_member_sets, sos2_vertex_sets};
 use super::members::{switch_off, MemberBounds};
-use super::sos::binaries;
+use super::sos::ranked_bits;
 use super::Encoder;
 
 /// SOS2 over `members`, in weight order.
@@ -26,7 +26,7 @@ pub(crate) fn encode_sos2(
     bounds: &MemberBounds,
 ) -> Result<(), ModelError> {
     let (left, right) = sos2_vertex_sets(members.len());
-    let bits = binaries(enc, bits_for(members.len() - 1), "y")?;
+    let bits = ranked_bits(enc, bits_for(members.len() - 1), "y")?;
     log_rows(enc, members, bounds, &bits, &left, &right)
 }
 
@@ -37,7 +37,7 @@ pub(crate) fn encode_sos1(
     bounds: &MemberBounds,
 ) -> Result<(), ModelError> {
     let (left, right) = sos1_member_sets(members.len());
-    let bits = binaries(enc, bits_for(members.len()), "y")?;
+    let bits = ranked_bits(enc, bits_for(members.len()), "y")?;
     log_rows(enc, members, bounds, &bits, &left, &right)
 }
 

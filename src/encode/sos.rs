@@ -94,6 +94,28 @@ pub(crate) fn binaries(
         .collect()
 }
 
+/// `count` new binaries named `prefix0`, `prefix1`, ... that code an index
+/// bit by bit, bit 0 lowest, ranked for branching from the highest bit down:
+/// bit `j` gets priority `j + 1 - count` (the highest 0, as an unranked
+/// variable). The highest bit of a binary or a Gray code halves the range
+/// of the index, the next halves those halves, and so on, so branching in
+/// that order is a bisection whose every child keeps a contiguous run of
+/// members, where a low bit leaves every other run (on the gripper's IK at
+/// N = 8, 37 nodes where the same search without the ranking took 71 to
+/// 695).
+pub(crate) fn ranked_bits(
+    enc: &mut Encoder<'_>,
+    count: usize,
+    prefix: &str,
+) -> Result<Vec<Var>, ModelError> {
+    (0..count)
+        .map(|j| {
+            let rank = j as i32 + 1 - count as i32;
+            enc.aux(VarDef::binary().priority(rank), &format!("{prefix}{j}"))
+        })
+        .collect()
+}
+
 /// `count` new binaries named `z0`, `z1`, ... with `sum z = 1`: one chosen.
 pub(crate) fn one_hot(enc: &mut Encoder<'_>, count: usize) -> Result<Vec<Var>, ModelError> {
     let z = binaries(enc, count, "z")?;

@@ -325,6 +325,7 @@ fn build(f: Cbf) -> Result<Model, crate::ModelError> {
                 lower,
                 upper,
                 name: None,
+                priority: 0,
             })?;
         }
         j += dim;

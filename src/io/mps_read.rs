@@ -510,6 +510,7 @@ impl Reader {
                 lower,
                 upper,
                 name: Some(c.name.clone()),
+                priority: 0,
             };
             m.add_var(def)
                 .map_err(|e| ParseError::new(c.bound_line, K::Model, e.to_string()))?;

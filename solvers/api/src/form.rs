@@ -54,6 +54,13 @@ pub struct StandardForm {
     /// ([`Capabilities::sos`](crate::Capabilities::sos)).
     #[serde(default)]
     pub sos: Vec<SosSet>,
+    /// Branching priority of every column, or empty for all 0: among the
+    /// fractional integers of a relaxation, a branch-and-bound branches on
+    /// one of the highest priority ([`StandardForm::priority`]). An
+    /// encoding ranks the binaries it adds this way (the logarithmic
+    /// encoding's high bits, which halve the set, before its low bits).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub branch_priority: Vec<i32>,
 }
 
 /// A standard form whose parts do not fit together.
@@ -125,6 +132,17 @@ impl Sense {
 }
 
 impl StandardForm {
+    /// The branching priority of column `col` (0 when none is given).
+    ///
+    /// ```
+    /// use mixcone_api::StandardForm;
+    /// let form = StandardForm { branch_priority: vec![0, -1], ..Default::default() };
+    /// assert_eq!((form.priority(1), form.priority(5)), (-1, 0));
+    /// ```
+    pub fn priority(&self, col: usize) -> i32 {
+        self.branch_priority.get(col).copied().unwrap_or(0)
+    }
+
     /// Rounds the integer columns of `x` to the nearest integer.
     pub fn round_integers(&self, x: &mut [f64]) {
         for (v, &int) in x.iter_mut().zip(&self.integer) {
@@ -393,6 +411,9 @@ impl StandardForm {
         dim("col_lower", self.col_lower.len(), n)?;
         dim("col_upper", self.col_upper.len(), n)?;
         dim("integer", self.integer.len(), n)?;
+        if !self.branch_priority.is_empty() {
+            dim("branch_priority", self.branch_priority.len(), n)?;
+        }
         dim("row_upper", self.row_upper.len(), m)?;
         dim("rows (row count)", self.rows.nrows, m)?;
         // An empty matrix (no rows) fits any number of columns.

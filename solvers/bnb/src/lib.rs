@@ -12,7 +12,9 @@
 //! - Branching on pseudo-costs (product rule) once both directions of a
 //!   variable have been observed, most-fractional before, weighted up for
 //!   variables whose children were cut off (what decides a feasibility
-//!   problem, whose objective gives no gains).
+//!   problem, whose objective gives no gains), among the fractional
+//!   integers of the highest branching priority
+//!   ([`StandardForm::branch_priority`]).
 //! - Incumbents are verified against the form (bounds, integrality, rows, cones)
 //!   before they are accepted; an integral relaxation point that fails is
 //!   polished by a solve with the integers fixed.

@@ -611,13 +611,14 @@ impl<'a> Search<'a> {
                     if at_root {
                         self.offer(x)?; // rounding heuristic at the root
                     }
-                    if let Some(b) = self.strong_branching(bound, &fractional, &lower, &upper)? {
+                    let candidates = self.of_highest_priority(&fractional);
+                    if let Some(b) = self.strong_branching(bound, &candidates, &lower, &upper)? {
                         // both children of a candidate are proven empty or cut off
                         self.record_cutoff(node.origin);
                         self.pruned = self.pruned.min(b);
                         return Ok(());
                     }
-                    self.branch_on_fraction(&node, bound, x, &fractional, open);
+                    self.branch_on_fraction(&node, bound, x, &candidates, open);
                 }
             }
             _ => self.unproven_relaxation(&node, &s, &lower, &upper, open)?,
@@ -652,6 +653,21 @@ impl<'a> Search<'a> {
             .filter(|&j| self.form.integer[j])
             .map(|j| (j, x[j]))
             .filter(|&(_, v)| (v - v.round()).abs() > self.bnb.integrality_tolerance)
+            .collect()
+    }
+
+    /// The candidates of the highest branching priority
+    /// ([`StandardForm::priority`]) among `fractional`.
+    fn of_highest_priority(&self, fractional: &[(usize, f64)]) -> Vec<(usize, f64)> {
+        let highest = fractional
+            .iter()
+            .map(|&(j, _)| self.form.priority(j))
+            .max()
+            .unwrap_or(0);
+        fractional
+            .iter()
+            .copied()
+            .filter(|&(j, _)| self.form.priority(j) == highest)
             .collect()
     }
 

@@ -264,6 +264,10 @@ pub(crate) fn linear_part(form: &StandardForm, cones: &[Soc], cuts: &[Cut]) -> S
     f.col_upper
         .resize(f.col_upper.len() + lifted, f64::INFINITY);
     f.integer.resize(f.integer.len() + lifted, false);
+    if !f.branch_priority.is_empty() {
+        f.branch_priority
+            .resize(f.branch_priority.len() + lifted, 0);
+    }
     let rows: Vec<LinearRow> = cuts.iter().map(Cut::row).collect();
     f.with_rows(&rows)
         .expect("cut columns are columns of the form")

@@ -27,6 +27,7 @@ pub(crate) fn feasibility_form(form: &StandardForm) -> StandardForm {
     f.col_upper.push(f64::INFINITY);
     f.integer = vec![false; n + 1];
     f.sos.clear();
+    f.branch_priority.clear();
     let rows: Vec<(usize, usize, f64)> = form.rows.triplets().collect();
     f.rows = CscMatrix::from_triplets(form.num_rows(), n + 1, &rows)
         .expect("the form's own entries, one column more");

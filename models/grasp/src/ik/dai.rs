@@ -383,7 +383,7 @@ impl DaiModel {
         if options.algorithm == MicpAlgorithm::Auto {
             options.algorithm = MicpAlgorithm::Oa;
         }
-        crate::ik::model::solve_model(&self.model, &options, false, None)
+        crate::ik::model::solve_model(&self.model, &options, None)
     }
 }
 

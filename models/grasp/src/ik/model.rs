@@ -91,14 +91,11 @@ impl IkOptions {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MicpAlgorithm {
-    /// For our formulation, branch-and-bound up to [`AUTO_BNB_MAX_CELLS`]
-    /// cells per axis (the fastest in `docs/results/ik-table2.md`) and the
-    /// race of branch-and-bound and the single tree beyond (at N = 8 a
-    /// median of 6.1 s against 8.3 s, 8.8 s and 9.4 s for branch-and-bound,
-    /// the single tree and outer approximation alone). The planner's checks take
-    /// branch-and-bound or outer approximation instead (its two threads of
-    /// checks keep both cores busy). For Dai et al.'s formulation, always
-    /// outer approximation.
+    /// For our formulation, branch-and-bound at every grid size: with the
+    /// logarithmic encoding's bits branched on from the highest down, the
+    /// fastest in `docs/results/ik-table2.md` at N = 2, 4 and 8. The planner's
+    /// checks take outer approximation at internal BBNodes on grids finer
+    /// than N = 4. For Dai et al.'s formulation, outer approximation.
     #[default]
     Auto,
     /// Branch-and-bound over Clarabel relaxations.
@@ -112,29 +109,18 @@ pub enum MicpAlgorithm {
     Race,
 }
 
-/// The largest grid for which [`MicpAlgorithm::Auto`] picks branch-and-bound.
-pub const AUTO_BNB_MAX_CELLS: usize = 4;
-
 impl MicpAlgorithm {
-    /// The backend that solves our formulation's model at `cells` cells per
-    /// axis (`Auto` resolved as [`MicpAlgorithm::Auto`] says).
+    /// The backend that solves our formulation's model (`Auto` resolved as
+    /// [`MicpAlgorithm::Auto`] says).
     ///
     /// ```
     /// use mixcone_grasp::MicpAlgorithm;
-    /// assert_eq!(MicpAlgorithm::Auto.backend_for(4).name(), "bnb");
-    /// assert_eq!(MicpAlgorithm::Auto.backend_for(8).name(), "race");
+    /// assert_eq!(MicpAlgorithm::Auto.backend().name(), "bnb");
+    /// assert_eq!(MicpAlgorithm::Race.backend().name(), "race");
     /// ```
-    pub fn backend_for(self, cells: usize) -> Box<dyn mixcone::Backend> {
-        self.backend(cells <= AUTO_BNB_MAX_CELLS)
-    }
-
-    /// The backend. `small` says that `Auto` should take branch-and-bound
-    /// (our model on a small grid).
-    fn backend(self, small: bool) -> Box<dyn mixcone::Backend> {
+    pub fn backend(self) -> Box<dyn mixcone::Backend> {
         match self {
-            MicpAlgorithm::Auto if small => mixcone::backends::branch_and_bound(),
-            MicpAlgorithm::Auto => mixcone::backends::race(),
-            MicpAlgorithm::Bnb => mixcone::backends::branch_and_bound(),
+            MicpAlgorithm::Auto | MicpAlgorithm::Bnb => mixcone::backends::branch_and_bound(),
             MicpAlgorithm::Oa => mixcone::backends::outer_approximation(),
             MicpAlgorithm::OaTree => mixcone::backends::single_tree_outer_approximation(),
             MicpAlgorithm::Race => mixcone::backends::race(),
@@ -328,13 +314,12 @@ pub(crate) fn encoded_integers(
     Ok((stats.binaries, stats.integers))
 }
 
-/// Solves a feasibility model with `options`' algorithm and time limit
-/// (`small`: whether `Auto` takes branch-and-bound), from `start` when given: `Some` with the values when optimal, `None`
+/// Solves a feasibility model with `options`' algorithm and time limit,
+/// from `start` when given: `Some` with the values when optimal, `None`
 /// when proven infeasible, an error when the solve ends without proof.
 pub(crate) fn solve_model(
     model: &Model,
     options: &IkOptions,
-    small: bool,
     start: Option<&[f64]>,
 ) -> Result<Option<(Vec<f64>, ModelSolution)>, GraspError> {
     let unproven = |status| GraspError::Unproven {
@@ -347,7 +332,7 @@ pub(crate) fn solve_model(
         progress: options.progress,
         ..Default::default()
     };
-    let backend = options.algorithm.backend(small);
+    let backend = options.algorithm.backend();
     let encoding = mixcone::EncodingOptions {
         sos: options.encoding,
         ..Default::default()
@@ -380,8 +365,7 @@ impl IkModel {
         options: &IkOptions,
         start: Option<&[f64]>,
     ) -> Result<Option<(Vec<f64>, ModelSolution)>, GraspError> {
-        let small = options.cells <= AUTO_BNB_MAX_CELLS;
-        solve_model(&self.model, options, small, start)
+        solve_model(&self.model, options, start)
     }
 
     /// Binaries of the model once encoded (logarithmic SOS encodings).

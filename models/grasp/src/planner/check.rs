@@ -54,12 +54,17 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::error::GraspError;
-use crate::ik::model::{IkAnswer, MicpAlgorithm, AUTO_BNB_MAX_CELLS};
+use crate::ik::model::{IkAnswer, MicpAlgorithm};
 use crate::ik::outcome::{IkOutcome, IkVerdict, Refutation, Unresolved};
 use crate::ik::pipeline::solve_node_ik;
 use crate::ik::target::FingerTarget;
 
 use super::Search;
+
+/// Grids up to this many cells per axis count as small: an internal
+/// BBNode's check on them takes branch-and-bound and skips the local solve
+/// (as measured for Table III).
+const SMALL_GRID_CELLS: usize = 4;
 
 /// What one check proved.
 enum Checked {
@@ -131,7 +136,7 @@ impl Search<'_> {
         request.refute_only = !leaf && !self.internal_collisions;
         let limited = request.refute_only && self.refute_node_limit.is_some();
         if request.ik.algorithm == MicpAlgorithm::Auto {
-            request.ik.algorithm = if leaf || limited || request.ik.cells <= AUTO_BNB_MAX_CELLS {
+            request.ik.algorithm = if leaf || limited || request.ik.cells <= SMALL_GRID_CELLS {
                 // point targets are mostly infeasible in a plan, and
                 // branch-and-bound proves that faster; its node limit is
                 // deterministic (see PlanOptions::algorithm)
@@ -149,7 +154,7 @@ impl Search<'_> {
         }
         if request.refute_only {
             request.ik.node_limit = self.refute_node_limit;
-            if request.ik.cells <= AUTO_BNB_MAX_CELLS {
+            if request.ik.cells <= SMALL_GRID_CELLS {
                 // on a small grid the MICP settles a refutation in
                 // milliseconds, a twentieth of a local solve
                 request.local = None;

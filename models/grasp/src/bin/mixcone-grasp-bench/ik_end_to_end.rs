@@ -101,7 +101,7 @@ fn run_trial(
     let file_auto = solve_file(&file, bench.time_limit, |m, o| {
         m.solve_in(&auto, o).map_err(|e| e.to_string())
     })?;
-    let same = bench.algorithm.backend_for(n);
+    let same = bench.algorithm.backend();
     let file_same = solve_file(&file, bench.time_limit, |m, o| {
         m.solve_with(same.as_ref(), o).map_err(|e| e.to_string())
     })?;
