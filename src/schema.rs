@@ -10,7 +10,9 @@
 //! ```
 //!
 //! Variables are referred to by index. Infinite bounds are written as the
-//! strings `"inf"` and `"-inf"` (JSON has no infinity). Reading a file checks
+//! strings `"inf"` and `"-inf"` (JSON has no infinity). A variable may carry
+//! a branching `"priority"` (an integer, 0 when absent; see
+//! `VarDef::priority`). Reading a file checks
 //! everything that adding the same parts through the API would check.
 
 use serde::{Deserialize, Serialize};

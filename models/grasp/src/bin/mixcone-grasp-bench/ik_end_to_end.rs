@@ -6,7 +6,9 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use mixcone::{EncodingOptions, SolveOptions};
-use mixcone_grasp::{solve_grasp_ik, Gripper, IkModel, IkOptions, IkRequest, MicpAlgorithm};
+use mixcone_grasp::{
+    solve_grasp_ik, Gripper, IkModel, IkOptions, IkRequest, IkVerdict, MicpAlgorithm, Unresolved,
+};
 
 use crate::{median, targets, write_table};
 
@@ -30,6 +32,7 @@ struct Trial {
     micp: Timed,
     file_auto: Timed,
     file_same: Timed,
+    json_same: Timed,
     end_to_end: Timed,
     first_micp: f64,
     micp_solves: usize,
@@ -92,7 +95,8 @@ fn run_trial(
         seconds: clock.elapsed().as_secs_f64().min(bench.time_limit),
         proven: alone.is_ok(),
     };
-    // the exported file, by `mixcone solve`'s default and by the same algorithm
+    // the exported CBF file, by `mixcone solve`'s default and by the same
+    // algorithm, and the model's own JSON file by the same algorithm
     std::fs::create_dir_all(bench.export).map_err(|e| format!("{}: {e}", bench.export))?;
     let file = format!("{}/ik-n{n}-t{trial}.cbf", bench.export);
     mixcone::io::write_model(&model.model, &file, &EncodingOptions::default())
@@ -105,6 +109,11 @@ fn run_trial(
     let file_same = solve_file(&file, bench.time_limit, |m, o| {
         m.solve_with(same.as_ref(), o).map_err(|e| e.to_string())
     })?;
+    let json = format!("{}/ik-n{n}-t{trial}.json", bench.export);
+    std::fs::write(&json, model.model.to_json()).map_err(|e| format!("{json}: {e}"))?;
+    let json_same = solve_file(&json, bench.time_limit, |m, o| {
+        m.solve_with(same.as_ref(), o).map_err(|e| e.to_string())
+    })?;
     // end to end: the MICP and the collision loop between the fingers
     let request = IkRequest {
         ik: options.clone(),
@@ -114,16 +123,22 @@ fn run_trial(
     };
     let clock = Instant::now();
     let outcome = solve_grasp_ik(g, None, &ts, &request).map_err(|e| e.to_string())?;
-    let verdict = match outcome.feasible() {
-        Some(true) => "feasible",
-        Some(false) => "infeasible",
-        None => "limit",
+    let verdict = match &outcome.verdict {
+        IkVerdict::Feasible { .. } => "feasible",
+        IkVerdict::Infeasible { .. } => "infeasible",
+        IkVerdict::Unresolved { why } => match why {
+            Unresolved::Solve(_) => "unresolved: solve without proof",
+            Unresolved::Budget { .. } | Unresolved::PlanTimeLimit => "unresolved: time",
+            Unresolved::Stalled => "unresolved: stalled",
+            Unresolved::CollisionCap { .. } => "unresolved: collision cap",
+        },
     };
     Ok(Trial {
         file: format!("ik-n{n}-t{trial}.cbf"),
         micp,
         file_auto,
         file_same,
+        json_same,
         end_to_end: Timed {
             seconds: clock.elapsed().as_secs_f64().min(bench.time_limit),
             proven: outcome.feasible().is_some(),
@@ -158,13 +173,20 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
          - *MICP*: the model built and solved once in process (no collision rows), as in `ik-table2`.\n\
          - *file, mixcone solve* and *file, the IK's {}*: the model exported as CBF (logarithmic encoding), read \
          back and solved as `mixcone solve FILE` does (its `auto`: the single tree for MISOCP) and by the IK's \
-         algorithm (its `auto`: branch-and-bound up to N = 4, the race beyond).\n\
+         algorithm (its `auto`: branch-and-bound). CBF has no place for branching priorities, so the file's \
+         binaries are all of one priority.\n\
+         - *JSON, the IK's {}*: the model written as mixcone's JSON (grids and SOS2 sets unencoded, as built) \
+         and solved from it by the IK's algorithm: the logarithmic encoding at solve time ranks its bits for \
+         branching, as in process.\n\
          - *end to end*: `solve_grasp_ik` without the local solve, as `mixcone-grasp ik --no-local`: the MICP, \
          the exact collision queries between the fingers' links at its answer, the lazy rows of Eqs. 9-10 and the \
          MICP again, each answer polished by the local solve. *loop* is its time after the first MICP solve, \
          *solves* its MICP solves.\n\
          - *SCIP*: SCIP 10 on the exported file, one thread (`python3 benches/scip/cblib_scip.py {} --time-limit {}`).\n\n\
-         `>=` marks a solve stopped by the time limit; medians with such solves are lower bounds.\n",
+         `>=` marks a run without proof: a solve stopped by the time limit, or an end-to-end run left \
+         unresolved, with the reason in *verdict* (*stalled*: the collision rows left the MICP's answer where it \
+         was, its links interpolated over the grid apart where the exact ones collide). Medians with such runs are \
+         lower bounds.\n",
         bench.trials,
         crate::join(bench.cells),
         bench.time_limit,
@@ -175,6 +197,7 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
         mixcone::machine::describe(),
         g.name,
         bench.algorithm_name,
+        bench.algorithm_name,
         bench.export,
         bench.time_limit,
     )
@@ -182,21 +205,21 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
     let mut summary = String::new();
     writeln!(
         summary,
-        "| N | MICP | file, mixcone solve | file, the IK's {} | end to end | loop | SCIP | end to end at the limit |",
+        "| N | MICP | file, mixcone solve | file, the IK's {0} | JSON, the IK's {0} | end to end | loop | SCIP | end to end unresolved |",
         bench.algorithm_name
     )
     .unwrap();
-    writeln!(summary, "|---|---|---|---|---|---|---|---|").unwrap();
+    writeln!(summary, "|---|---|---|---|---|---|---|---|---|").unwrap();
     let mut rows = String::new();
-    writeln!(rows, "| file | MICP | file, mixcone solve | file, the IK's {} | end to end | loop | solves | collision rows | verdict | SCIP |", bench.algorithm_name).unwrap();
-    writeln!(rows, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
+    writeln!(rows, "| file | MICP | file, mixcone solve | file, the IK's {0} | JSON, the IK's {0} | end to end | loop | solves | collision rows | verdict | SCIP |", bench.algorithm_name).unwrap();
+    writeln!(rows, "|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
     for &n in bench.cells {
         let mut trials = Vec::new();
         for trial in 0..bench.trials {
             let t = run_trial(bench, &g, n, trial)?;
             eprintln!(
-                "N = {n}, trial {trial}: MICP {:.3} s, file {:.3} / {:.3} s, end to end {:.3} s ({} solves)",
-                t.micp.seconds, t.file_auto.seconds, t.file_same.seconds, t.end_to_end.seconds, t.micp_solves
+                "N = {n}, trial {trial}: MICP {:.3} s, file {:.3} / {:.3} s, JSON {:.3} s, end to end {:.3} s ({} solves)",
+                t.micp.seconds, t.file_auto.seconds, t.file_same.seconds, t.json_same.seconds, t.end_to_end.seconds, t.micp_solves
             );
             trials.push(t);
         }
@@ -207,11 +230,12 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
             });
             writeln!(
                 rows,
-                "| {} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {scip_cell} |",
+                "| {} | {} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {scip_cell} |",
                 t.file,
                 t.micp.cell(),
                 t.file_auto.cell(),
                 t.file_same.cell(),
+                t.json_same.cell(),
                 t.end_to_end.cell(),
                 (t.end_to_end.seconds - t.first_micp).max(0.0),
                 t.micp_solves,
@@ -232,10 +256,11 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
         };
         writeln!(
             summary,
-            "| {n} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {scip_median} | {} of {} |",
+            "| {n} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {scip_median} | {} of {} |",
             med(&|t| t.micp.seconds),
             med(&|t| t.file_auto.seconds),
             med(&|t| t.file_same.seconds),
+            med(&|t| t.json_same.seconds),
             med(&|t| t.end_to_end.seconds),
             med(&|t| (t.end_to_end.seconds - t.first_micp).max(0.0)),
             trials.iter().filter(|t| !t.end_to_end.proven).count(),

@@ -129,7 +129,7 @@ enum Command {
         /// The IK's algorithm (`--backend` of `mixcone-grasp ik`: auto, bnb, oa, oa_tree, race).
         #[arg(long, default_value = "auto")]
         algorithm: String,
-        /// Where the models go as CBF (for SCIP).
+        /// Where the models go, as CBF (for SCIP) and as JSON.
         #[arg(long, default_value = "target/ik-end-to-end")]
         export: String,
         /// SCIP's table on the exported files (`benches/scip/cblib_scip.py EXPORT`).

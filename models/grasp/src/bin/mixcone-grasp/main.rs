@@ -448,7 +448,7 @@ enum Formulation {
 /// Which mixed-integer conic algorithm solves it.
 #[derive(Clone, Copy, ValueEnum)]
 enum MicpBackend {
-    /// Branch-and-bound on small grids, the race of branch-and-bound and the single tree beyond.
+    /// Branch-and-bound for `ik`; in `plan`, branch-and-bound at leaves and on grids up to N = 4, outer approximation above.
     Auto,
     /// Branch-and-bound over Clarabel relaxations.
     Bnb,
