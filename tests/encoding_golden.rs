@@ -369,7 +369,12 @@ fn logarithmic_bits_are_ranked_for_branching_from_the_highest_bit() {
             .model
             .vars()
             .filter(|&v| enc.model.var_def(v).unwrap().kind == VarKind::Binary)
-            .map(|v| (enc.model.var_name(v).to_string(), enc.model.var_def(v).unwrap().priority))
+            .map(|v| {
+                (
+                    enc.model.var_name(v).to_string(),
+                    enc.model.var_def(v).unwrap().priority,
+                )
+            })
             .collect();
         assert_eq!(
             bits,

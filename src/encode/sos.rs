@@ -100,9 +100,9 @@ pub(crate) fn binaries(
 /// variable). The highest bit of a binary or a Gray code halves the range
 /// of the index, the next halves those halves, and so on, so branching in
 /// that order is a bisection whose every child keeps a contiguous run of
-/// members, where a low bit leaves every other run (on the gripper's IK at
-/// N = 8, 37 nodes where the same search without the ranking took 71 to
-/// 695).
+/// members, where a low bit leaves every other run (on ten of the
+/// gripper's IK models at N = 8, 37 to 147 nodes where the same search
+/// without the ranking took 37 to 695).
 pub(crate) fn ranked_bits(
     enc: &mut Encoder<'_>,
     count: usize,

@@ -93,9 +93,8 @@ impl IkOptions {
 pub enum MicpAlgorithm {
     /// For our formulation, branch-and-bound at every grid size: with the
     /// logarithmic encoding's bits branched on from the highest down, the
-    /// fastest in `docs/results/ik-table2.md` at N = 2, 4 and 8. The planner's
-    /// checks take outer approximation at internal BBNodes on grids finer
-    /// than N = 4. For Dai et al.'s formulation, outer approximation.
+    /// fastest in `docs/results/ik-table2.md` at N = 2, 4 and 8, and in the
+    /// planner's checks. For Dai et al.'s formulation, outer approximation.
     #[default]
     Auto,
     /// Branch-and-bound over Clarabel relaxations.

@@ -54,7 +54,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::error::GraspError;
-use crate::ik::model::{IkAnswer, MicpAlgorithm};
+use crate::ik::model::IkAnswer;
 use crate::ik::outcome::{IkOutcome, IkVerdict, Refutation, Unresolved};
 use crate::ik::pipeline::solve_node_ik;
 use crate::ik::target::FingerTarget;
@@ -62,8 +62,7 @@ use crate::ik::target::FingerTarget;
 use super::Search;
 
 /// Grids up to this many cells per axis count as small: an internal
-/// BBNode's check on them takes branch-and-bound and skips the local solve
-/// (as measured for Table III).
+/// BBNode's refutation on them skips the local solve.
 const SMALL_GRID_CELLS: usize = 4;
 
 /// What one check proved.
@@ -134,19 +133,6 @@ impl Search<'_> {
         // an internal BBNode's check only has to refute
         // (PlanOptions::internal_collisions, refute_node_limit)
         request.refute_only = !leaf && !self.internal_collisions;
-        let limited = request.refute_only && self.refute_node_limit.is_some();
-        if request.ik.algorithm == MicpAlgorithm::Auto {
-            request.ik.algorithm = if leaf || limited || request.ik.cells <= SMALL_GRID_CELLS {
-                // point targets are mostly infeasible in a plan, and
-                // branch-and-bound proves that faster; its node limit is
-                // deterministic (see PlanOptions::algorithm)
-                MicpAlgorithm::Bnb
-            } else {
-                // not the race of `ik`: its two threads would compete with
-                // the plan's own two threads of checks
-                MicpAlgorithm::Oa
-            };
-        }
         if tuple.is_some_and(|t| !self.leaf_local || self.local_failed.contains(t)) {
             // the seed ran this local solve already, or found the local
             // solves of leaves hopeless (seed.rs)

@@ -113,10 +113,11 @@ pub struct SearchPolicy {
     /// Try the local exact solve before every MICP (Section V).
     pub local: bool,
     /// The mixed-integer conic algorithm of the IK. `Auto` takes
-    /// branch-and-bound at leaf BBNodes (point targets, which in a plan are
-    /// mostly infeasible: at N = 8 it proves that about three times faster
-    /// than outer approximation) and for refutations with a node limit
-    /// (which only branch-and-bound honours); the IK's own choice otherwise.
+    /// branch-and-bound at every BBNode: at leaves (point targets, which in
+    /// a plan are mostly infeasible) it proves that about three times faster
+    /// than outer approximation at N = 8, only it honours a node limit, and
+    /// at internal BBNodes it took the 3-finger gripper's plan of the prism
+    /// (P = 100, N = 8) from 96 s to 87 s.
     pub algorithm: MicpAlgorithm,
     /// Run the collision loop at internal BBNodes too (Liu et al.'s
     /// Algorithm 4 everywhere). Off by default: an internal BBNode's check

@@ -405,7 +405,8 @@ enum Command {
         /// Normal threshold eps (squared chord).
         #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
         eps: f64,
-        /// Writes the MICP (before any collision rows) to this file: .cbf, .json or .mps.
+        /// Writes the MICP (before any collision rows) to this file: .cbf, .json or .mps (only .json keeps
+        /// the grids unencoded, and so the branching priorities of their encoding).
         #[arg(long)]
         export: Option<String>,
         /// An object mesh to keep the links out of (with --scale).
@@ -448,7 +449,7 @@ enum Formulation {
 /// Which mixed-integer conic algorithm solves it.
 #[derive(Clone, Copy, ValueEnum)]
 enum MicpBackend {
-    /// Branch-and-bound for `ik`; in `plan`, branch-and-bound at leaves and on grids up to N = 4, outer approximation above.
+    /// Branch-and-bound (with the encoding's branching priorities).
     Auto,
     /// Branch-and-bound over Clarabel relaxations.
     Bnb,
