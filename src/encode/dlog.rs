@@ -17,7 +17,7 @@ use crate::error::ModelError;
 use crate::{LinExpr, Var};
 
 use super::gray::bits_for;
-use super::sos::{fractions, ranked_bits, sum};
+use super::sos::{binaries, fractions, ranked_bits, sum};
 use super::Encoder;
 
 /// SOS2 over `members` (convex weights, in weight order).
@@ -40,18 +40,20 @@ pub(crate) fn encode_sos2(enc: &mut Encoder<'_>, members: &[Var]) -> Result<(), 
     }
     let masses: Vec<LinExpr> = (0..d).map(|s| sum(&[a[s], b[s]])).collect();
     enc.push(masses.iter().cloned().sum::<LinExpr>().equals(1.0))?;
-    code_rows(enc, &masses)
+    let bits = ranked_bits(enc, bits_for(masses.len()), "y")?;
+    code_rows(enc, &masses, &bits)
 }
 
 /// SOS1 over `members` (convex weights, in weight order).
 pub(crate) fn encode_sos1(enc: &mut Encoder<'_>, members: &[Var]) -> Result<(), ModelError> {
     let masses: Vec<LinExpr> = members.iter().map(|&v| LinExpr::from(v)).collect();
-    code_rows(enc, &masses)
+    // unordered members: the bits stay unranked (see `ranked_bits`)
+    let bits = binaries(enc, bits_for(masses.len()), "y")?;
+    code_rows(enc, &masses, &bits)
 }
 
 /// `sum_{s: bit j of s is 1} masses_s = y_j` for every bit `j`.
-fn code_rows(enc: &mut Encoder<'_>, masses: &[LinExpr]) -> Result<(), ModelError> {
-    let y = ranked_bits(enc, bits_for(masses.len()), "y")?;
+fn code_rows(enc: &mut Encoder<'_>, masses: &[LinExpr], y: &[Var]) -> Result<(), ModelError> {
     for (j, &yj) in y.iter().enumerate() {
         let coded: LinExpr = masses
             .iter()

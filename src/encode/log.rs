@@ -16,7 +16,7 @@ use crate::{LinExpr, Var};
 
 use super::gray::{bits_for, sos1_member_sets, sos2_vertex_sets};
 use super::members::{switch_off, MemberBounds};
-use super::sos::ranked_bits;
+use super::sos::{binaries, ranked_bits};
 use super::Encoder;
 
 /// SOS2 over `members`, in weight order.
@@ -37,7 +37,9 @@ pub(crate) fn encode_sos1(
     bounds: &MemberBounds,
 ) -> Result<(), ModelError> {
     let (left, right) = sos1_member_sets(members.len());
-    let bits = ranked_bits(enc, bits_for(members.len()), "y")?;
+    // an SOS1 set has no order, so a run of its members is no tighter
+    // than any other choice: its bits stay unranked
+    let bits = binaries(enc, bits_for(members.len()), "y")?;
     log_rows(enc, members, bounds, &bits, &left, &right)
 }
 

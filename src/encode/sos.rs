@@ -89,29 +89,43 @@ pub(crate) fn binaries(
     count: usize,
     prefix: &str,
 ) -> Result<Vec<Var>, ModelError> {
-    (0..count)
-        .map(|j| enc.aux(VarDef::binary(), &format!("{prefix}{j}")))
-        .collect()
+    numbered_binaries(enc, count, prefix, |_| 0)
 }
 
-/// `count` new binaries named `prefix0`, `prefix1`, ... that code an index
-/// bit by bit, bit 0 lowest, ranked for branching from the highest bit down:
+/// `count` new binaries named `prefix0`, `prefix1`, ... that code the
+/// segment of an SOS2 set bit by bit, bit 0 lowest, ranked for branching
+/// from the highest bit down:
 /// bit `j` gets priority `j + 1 - count` (the highest 0, as an unranked
 /// variable). The highest bit of a binary or a Gray code halves the range
 /// of the index, the next halves those halves, and so on, so branching in
 /// that order is a bisection whose every child keeps a contiguous run of
 /// members, where a low bit leaves every other run (on ten of the
 /// gripper's IK models at N = 8, 37 to 147 nodes where the same search
-/// without the ranking took 37 to 695).
+/// without the ranking took 37 to 695). SOS1 sets have no order, so their
+/// bits stay unranked: ranking them only delays the branchings that decide
+/// them (a collision row's choice of separating direction).
 pub(crate) fn ranked_bits(
     enc: &mut Encoder<'_>,
     count: usize,
     prefix: &str,
 ) -> Result<Vec<Var>, ModelError> {
+    numbered_binaries(enc, count, prefix, |j| j as i32 + 1 - count as i32)
+}
+
+/// `count` new binaries named `prefix0`, `prefix1`, ..., binary `j` with
+/// branching priority `priority(j)`.
+fn numbered_binaries(
+    enc: &mut Encoder<'_>,
+    count: usize,
+    prefix: &str,
+    priority: impl Fn(usize) -> i32,
+) -> Result<Vec<Var>, ModelError> {
     (0..count)
         .map(|j| {
-            let rank = j as i32 + 1 - count as i32;
-            enc.aux(VarDef::binary().priority(rank), &format!("{prefix}{j}"))
+            enc.aux(
+                VarDef::binary().priority(priority(j)),
+                &format!("{prefix}{j}"),
+            )
         })
         .collect()
 }
