@@ -22,6 +22,7 @@
 //!     row_upper: vec![f64::INFINITY],
 //!     cones: Default::default(),
 //!     sos: Vec::new(),
+//!     branch_priority: Vec::new(),
 //! };
 //! assert!(form.validate().is_ok());
 //! assert_eq!(form.num_cols(), 2);
