@@ -126,15 +126,69 @@ impl BoundPropagator {
     /// collapses onto one of their own bounds (then fixed there). Returns `false` when the rows prove that the
     /// box holds no point.
     pub fn tighten(&self, lower: &mut [f64], upper: &mut [f64]) -> bool {
+        let every_row = (0..self.rows.len()).collect();
+        self.tighten_from(lower, upper, every_row).is_some()
+    }
+
+    /// [`Self::tighten`] after the bounds of `columns` alone changed in a
+    /// box the rows had already tightened: the first pass visits only the
+    /// rows those columns are in, so the work follows the consequences (the
+    /// probing of a binary, fixed one way and then the other). `None` when
+    /// the rows prove the box empty, else the number of row entries read.
+    ///
+    /// ```
+    /// use mixcone_api::{BoundPropagator, CscMatrix, StandardForm};
+    ///
+    /// // w <= z, z binary: fixing z to 0 fixes w to 0
+    /// let form = StandardForm {
+    ///     objective: vec![0.0; 2],
+    ///     col_lower: vec![0.0; 2],
+    ///     col_upper: vec![1.0; 2],
+    ///     integer: vec![false, true],
+    ///     rows: CscMatrix::from_triplets(1, 2, &[(0, 0, 1.0), (0, 1, -1.0)]).unwrap(),
+    ///     row_lower: vec![f64::NEG_INFINITY],
+    ///     row_upper: vec![0.0],
+    ///     ..Default::default()
+    /// };
+    /// let p = BoundPropagator::new(&form, 1e-6);
+    /// let (mut lower, mut upper) = (vec![0.0; 2], vec![1.0, 0.0]);
+    /// assert!(p.tighten_after(&mut lower, &mut upper, &[1]).is_some());
+    /// assert_eq!(upper, vec![0.0, 0.0]);
+    /// ```
+    pub fn tighten_after(
+        &self,
+        lower: &mut [f64],
+        upper: &mut [f64],
+        columns: &[usize],
+    ) -> Option<usize> {
+        let mut visit: Vec<usize> = columns
+            .iter()
+            .filter_map(|&j| self.rows_of.get(j))
+            .flatten()
+            .copied()
+            .collect();
+        visit.sort_unstable();
+        visit.dedup();
+        self.tighten_from(lower, upper, visit)
+    }
+
+    /// The passes of [`Self::tighten`], the first over the rows `visit`, a
+    /// later one over the rows of the columns the pass before moved: `None`
+    /// when a row cannot be met, else the number of row entries read.
+    fn tighten_from(
+        &self,
+        lower: &mut [f64],
+        upper: &mut [f64],
+        mut visit: Vec<usize>,
+    ) -> Option<usize> {
         let (mut lo, mut up) = (lower.to_vec(), upper.to_vec());
-        // the first pass visits every row, a later one the rows of the
-        // columns the pass before moved
-        let mut visit: Vec<usize> = (0..self.rows.len()).collect();
         let mut queued = vec![false; self.rows.len()];
         let mut moved = Vec::new();
+        let mut read = 0;
         for _ in 0..PASSES {
             for &i in &visit {
                 let row = &self.rows[i];
+                read += row.len();
                 if self
                     .row_pass(
                         row,
@@ -146,7 +200,7 @@ impl BoundPropagator {
                     )
                     .is_none()
                 {
-                    return false;
+                    return None;
                 }
             }
             visit.clear();
@@ -180,7 +234,7 @@ impl BoundPropagator {
                 }
             }
         }
-        true
+        Some(read)
     }
 
     /// One row: `None` if it cannot be met over the box, else the columns

@@ -92,6 +92,13 @@ pub struct BranchAndBound {
     /// relaxation (default true): proves some nodes infeasible without a
     /// solve and fixes the integers the rows force.
     pub propagation: bool,
+    /// Probing at the root (default true): each binary is fixed both ways
+    /// and propagated; a side proven empty fixes it the other way, and in a
+    /// feasibility problem (zero objective) whose form states no branching
+    /// priorities, the number of columns a binary's probes fix becomes its
+    /// priority (which finds again the ranking of the logarithmic
+    /// encodings' bits in a CBF or MPS file).
+    pub probing: bool,
     /// Strong branching at a node solves both children of up to this many
     /// fractional candidates whose pseudo-costs have not yet seen both
     /// directions (default 0, off; 8 in [`BranchAndBound::single_tree`],
@@ -109,6 +116,7 @@ impl BranchAndBound {
             feasibility_tolerance: 1e-6,
             warm_start: None,
             propagation: true,
+            probing: true,
             strong_branching: 0,
         }
     }

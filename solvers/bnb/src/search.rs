@@ -14,6 +14,7 @@ use crate::branching::{PseudoCosts, DOWN, UP};
 use crate::BranchAndBound;
 
 mod outer;
+mod probe;
 mod strong;
 
 /// One bound change on the path from the root, shared between siblings' descendants.
@@ -96,6 +97,11 @@ pub(crate) struct Search<'a> {
     nodes: u64,
     iterations: u64,
     pseudo: PseudoCosts,
+    /// Branching priorities found by probing, for a form that states none
+    /// (empty when probing found no order).
+    inferred_priority: Vec<i32>,
+    /// Probing proved the root box empty: the search has no node to open.
+    root_proven_empty: bool,
     /// When the last progress line was printed.
     last_report: f64,
     /// Improving incumbents found by the search (starts not counted).
@@ -160,7 +166,7 @@ impl<'a> Search<'a> {
         let propagator = bnb
             .propagation
             .then(|| BoundPropagator::new(form, bnb.integrality_tolerance));
-        Ok(Search {
+        let mut search = Search {
             bnb,
             form,
             options,
@@ -178,9 +184,57 @@ impl<'a> Search<'a> {
             nodes: 0,
             iterations: 0,
             pseudo: PseudoCosts::new(form.num_cols()),
+            inferred_priority: Vec::new(),
+            root_proven_empty: false,
             last_report: 0.0,
             improvements: 0,
-        })
+        };
+        if bnb.probing {
+            search.probe();
+        }
+        Ok(search)
+    }
+
+    /// Probes the root box ([`probe`]): the binaries it fixes are fixed in
+    /// the relaxation's bounds, which every node box starts from. In a
+    /// feasibility problem (a zero objective) that states no priorities,
+    /// the inference counts become the branching priorities: there are no
+    /// objective gains for the pseudo-costs to measure, and what a binary
+    /// decides is the best prior. With an objective the pseudo-costs
+    /// choose by measured gains, and counts ranked above them branched
+    /// sssd-weak-15-4's twelve binaries of count 5 before its sixty of
+    /// count 3, which doubled the single tree's nodes. Both sides of a
+    /// binary empty prove the form infeasible.
+    fn probe(&mut self) {
+        let (mut lower, mut upper) = (
+            self.relaxed.col_lower.clone(),
+            self.relaxed.col_upper.clone(),
+        );
+        if !self.propagate(&mut lower, &mut upper) {
+            return; // the root node proves it
+        }
+        let probing = self.probe_root(&lower, &upper);
+        if probing.infeasible {
+            self.root_proven_empty = true;
+            return;
+        }
+        for (col, value) in probing.fixed {
+            self.relaxed.col_lower[col] = value;
+            self.relaxed.col_upper[col] = value;
+        }
+        let feasibility = self.form.objective.iter().all(|&c| c == 0.0);
+        if self.form.branch_priority.is_empty() && feasibility {
+            self.inferred_priority = probing.counts;
+        }
+    }
+
+    /// The branching priority of `col`: the form's, else probing's.
+    fn priority(&self, col: usize) -> i32 {
+        if self.form.branch_priority.is_empty() {
+            self.inferred_priority.get(col).copied().unwrap_or(0)
+        } else {
+            self.form.priority(col)
+        }
     }
 
     /// One progress line on stderr: nodes, open nodes, incumbent, bound, gap, time.
@@ -513,7 +567,7 @@ impl<'a> Search<'a> {
         self.offer_starts()?;
         let mut open = Open {
             heap: BinaryHeap::new(),
-            dive: Some(Node {
+            dive: (!self.root_proven_empty).then_some(Node {
                 bound: f64::NEG_INFINITY,
                 depth: 0,
                 changes: None,
@@ -657,17 +711,20 @@ impl<'a> Search<'a> {
     }
 
     /// The candidates of the highest branching priority
-    /// ([`StandardForm::priority`]) among `fractional`.
+    /// ([`Search::priority`]) among `fractional`.
     fn of_highest_priority(&self, fractional: &[(usize, f64)]) -> Vec<(usize, f64)> {
+        if self.form.branch_priority.is_empty() && self.inferred_priority.is_empty() {
+            return fractional.to_vec();
+        }
         let highest = fractional
             .iter()
-            .map(|&(j, _)| self.form.priority(j))
+            .map(|&(j, _)| self.priority(j))
             .max()
             .unwrap_or(0);
         fractional
             .iter()
             .copied()
-            .filter(|&(j, _)| self.form.priority(j) == highest)
+            .filter(|&(j, _)| self.priority(j) == highest)
             .collect()
     }
 
