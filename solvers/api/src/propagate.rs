@@ -189,19 +189,14 @@ impl BoundPropagator {
             for &i in &visit {
                 let row = &self.rows[i];
                 read += row.len();
-                if self
-                    .row_pass(
-                        row,
-                        self.lower[i],
-                        self.upper[i],
-                        &mut lo,
-                        &mut up,
-                        &mut moved,
-                    )
-                    .is_none()
-                {
-                    return None;
-                }
+                self.row_pass(
+                    row,
+                    self.lower[i],
+                    self.upper[i],
+                    &mut lo,
+                    &mut up,
+                    &mut moved,
+                )?;
             }
             visit.clear();
             for j in moved.drain(..) {
