@@ -40,6 +40,7 @@ pub mod io;
 mod lower;
 pub mod machine;
 mod model;
+mod registry;
 pub mod schema;
 mod solve;
 mod start;
@@ -58,7 +59,8 @@ pub use expr::LinExpr;
 pub use grid::Grid;
 pub use lower::Lowered;
 pub use model::{ConstraintId, Model};
-pub use solve::{ModelSolution, Registry, SolveError, CHECK_TOLERANCE};
+pub use registry::Registry;
+pub use solve::{ModelSolution, SolveError, CHECK_TOLERANCE};
 pub use stats::ModelStats;
 pub use var::{Var, VarDef, VarKind};
 

@@ -7,7 +7,7 @@ use thiserror::Error;
 use crate::check::CheckReport;
 use crate::encode::{EncodeError, EncodingOptions};
 use crate::error::{LowerError, ModelError};
-use crate::{LinExpr, Model, Var};
+use crate::{LinExpr, Model, Registry, Var};
 
 /// Why a solve could not produce an answer at all.
 #[derive(Debug, Error)]
@@ -74,81 +74,6 @@ impl ModelSolution {
 
 /// Tolerance, relative to the size of the values, for the check of a backend's answer.
 pub const CHECK_TOLERANCE: f64 = 1e-6;
-
-/// An ordered list of backends; the first one that can take a model solves it.
-pub struct Registry {
-    backends: Vec<Box<dyn Backend>>,
-}
-
-impl Default for Registry {
-    /// The default registry, in this order: Clarabel for LP and SOCP, HiGHS for
-    /// MILP, single-tree outer approximation (one tree over warm HiGHS linear
-    /// programs, Clarabel subproblems) for MISOCP — the fastest of our three
-    /// algorithms on the CBLIB benchmark set by shifted geometric mean
-    /// (`docs/results/cblib.md`) — then outer approximation over MILP
-    /// masters and branch-and-bound over Clarabel; each as far as its Cargo
-    /// features are on.
-    fn default() -> Self {
-        Registry {
-            backends: vec![
-                #[cfg(feature = "clarabel")]
-                crate::backends::clarabel(),
-                #[cfg(feature = "highs")]
-                crate::backends::highs(),
-                #[cfg(all(feature = "highs", feature = "clarabel"))]
-                crate::backends::single_tree_outer_approximation(),
-                #[cfg(all(feature = "highs", feature = "clarabel"))]
-                crate::backends::outer_approximation(),
-                #[cfg(feature = "clarabel")]
-                crate::backends::branch_and_bound(),
-            ],
-        }
-    }
-}
-
-impl Registry {
-    /// An empty registry.
-    pub fn empty() -> Self {
-        Registry {
-            backends: Vec::new(),
-        }
-    }
-
-    /// Adds a backend at the end (lowest priority).
-    pub fn register(&mut self, backend: Box<dyn Backend>) -> &mut Self {
-        self.backends.push(backend);
-        self
-    }
-
-    /// Names of the registered backends in priority order.
-    pub fn names(&self) -> Vec<&str> {
-        self.backends.iter().map(|b| b.name()).collect()
-    }
-
-    /// The first backend that can take `form`, or the first capability none has.
-    pub fn choose(&self, form: &mixcone_api::StandardForm) -> Result<&dyn Backend, SolveError> {
-        let mut refusals = Vec::new();
-        let mut first = None;
-        for b in &self.backends {
-            match b.capabilities().missing_for(form) {
-                None => return Ok(b.as_ref()),
-                Some(cap) => {
-                    first = first.or(Some(cap));
-                    refusals.push(format!("{} lacks {cap}", b.name()));
-                }
-            }
-        }
-        Err(SolveError::NoBackend {
-            needs: mixcone_api::Capabilities::required_by(form).describe(),
-            refusals: if refusals.is_empty() {
-                "no backend is registered".to_string()
-            } else {
-                refusals.join("; ")
-            },
-            capability: first.unwrap_or("any backend"),
-        })
-    }
-}
 
 impl Model {
     /// Solves with the default registry and default options.

@@ -15,6 +15,39 @@ fn bnb() -> BranchAndBound {
     BranchAndBound::new(Box::new(ClarabelBackend::default()))
 }
 
+/// `auto` keeps branch-and-bound for MISOCP feasibility problems and the
+/// single tree for the others; MILP stays with HiGHS either way.
+#[test]
+fn auto_takes_branch_and_bound_for_a_misocp_without_objective() {
+    let disc = |objective: bool, cone: bool| {
+        let mut m = Model::new();
+        let x = m.integer(-10.0, 10.0).unwrap();
+        let y = m.integer(-10.0, 10.0).unwrap();
+        if cone {
+            m.add(Constraint::soc(3.2, [x.into(), y.into()])).unwrap();
+        }
+        m.add((x + y).geq(3.5)).unwrap();
+        if objective {
+            m.maximize(3.0 * x + 2.0 * y).unwrap();
+        }
+        m.solve().unwrap()
+    };
+    let feasibility = disc(false, true);
+    assert_eq!(feasibility.status, Status::Optimal);
+    assert_eq!(feasibility.backend, "bnb");
+    let (x, y) = (
+        feasibility.values.as_ref().unwrap()[0],
+        feasibility.values.unwrap()[1],
+    );
+    assert!(x.hypot(y) <= 3.2 + 1e-6 && x + y >= 3.5 - 1e-6);
+    assert_eq!(disc(true, true).backend, "oa_tree");
+    assert_eq!(disc(false, false).backend, "highs");
+    let registry = mixcone::Registry::default();
+    assert!(registry
+        .entries()
+        .contains(&("bnb", Some("feasibility problems: a zero objective"))));
+}
+
 #[test]
 fn integer_point_in_a_disc() {
     // max 3x + 2y, x, y integer, ||(x, y)|| <= 3.2 -> (3, 1): 11 (||.|| = 3.16)

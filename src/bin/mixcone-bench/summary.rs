@@ -68,11 +68,20 @@ pub fn write(
             (alg, shifted_geomean(&times))
         })
         .min_by(|a, b| a.1.total_cmp(&b.1));
-    let auto = mixcone::Registry::default()
-        .names()
+    let registry = mixcone::Registry::default();
+    let entries: Vec<_> = registry
+        .entries()
         .into_iter()
-        .find(|n| algorithms.iter().any(|a| a == n))
-        .map(str::to_string);
+        .filter(|(n, _)| algorithms.iter().any(|a| a == n))
+        .collect();
+    let auto = entries
+        .iter()
+        .find(|(_, only)| only.is_none())
+        .map(|(n, _)| n.to_string());
+    let kept: Vec<String> = entries
+        .iter()
+        .filter_map(|(n, only)| only.map(|o| format!(" (`{n}` for {o})")))
+        .collect();
     if let (Some((best, _)), Some(auto)) = (best, auto) {
         let verdict = if *best == auto {
             "the algorithm with the least shifted geometric mean here".to_string()
@@ -81,7 +90,8 @@ pub fn write(
         };
         let _ = writeln!(
             out,
-            "\n`--backend auto` (the default registry) takes `{auto}` for MISOCP, {verdict}."
+            "\n`--backend auto` (the default registry) takes `{auto}` for MISOCP{}, {verdict}.",
+            kept.concat()
         );
     }
     let Some(scip) = scip else { return };

@@ -31,6 +31,7 @@ struct Trial {
     file: String,
     micp: Timed,
     file_auto: Timed,
+    file_tree: Timed,
     file_same: Timed,
     json_same: Timed,
     end_to_end: Timed,
@@ -95,8 +96,8 @@ fn run_trial(
         seconds: clock.elapsed().as_secs_f64().min(bench.time_limit),
         proven: alone.is_ok(),
     };
-    // the exported CBF file, by `mixcone solve`'s default and by the same
-    // algorithm, and the model's own JSON file by the same algorithm
+    // the exported CBF file, by `mixcone solve`'s default, the single tree
+    // and the same algorithm, and the model's own JSON file by the same algorithm
     std::fs::create_dir_all(bench.export).map_err(|e| format!("{}: {e}", bench.export))?;
     let file = format!("{}/ik-n{n}-t{trial}.cbf", bench.export);
     mixcone::io::write_model(&model.model, &file, &EncodingOptions::default())
@@ -104,6 +105,10 @@ fn run_trial(
     let auto = mixcone::Registry::default();
     let file_auto = solve_file(&file, bench.time_limit, |m, o| {
         m.solve_in(&auto, o).map_err(|e| e.to_string())
+    })?;
+    let tree = mixcone::backends::single_tree_outer_approximation();
+    let file_tree = solve_file(&file, bench.time_limit, |m, o| {
+        m.solve_with(tree.as_ref(), o).map_err(|e| e.to_string())
     })?;
     let same = bench.algorithm.backend();
     let file_same = solve_file(&file, bench.time_limit, |m, o| {
@@ -137,6 +142,7 @@ fn run_trial(
         file: format!("ik-n{n}-t{trial}.cbf"),
         micp,
         file_auto,
+        file_tree,
         file_same,
         json_same,
         end_to_end: Timed {
@@ -172,9 +178,12 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
          under a random object pose as targets (the targets of `ik-table2`), eps = 0.05, Liu et al.'s formulation.\n\n\
          - *MICP*: the model built and solved once in process (no collision rows), as in `ik-table2`.\n\
          - *file, mixcone solve* and *file, the IK's {}*: the model exported as CBF (logarithmic encoding), read \
-         back and solved as `mixcone solve FILE` does (its `auto`: the single tree for MISOCP) and by the IK's \
-         algorithm (its `auto`: branch-and-bound). CBF has no place for branching priorities, so the file's \
-         binaries are all of one priority.\n\
+         back and solved as `mixcone solve FILE` does (its `auto`: branch-and-bound for a MISOCP feasibility \
+         problem, as this is) and by the IK's algorithm (its `auto`: branch-and-bound).\n\
+         - *file, oa_tree*: the same file by single-tree outer approximation, `auto`'s choice for a MISOCP with \
+         an objective. CBF has no place for branching priorities; the IK's model is a \
+         feasibility problem, so branch-and-bound's probing at the root ranks the file's binaries by how many \
+         columns each one fixes, which finds the encoding's ranking again.\n\
          - *JSON, the IK's {}*: the model written as mixcone's JSON (grids and SOS2 sets unencoded, as built) \
          and solved from it by the IK's algorithm: the logarithmic encoding at solve time ranks its bits for \
          branching, as in process.\n\
@@ -205,21 +214,21 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
     let mut summary = String::new();
     writeln!(
         summary,
-        "| N | MICP | file, mixcone solve | file, the IK's {0} | JSON, the IK's {0} | end to end | loop | SCIP | end to end unresolved |",
+        "| N | MICP | file, mixcone solve | file, oa_tree | file, the IK's {0} | JSON, the IK's {0} | end to end | loop | SCIP | end to end unresolved |",
         bench.algorithm_name
     )
     .unwrap();
-    writeln!(summary, "|---|---|---|---|---|---|---|---|---|").unwrap();
+    writeln!(summary, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
     let mut rows = String::new();
-    writeln!(rows, "| file | MICP | file, mixcone solve | file, the IK's {0} | JSON, the IK's {0} | end to end | loop | solves | collision rows | verdict | SCIP |", bench.algorithm_name).unwrap();
-    writeln!(rows, "|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
+    writeln!(rows, "| file | MICP | file, mixcone solve | file, oa_tree | file, the IK's {0} | JSON, the IK's {0} | end to end | loop | solves | collision rows | verdict | SCIP |", bench.algorithm_name).unwrap();
+    writeln!(rows, "|---|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
     for &n in bench.cells {
         let mut trials = Vec::new();
         for trial in 0..bench.trials {
             let t = run_trial(bench, &g, n, trial)?;
             eprintln!(
-                "N = {n}, trial {trial}: MICP {:.3} s, file {:.3} / {:.3} s, JSON {:.3} s, end to end {:.3} s ({} solves)",
-                t.micp.seconds, t.file_auto.seconds, t.file_same.seconds, t.json_same.seconds, t.end_to_end.seconds, t.micp_solves
+                "N = {n}, trial {trial}: MICP {:.3} s, file {:.3} / {:.3} / {:.3} s, JSON {:.3} s, end to end {:.3} s ({} solves)",
+                t.micp.seconds, t.file_auto.seconds, t.file_tree.seconds, t.file_same.seconds, t.json_same.seconds, t.end_to_end.seconds, t.micp_solves
             );
             trials.push(t);
         }
@@ -230,10 +239,11 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
             });
             writeln!(
                 rows,
-                "| {} | {} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {scip_cell} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {scip_cell} |",
                 t.file,
                 t.micp.cell(),
                 t.file_auto.cell(),
+                t.file_tree.cell(),
                 t.file_same.cell(),
                 t.json_same.cell(),
                 t.end_to_end.cell(),
@@ -256,9 +266,10 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
         };
         writeln!(
             summary,
-            "| {n} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {scip_median} | {} of {} |",
+            "| {n} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {scip_median} | {} of {} |",
             med(&|t| t.micp.seconds),
             med(&|t| t.file_auto.seconds),
+            med(&|t| t.file_tree.seconds),
             med(&|t| t.file_same.seconds),
             med(&|t| t.json_same.seconds),
             med(&|t| t.end_to_end.seconds),
