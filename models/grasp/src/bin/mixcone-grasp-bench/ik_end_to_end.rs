@@ -179,11 +179,12 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
          - *MICP*: the model built and solved once in process (no collision rows), as in `ik-table2`.\n\
          - *file, mixcone solve* and *file, the IK's {}*: the model exported as CBF (logarithmic encoding), read \
          back and solved as `mixcone solve FILE` does (its `auto`: branch-and-bound for a MISOCP feasibility \
-         problem, as this is) and by the IK's algorithm (its `auto`: branch-and-bound).\n\
+         problem, as this is) and by the IK's algorithm (its `auto`: branch-and-bound). CBF has no place for \
+         branching priorities; the IK's model is a feasibility problem, so branch-and-bound's probing at the \
+         root ranks the file's binaries by how many columns each one fixes, which finds the encoding's ranking \
+         again.\n\
          - *file, oa_tree*: the same file by single-tree outer approximation, `auto`'s choice for a MISOCP with \
-         an objective. CBF has no place for branching priorities; the IK's model is a \
-         feasibility problem, so branch-and-bound's probing at the root ranks the file's binaries by how many \
-         columns each one fixes, which finds the encoding's ranking again.\n\
+         an objective.\n\
          - *JSON, the IK's {}*: the model written as mixcone's JSON (grids and SOS2 sets unencoded, as built) \
          and solved from it by the IK's algorithm: the logarithmic encoding at solve time ranks its bits for \
          branching, as in process.\n\
