@@ -57,8 +57,8 @@ impl Default for Registry {
     /// infeasibility, which the conic relaxation gives as soon as the node
     /// is empty and the linear outer approximation only once its cuts close
     /// around it. On the gripper's IK read from CBF (ten targets each)
-    /// branch-and-bound takes medians of 0.14 s and 1.2 s at N = 4 and 8
-    /// against the single tree's 0.54 s and 4.0 s
+    /// branch-and-bound takes medians of 0.12 s and 1.5 s at N = 4 and 8
+    /// against the single tree's 0.52 s and 5.1 s
     /// (`docs/results/ik-end-to-end.md`).
     fn default() -> Self {
         let mut registry = Registry::empty();
