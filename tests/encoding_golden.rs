@@ -392,3 +392,37 @@ fn logarithmic_bits_are_ranked_for_branching_from_the_highest_bit() {
         assert_eq!(ranked, [-1, 0], "{encoding:?}");
     }
 }
+
+#[test]
+fn logarithmic_bits_of_an_sos1_set_stay_unranked() {
+    // an SOS1 set has no order, so its bits keep the priority of any integer
+    let mut m = Model::new();
+    let w: Vec<Var> = (0..4)
+        .map(|i| {
+            m.add_var(VarDef::continuous().bounds(0.0, 1.0).named(format!("w{i}")))
+                .unwrap()
+        })
+        .collect();
+    m.add(w.iter().sum::<LinExpr>().equals(1.0)).unwrap();
+    m.add_named("s", Constraint::sos1(w.clone(), vec![0.0, 1.0, 2.0, 3.0]))
+        .unwrap();
+    m.minimize(w[1] + 2.0 * w[2]).unwrap();
+    for encoding in [
+        SosEncoding::Logarithmic,
+        SosEncoding::DisaggregatedLogarithmic,
+    ] {
+        let opts = EncodingOptions {
+            sos: encoding,
+            ..Default::default()
+        };
+        let enc = m.encode(&opts).unwrap();
+        let priorities: Vec<i32> = enc
+            .model
+            .vars()
+            .filter(|&v| enc.model.var_def(v).unwrap().kind == VarKind::Binary)
+            .map(|v| enc.model.var_def(v).unwrap().priority)
+            .collect();
+        assert_eq!(priorities, [0, 0], "{encoding:?}");
+        assert!(enc.model.lower().unwrap().form.branch_priority.is_empty());
+    }
+}
