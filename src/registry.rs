@@ -25,8 +25,11 @@ struct Condition {
 ///
 /// ```
 /// use mixcone::Registry;
-/// let names = Registry::default().names();
-/// assert_eq!(names[..2], ["clarabel", "highs"]);
+/// let registry = Registry::default();
+/// assert_eq!(registry.names()[..2], ["clarabel", "highs"]);
+/// assert!(registry
+///     .entries()
+///     .contains(&("bnb", Some("feasibility problems: a zero objective"))));
 /// ```
 pub struct Registry {
     backends: Vec<Entry>,

@@ -16,12 +16,7 @@ use mixcone_highs::HighsBackend;
 
 fn model() -> Model {
     let mut m = Model::new();
-    let l: Vec<Var> = (0..4)
-        .map(|i| {
-            m.add_var(VarDef::continuous().bounds(0.0, 1.0).named(format!("l{i}")))
-                .unwrap()
-        })
-        .collect();
+    let l = weights(&mut m, "l");
     m.add_named("sum", l.iter().sum::<LinExpr>().equals(1.0))
         .unwrap();
     let at: LinExpr = l.iter().enumerate().map(|(i, &v)| (v, i as f64)).collect();
@@ -30,6 +25,20 @@ fn model() -> Model {
         .unwrap();
     m.minimize(2.0 * l[1] + 2.0 * l[2]).unwrap();
     m
+}
+
+/// Four continuous weights in [0, 1], named `{prefix}0` to `{prefix}3`.
+fn weights(m: &mut Model, prefix: &str) -> Vec<Var> {
+    (0..4)
+        .map(|i| {
+            m.add_var(
+                VarDef::continuous()
+                    .bounds(0.0, 1.0)
+                    .named(format!("{prefix}{i}")),
+            )
+            .unwrap()
+        })
+        .collect()
 }
 
 /// The auxiliary variables as `name kind [lower, upper]`.
@@ -397,12 +406,7 @@ fn logarithmic_bits_are_ranked_for_branching_from_the_highest_bit() {
 fn logarithmic_bits_of_an_sos1_set_stay_unranked() {
     // an SOS1 set has no order, so its bits keep the priority of any integer
     let mut m = Model::new();
-    let w: Vec<Var> = (0..4)
-        .map(|i| {
-            m.add_var(VarDef::continuous().bounds(0.0, 1.0).named(format!("w{i}")))
-                .unwrap()
-        })
-        .collect();
+    let w = weights(&mut m, "w");
     m.add(w.iter().sum::<LinExpr>().equals(1.0)).unwrap();
     m.add_named("s", Constraint::sos1(w.clone(), vec![0.0, 1.0, 2.0, 3.0]))
         .unwrap();
