@@ -35,13 +35,8 @@ pub struct Registry {
     backends: Vec<Entry>,
 }
 
-/// A feasibility problem: an objective of zeros.
-fn is_feasibility(form: &StandardForm) -> bool {
-    form.objective.iter().all(|&c| c == 0.0)
-}
-
 const FEASIBILITY: Condition = Condition {
-    holds: is_feasibility,
+    holds: StandardForm::is_feasibility,
     says: "feasibility problems: a zero objective",
 };
 

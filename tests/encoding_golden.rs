@@ -41,6 +41,18 @@ fn weights(m: &mut Model, prefix: &str) -> Vec<Var> {
         .collect()
 }
 
+/// The binaries of an encoded model, with their branching priorities.
+fn binary_priorities(enc: &mixcone::Encoded) -> Vec<(String, i32)> {
+    enc.model
+        .vars()
+        .filter(|&v| enc.model.var_def(v).unwrap().kind == VarKind::Binary)
+        .map(|v| {
+            let name = enc.model.var_name(v).to_string();
+            (name, enc.model.var_def(v).unwrap().priority)
+        })
+        .collect()
+}
+
 /// The auxiliary variables as `name kind [lower, upper]`.
 fn auxiliaries(enc: &mixcone::Encoded) -> Vec<String> {
     enc.model
@@ -374,19 +386,8 @@ fn logarithmic_bits_are_ranked_for_branching_from_the_highest_bit() {
             ..Default::default()
         };
         let enc = model().encode(&opts).unwrap();
-        let bits: Vec<(String, i32)> = enc
-            .model
-            .vars()
-            .filter(|&v| enc.model.var_def(v).unwrap().kind == VarKind::Binary)
-            .map(|v| {
-                (
-                    enc.model.var_name(v).to_string(),
-                    enc.model.var_def(v).unwrap().priority,
-                )
-            })
-            .collect();
         assert_eq!(
-            bits,
+            binary_priorities(&enc),
             [("s.y0".to_string(), -1), ("s.y1".to_string(), 0)],
             "{encoding:?}"
         );
@@ -420,12 +421,7 @@ fn logarithmic_bits_of_an_sos1_set_stay_unranked() {
             ..Default::default()
         };
         let enc = m.encode(&opts).unwrap();
-        let priorities: Vec<i32> = enc
-            .model
-            .vars()
-            .filter(|&v| enc.model.var_def(v).unwrap().kind == VarKind::Binary)
-            .map(|v| enc.model.var_def(v).unwrap().priority)
-            .collect();
+        let priorities: Vec<i32> = binary_priorities(&enc).into_iter().map(|b| b.1).collect();
         assert_eq!(priorities, [0, 0], "{encoding:?}");
         assert!(enc.model.lower().unwrap().form.branch_priority.is_empty());
     }

@@ -143,6 +143,18 @@ impl StandardForm {
         self.branch_priority.get(col).copied().unwrap_or(0)
     }
 
+    /// Whether the form is a feasibility problem: every objective
+    /// coefficient is zero.
+    ///
+    /// ```
+    /// use mixcone_api::StandardForm;
+    /// let form = StandardForm { objective: vec![0.0, 0.0], ..Default::default() };
+    /// assert!(form.is_feasibility());
+    /// ```
+    pub fn is_feasibility(&self) -> bool {
+        self.objective.iter().all(|&c| c == 0.0)
+    }
+
     /// Rounds the integer columns of `x` to the nearest integer.
     pub fn round_integers(&self, x: &mut [f64]) {
         for (v, &int) in x.iter_mut().zip(&self.integer) {

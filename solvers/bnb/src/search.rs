@@ -222,8 +222,7 @@ impl<'a> Search<'a> {
             self.relaxed.col_lower[col] = value;
             self.relaxed.col_upper[col] = value;
         }
-        let feasibility = self.form.objective.iter().all(|&c| c == 0.0);
-        if self.form.branch_priority.is_empty() && feasibility {
+        if self.form.branch_priority.is_empty() && self.form.is_feasibility() {
             self.inferred_priority = probing.counts;
         }
     }

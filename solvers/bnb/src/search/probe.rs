@@ -49,6 +49,8 @@ impl Search<'_> {
         let (mut lower, mut upper) = (lower.to_vec(), upper.to_vec());
         let mut work = 0;
         let mut probed = Vec::new();
+        // the box's fixed columns; only a probe's own fixing adds to them
+        let mut already = fixed_columns(&lower, &upper);
         for col in 0..lower.len() {
             if !self.form.integer[col] || lower[col] != 0.0 || upper[col] != 1.0 {
                 continue;
@@ -56,7 +58,6 @@ impl Search<'_> {
             if work > PROBE_WORK {
                 break;
             }
-            let already = fixed_columns(&lower, &upper);
             let mut fixes = 0;
             let mut open_sides = Vec::new();
             for value in [0.0, 1.0] {
@@ -79,6 +80,7 @@ impl Search<'_> {
                 &[value] => {
                     lower[col] = value;
                     upper[col] = value;
+                    already += 1;
                     probing.fixed.push((col, value));
                 }
                 _ => {
