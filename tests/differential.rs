@@ -227,6 +227,16 @@ fn single_tree_without_root_cuts() -> BranchAndBound {
     BranchAndBound::single_tree(Box::new(cuts), Box::new(ClarabelBackend::default()))
 }
 
+/// Single-tree outer approximation without the conic-certificate cuts of
+/// its infeasible subproblems.
+fn single_tree_without_certificate_cuts() -> BranchAndBound {
+    let cuts = mixcone_oa::TangentCuts::new(Box::new(HighsBackend::default()));
+    let mut tree =
+        BranchAndBound::single_tree(Box::new(cuts), Box::new(ClarabelBackend::default()));
+    tree.certificate_cuts = false;
+    tree
+}
+
 /// The optimum of `p` by enumeration of its integers (`z` in `[-2, 2]^2`),
 /// each continuous SOCP solved by Clarabel; `None` when every one is proven
 /// infeasible. A solve without proof fails the test.
@@ -269,6 +279,7 @@ proptest! {
             mixcone::backends::outer_approximation(),
             mixcone::backends::single_tree_outer_approximation(),
             Box::new(single_tree_without_root_cuts()),
+            Box::new(single_tree_without_certificate_cuts()),
             Box::new(bnb_with_strong_branching()),
         ];
         for backend in &backends {

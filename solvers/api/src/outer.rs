@@ -67,6 +67,11 @@ pub trait OuterSession {
     /// column; a point of the cones, such as a conic subproblem's optimum).
     fn cut_at(&mut self, point: &[f64]) -> Result<(), BackendError>;
 
+    /// Adds linear rows that hold on every point of the form's cones
+    /// (such as [`BoundSession::certificate_cuts`]); their columns are the
+    /// form's.
+    fn add_cuts(&mut self, rows: &[LinearRow]) -> Result<(), BackendError>;
+
     /// The cuts learnt so far.
     fn cuts(&self) -> usize;
 }

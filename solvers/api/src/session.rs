@@ -1,6 +1,8 @@
 //! Repeated solves of one form under changing column bounds.
 
-use crate::{Backend, BackendError, FormError, Solution, SolveOptions, StandardForm, Status};
+use crate::{
+    Backend, BackendError, FormError, LinearRow, Solution, SolveOptions, StandardForm, Status,
+};
 
 /// One standard form solved again and again with different column bounds:
 /// the node relaxations of a branch-and-bound, or the subproblems of outer
@@ -54,6 +56,18 @@ pub trait BoundSession {
         upper: &[f64],
         options: &SolveOptions,
     ) -> Result<Solution, BackendError>;
+
+    /// Linear rows that every point of the form's rows and cones satisfies,
+    /// read from the dual evidence of the last solve: conic-certificate
+    /// cuts (Coey, Lubin and Vielma 2020), which a linear outer
+    /// approximation of the form can take as they are. A dual optimum gives
+    /// rows that, with the form's linear rows, bound the linear program by
+    /// the solve's value under the same box; an infeasibility certificate
+    /// gives rows that refute that box. Columns are the form's. The default
+    /// has none.
+    fn certificate_cuts(&self) -> Vec<LinearRow> {
+        Vec::new()
+    }
 }
 
 /// The session of a backend that keeps nothing between solves: each solve

@@ -104,6 +104,15 @@ pub struct BranchAndBound {
     /// directions (default 0, off; 8 in [`BranchAndBound::single_tree`],
     /// whose warm linear programs make it cheap).
     pub strong_branching: usize,
+    /// In single-tree outer approximation, the infeasibility certificate of
+    /// each infeasible conic subproblem enters the linear programs as
+    /// conic-certificate cuts (Coey, Lubin and Vielma 2020; default true):
+    /// a row per cone that, with the form's linear rows, refutes the
+    /// subproblem's integers in every later node
+    /// ([`mixcone_api::BoundSession::certificate_cuts`]). Without them the
+    /// linear program may return to that assignment until tangent cuts at
+    /// its points close it.
+    pub certificate_cuts: bool,
 }
 
 impl BranchAndBound {
@@ -118,6 +127,7 @@ impl BranchAndBound {
             propagation: true,
             probing: true,
             strong_branching: 0,
+            certificate_cuts: true,
         }
     }
 

@@ -301,7 +301,8 @@ impl<'a> Search<'a> {
     /// fixed, within the box `[lower, upper]` (tightened by propagation
     /// when `propagated`, as the subproblems of outer approximation are):
     /// its status and its optimum, integers rounded. An outer approximation
-    /// learns the tangent cuts at that optimum.
+    /// learns the tangent cuts at that optimum, or the certificate cuts of
+    /// its infeasibility.
     fn polish_within(
         &mut self,
         point: &[f64],
@@ -318,6 +319,16 @@ impl<'a> Search<'a> {
             return Ok((Status::Infeasible, None));
         }
         let s = self.relaxation_solve(&lower, &upper)?;
+        let mode = std::env::var("MIXCONE_CC").unwrap_or_default();
+        let want = match mode.as_str() {
+            "none" => false,
+            "inf" => s.status == Status::Infeasible,
+            "all" => matches!(s.status, Status::Optimal | Status::Infeasible),
+            _ => s.status == Status::Infeasible,
+        };
+        if want {
+            self.learn_certificates()?;
+        }
         match (s.status, s.x) {
             (Status::Optimal, Some(mut y)) => {
                 self.form.round_integers(&mut y);
@@ -327,6 +338,21 @@ impl<'a> Search<'a> {
                 Ok((Status::Optimal, Some(y)))
             }
             (status, _) => Ok((status, None)),
+        }
+    }
+
+    /// Hands the certificate cuts of the last conic solve, an infeasible
+    /// one, to the outer approximation, when there is one and the option is
+    /// on. (Those of a dual optimum are the cones' tangents at the
+    /// subproblem's optimum, aggregated, which the disaggregated tangents
+    /// of `cut_at` already hold: on CBLIB they only grew the linear
+    /// programs, sssd-weak-15-4's search from 26,637 nodes to 30,364.)
+    fn learn_certificates(&mut self) -> Result<(), BackendError> {
+        match self.outer.as_mut() {
+            Some(outer) if self.bnb.certificate_cuts => {
+                outer.add_cuts(&self.session.certificate_cuts())
+            }
+            _ => Ok(()),
         }
     }
 

@@ -10,6 +10,8 @@
 //! shares with one already refuted). The test is the weak-duality check of
 //! [`crate::safe_bound`], with its margin, so a refutation is a proof.
 
+use mixcone_api::LinearRow;
+
 use crate::conic_data::ConicData;
 use crate::safe_bound::{box_minimum, project_dual, transpose_times, MARGIN};
 
@@ -53,6 +55,19 @@ impl Certificate {
         })
     }
 
+    /// The certificate as the row `r'x <= b'z` (with its margin), which
+    /// every point of the form's rows and cones meets.
+    fn row(&self) -> LinearRow {
+        LinearRow {
+            terms: (self.r.iter().enumerate())
+                .filter(|(_, v)| **v != 0.0)
+                .map(|(j, v)| (j, *v))
+                .collect(),
+            lower: f64::NEG_INFINITY,
+            upper: self.bz + MARGIN * (1.0 + self.b_magnitude),
+        }
+    }
+
     /// Whether no point of the box `[lower, upper]` meets the form.
     fn refutes(&self, lower: &[f64], upper: &[f64]) -> bool {
         match box_minimum(&self.r, lower, upper) {
@@ -84,15 +99,12 @@ impl CertificatePool {
         self.kept.insert(0, c);
     }
 
-    /// Whether a kept certificate refutes the box; the one that does moves to the front.
-    pub(crate) fn refutes(&mut self, lower: &[f64], upper: &[f64]) -> bool {
-        match self.kept.iter().position(|c| c.refutes(lower, upper)) {
-            Some(i) => {
-                self.kept[..=i].rotate_right(1);
-                true
-            }
-            None => false,
-        }
+    /// The row of a kept certificate that refutes the box, if one does; that
+    /// certificate moves to the front.
+    pub(crate) fn refutes(&mut self, lower: &[f64], upper: &[f64]) -> Option<LinearRow> {
+        let i = self.kept.iter().position(|c| c.refutes(lower, upper))?;
+        self.kept[..=i].rotate_right(1);
+        Some(self.kept[0].row())
     }
 }
 
@@ -120,16 +132,19 @@ mod tests {
         let mut pool = CertificatePool::default();
         // the bound-row part is dropped: x0 <= 1 is refuted by the cone row alone
         pool.keep(&data, &z, &[-1.0, -1.0], &[1.0, 1.0]);
-        assert!(pool.refutes(&[-1.0, -1.0], &[1.0, 1.0]));
-        assert!(pool.refutes(&[-5.0, 0.0], &[1.9, 0.0]));
+        let row = pool.refutes(&[-1.0, -1.0], &[1.0, 1.0]).expect("refuted");
+        // the row is x0 >= 2, as -x0 <= -2
+        assert_eq!(row.terms, vec![(0, -1.0)]);
+        assert!((row.upper + 2.0).abs() < 1e-6);
+        assert!(pool.refutes(&[-5.0, 0.0], &[1.9, 0.0]).is_some());
         assert!(
-            !pool.refutes(&[-1.0, -1.0], &[2.0, 1.0]),
+            pool.refutes(&[-1.0, -1.0], &[2.0, 1.0]).is_none(),
             "x0 = 2 meets the cone"
         );
-        assert!(!pool.refutes(&[-1.0, -1.0], &[f64::INFINITY, 1.0]));
+        assert!(pool.refutes(&[-1.0, -1.0], &[f64::INFINITY, 1.0]).is_none());
         // a dual that refutes nothing for its own box is not kept
         let mut empty = CertificatePool::default();
         empty.keep(&data, &z, &[-1.0, -1.0], &[3.0, 1.0]);
-        assert!(!empty.refutes(&[-1.0, -1.0], &[1.0, 1.0]));
+        assert!(empty.refutes(&[-1.0, -1.0], &[1.0, 1.0]).is_none());
     }
 }

@@ -47,6 +47,7 @@
 #![warn(missing_docs)]
 
 mod certificates;
+mod cone_cuts;
 mod conic_data;
 mod safe_bound;
 mod session;

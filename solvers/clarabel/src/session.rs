@@ -17,10 +17,11 @@ use std::time::Instant;
 use clarabel::algebra::CscMatrix as ClarabelCsc;
 use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver};
 use mixcone_api::{
-    empty_box, BackendError, BoundSession, Solution, SolveOptions, StandardForm, Status,
+    empty_box, BackendError, BoundSession, LinearRow, Solution, SolveOptions, StandardForm, Status,
 };
 
 use crate::certificates::CertificatePool;
+use crate::cone_cuts::cone_cuts;
 use crate::conic_data::{ColumnLayout, ConicData};
 use crate::safe_bound;
 use crate::status_map::{map_status, Outcome};
@@ -40,6 +41,18 @@ pub struct ClarabelSession<'a> {
     solver: Option<DefaultSolver<f64>>,
     /// Infeasibility certificates of earlier boxes, tried before each solve.
     certificates: CertificatePool,
+    /// What the last solve's dual certifies, for [`BoundSession::certificate_cuts`].
+    last_dual: LastDual,
+}
+
+/// The dual evidence of the last solve.
+enum LastDual {
+    /// No dual worth a cut (an empty box, an unfinished run).
+    None,
+    /// A dual optimum or an infeasibility certificate on the rows of `base`.
+    Run(Vec<f64>),
+    /// The kept certificate that refuted the box.
+    Kept(LinearRow),
 }
 
 /// What one Clarabel run returned.
@@ -68,6 +81,7 @@ impl<'a> ClarabelSession<'a> {
             layout,
             solver: None,
             certificates: CertificatePool::default(),
+            last_dual: LastDual::None,
         }
     }
 
@@ -207,10 +221,12 @@ impl BoundSession for ClarabelSession<'_> {
         options: &SolveOptions,
     ) -> Result<Solution, BackendError> {
         let start = Instant::now();
+        self.last_dual = LastDual::None;
         if let Some(empty) = empty_box(self.form.num_cols(), lower, upper)? {
             return Ok(empty);
         }
-        if self.certificates.refutes(lower, upper) {
+        if let Some(row) = self.certificates.refutes(lower, upper) {
+            self.last_dual = LastDual::Kept(row);
             let mut refuted = Solution::with_status(Status::Infeasible);
             refuted.seconds = start.elapsed().as_secs_f64();
             return Ok(refuted);
@@ -232,6 +248,7 @@ impl BoundSession for ClarabelSession<'_> {
         solution.iterations = iterations;
         match outcome {
             Outcome::Solved => {
+                self.last_dual = LastDual::Run(z);
                 solution.status = Status::Optimal;
                 solution.objective = Some(to_user(primal));
                 solution.bound = Some(to_user(dual));
@@ -242,6 +259,7 @@ impl BoundSession for ClarabelSession<'_> {
             {
                 solution.status = Status::Infeasible;
                 self.certificates.keep(&self.base, &z, lower, upper);
+                self.last_dual = LastDual::Run(z);
             }
             Outcome::Inaccurate(status) => {
                 solution.status = status;
@@ -258,6 +276,7 @@ impl BoundSession for ClarabelSession<'_> {
             {
                 solution.status = Status::Infeasible;
                 self.certificates.keep(&self.base, &z, lower, upper);
+                self.last_dual = LastDual::Run(z);
             }
             Outcome::PrimalInfeasible => {
                 // Clarabel's certificate does not check out against the data:
@@ -292,6 +311,19 @@ impl BoundSession for ClarabelSession<'_> {
         }
         solution.seconds = start.elapsed().as_secs_f64();
         Ok(solution)
+    }
+
+    /// Conic-certificate cuts of the last solve (see [`crate::cone_cuts`]):
+    /// a row per second-order cone from its dual optimum or infeasibility
+    /// certificate, or the kept certificate that refuted its box.
+    fn certificate_cuts(&self) -> Vec<LinearRow> {
+        match &self.last_dual {
+            LastDual::None => Vec::new(),
+            LastDual::Run(z) => {
+                cone_cuts(&self.base, z, &self.form.col_lower, &self.form.col_upper)
+            }
+            LastDual::Kept(row) => vec![row.clone()],
+        }
     }
 }
 

@@ -233,6 +233,16 @@ impl Cut {
         }
     }
 
+    /// The row `terms . x <= upper` of a valid linear inequality (such as
+    /// a conic-certificate cut), as `-terms . x >= -upper`; `None` for a
+    /// row without a finite upper end.
+    pub(crate) fn from_upper_row(row: &LinearRow) -> Option<Cut> {
+        row.upper.is_finite().then(|| Cut {
+            terms: row.terms.iter().map(|&(j, a)| (j, -a)).collect(),
+            lower: -row.upper,
+        })
+    }
+
     /// `e(x) >= 0`.
     fn from_affine(e: &Affine) -> Cut {
         let mut terms = e.terms.clone();

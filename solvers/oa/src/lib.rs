@@ -504,7 +504,16 @@ impl<'a> Run<'a> {
             self.cuts.extend(cuts);
             self.offer(y);
         } else if s.status == Status::Infeasible && !refuted {
-            // (a box the rows refute has no feasibility subproblem either)
+            // the certificate's rows refute this assignment in every later
+            // master (a box the rows refute has no certificate, and no
+            // feasibility subproblem either)
+            let certified: Vec<Cut> = self
+                .conic
+                .certificate_cuts()
+                .iter()
+                .filter_map(Cut::from_upper_row)
+                .collect();
+            self.cuts.extend(certified);
             self.feasibility_cuts(&lower, &upper)?;
         }
         Ok(())

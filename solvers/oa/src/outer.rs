@@ -236,6 +236,33 @@ impl OuterSession for CutSession<'_> {
         self.learn(cuts)
     }
 
+    fn add_cuts(&mut self, rows: &[LinearRow]) -> Result<(), BackendError> {
+        if let Some(bad) = rows
+            .iter()
+            .flat_map(|r| &r.terms)
+            .find(|t| t.0 >= self.columns)
+        {
+            return Err(mixcone_api::FormError::Dimension {
+                what: "the columns a cut reaches (its highest index + 1)",
+                found: bad.0 + 1,
+                expected: self.columns,
+            }
+            .into());
+        }
+        let finite: Vec<LinearRow> = rows
+            .iter()
+            .filter(|r| {
+                r.terms.iter().all(|t| t.1.is_finite())
+                    && !r.lower.is_nan()
+                    && !r.upper.is_nan()
+                    && (r.lower.is_finite() || r.upper.is_finite())
+            })
+            .cloned()
+            .collect();
+        self.learnt += finite.len();
+        self.lp.add_rows(&finite)
+    }
+
     fn cuts(&self) -> usize {
         self.learnt
     }
