@@ -96,6 +96,23 @@ fn bad_input_exits_two_with_file_and_line() {
 }
 
 #[test]
+fn the_time_limit_has_a_default_and_takes_inf_but_no_negative() {
+    let (code, out, _) = mixcone(&["solve", "--help"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("[default: 600]"), "{out}");
+    let file = instance("sos/ex1sos.mps");
+    let (code, out, _) = mixcone(&["solve", &file, "--time-limit", "inf", "--json"]);
+    assert_eq!(code, 0);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["status"], "optimal");
+    for bad in ["-1", "nan"] {
+        let (code, out, err) = mixcone(&["solve", &file, "--time-limit", bad]);
+        assert_eq!(code, 2, "{bad}: {err}");
+        assert!(out.is_empty() && err.contains("--time-limit"), "{err}");
+    }
+}
+
+#[test]
 fn a_cutoff_beyond_the_optimum_is_a_proof() {
     // ex1sos minimises to -9
     let file = instance("sos/ex1sos.mps");

@@ -14,6 +14,10 @@ use clap::{Parser, Subcommand, ValueEnum};
 use mixcone::io::{read_model, write_model};
 use mixcone::{Backend, EncodingOptions, Model, SolveOptions, SosEncoding};
 
+/// `mixcone solve`'s wall-clock limit when none is given, in seconds (the
+/// planner's too).
+const DEFAULT_TIME_LIMIT: f64 = 600.0;
+
 #[derive(Parser)]
 #[command(
     name = "mixcone",
@@ -38,9 +42,10 @@ enum Command {
         /// (or stay sets, branched on natively).
         #[arg(long, value_enum, default_value_t = EncodingChoice::Auto)]
         sos_encoding: EncodingChoice,
-        /// Wall-clock limit in seconds.
-        #[arg(long)]
-        time_limit: Option<f64>,
+        /// Wall-clock limit in seconds (`inf`: none); a solve it stops ends
+        /// with status `time_limit` and the best point and bound so far.
+        #[arg(long, default_value_t = DEFAULT_TIME_LIMIT, allow_hyphen_values = true)]
+        time_limit: f64,
         /// Relative optimality gap.
         #[arg(long)]
         gap: Option<f64>,
@@ -177,9 +182,14 @@ fn run(cli: Cli) -> Result<ExitCode, Fatal> {
             quiet,
             verbose,
         } => {
+            if time_limit.is_nan() || time_limit < 0.0 {
+                return Err(Fatal(format!(
+                    "--time-limit must be nonnegative, got {time_limit}"
+                )));
+            }
             let model = read_model(&file)?;
             let mut options = SolveOptions {
-                time_limit,
+                time_limit: time_limit.is_finite().then_some(time_limit),
                 progress: !quiet,
                 verbose,
                 ..Default::default()
@@ -197,11 +207,6 @@ fn run(cli: Cli) -> Result<ExitCode, Fatal> {
                     return Err(Fatal(format!("--cutoff must be a finite number, got {c}")));
                 }
                 options.cutoff = Some(c);
-            }
-            if let Some(t) = time_limit {
-                if t.is_nan() || t < 0.0 {
-                    return Err(Fatal(format!("--time-limit must be nonnegative, got {t}")));
-                }
             }
             let sol = solve(&model, backend, &options, &sos_encoding.options())
                 .map_err(|e| Fatal(format!("{}: {e}", file.display())))?;
