@@ -301,8 +301,8 @@ impl<'a> Search<'a> {
     /// fixed, within the box `[lower, upper]` (tightened by propagation
     /// when `propagated`, as the subproblems of outer approximation are):
     /// its status and its optimum, integers rounded. An outer approximation
-    /// learns the tangent cuts at that optimum, or the certificate cuts of
-    /// its infeasibility.
+    /// learns the tangent cuts at that optimum, and from a subproblem
+    /// (`propagated`) that the solve proves infeasible its certificate cuts.
     fn polish_within(
         &mut self,
         point: &[f64],
@@ -319,14 +319,7 @@ impl<'a> Search<'a> {
             return Ok((Status::Infeasible, None));
         }
         let s = self.relaxation_solve(&lower, &upper)?;
-        let mode = std::env::var("MIXCONE_CC").unwrap_or_default();
-        let want = match mode.as_str() {
-            "none" => false,
-            "inf" => s.status == Status::Infeasible,
-            "all" => matches!(s.status, Status::Optimal | Status::Infeasible),
-            _ => s.status == Status::Infeasible,
-        };
-        if want {
+        if propagated && s.status == Status::Infeasible {
             self.learn_certificates()?;
         }
         match (s.status, s.x) {
@@ -342,11 +335,16 @@ impl<'a> Search<'a> {
     }
 
     /// Hands the certificate cuts of the last conic solve, an infeasible
-    /// one, to the outer approximation, when there is one and the option is
-    /// on. (Those of a dual optimum are the cones' tangents at the
-    /// subproblem's optimum, aggregated, which the disaggregated tangents
-    /// of `cut_at` already hold: on CBLIB they only grew the linear
-    /// programs, sssd-weak-15-4's search from 26,637 nodes to 30,364.)
+    /// subproblem at an integral point of the outer approximation, to the
+    /// outer approximation when the option is on.
+    ///
+    /// Measured and left out: the polishes of rounded points (their
+    /// assignments are not the linear program's; their rows sent the
+    /// single tree on the IK's ik-n8-t9 file from 187 nodes to 2,444), and
+    /// dual optima (their rows are the cones' tangents at the subproblem's
+    /// optimum, aggregated, which the disaggregated tangents of `cut_at`
+    /// already hold: on CBLIB they only grew the linear programs,
+    /// sssd-weak-15-4's search from 26,637 nodes to 30,364).
     fn learn_certificates(&mut self) -> Result<(), BackendError> {
         match self.outer.as_mut() {
             Some(outer) if self.bnb.certificate_cuts => {

@@ -37,7 +37,8 @@ impl Search<'_> {
 
     /// An integral point of the outer approximation that violates the
     /// cones. Its conic subproblem (the node's box with the point's
-    /// integers fixed) gives an incumbent and tangent cuts at its optimum.
+    /// integers fixed) gives an incumbent and tangent cuts at its optimum,
+    /// or conic-certificate cuts that refute those integers.
     /// When the node's integers were all fixed already, that decides the
     /// node; otherwise the node is solved again over the new cuts, or after
     /// [`RETRIES`] such rounds split on an integer.
