@@ -72,9 +72,9 @@ pub fn anneal_table(
         |g: Option<&mixcone_grasp::Grasp>| g.map_or("-".to_string(), |g| format!("{:.4}", g.q1));
     let mut progress = rows_progress(set.objects.len() * grippers.len());
     let mut done = 0;
-    let mut figure = Figure::default();
+    let mut figures: Vec<Figure> = grippers.iter().map(|_| Figure::default()).collect();
     for o in &set.objects {
-        for gripper in &grippers {
+        for (gripper, figure) in grippers.iter().zip(&mut figures) {
             let g = &gripper.name;
             progress.update(done, || format!("{o} with {g}: plan, then the baselines"));
             done += 1;
@@ -133,7 +133,7 @@ pub fn anneal_table(
                     .unwrap();
                 }
             }
-            figure.labels.push(format!("{} {g}", crate::short_name(o)));
+            figure.labels.push(crate::short_name(o));
             figure.plan.push(best.map(|g| g.q1));
             figure.samples.push(samples_best);
             figure.surface.push(surface_best);
@@ -153,25 +153,49 @@ pub fn anneal_table(
     }
     progress.finish();
     write_table(out, &t)?;
-    mixcone_grasp::report::plots::bar_figure(
-        &crate::figure_stem(out, ""),
-        "Certified Q1: the planner against the annealing baselines (Figs. 7-8 of Liu et al.)",
-        "Q1 (certified lower bound)",
-        &figure.labels,
-        &[
-            ("plan", figure.plan),
-            ("anneal, samples (best run)", figure.samples),
-            ("anneal, surface (best run)", figure.surface),
-        ],
-    )
-    .map_err(|e| e.to_string())
+    for (gripper, figure) in grippers.iter().zip(figures) {
+        figure.draw(out, &gripper.name)?;
+    }
+    Ok(())
 }
 
-/// The anneal table's figure: per row, the plan's and the best baselines' Q1.
+/// One gripper's figure of the anneal table: per object, the plan's and
+/// the best baselines' Q1.
 #[derive(Default)]
 struct Figure {
     labels: Vec<String>,
     plan: Vec<Option<f64>>,
     samples: Vec<Option<f64>>,
     surface: Vec<Option<f64>>,
+}
+
+impl Figure {
+    /// Writes the figure beside the table `out`, as `<stem>-<gripper>.svg`
+    /// and `.png` (the gripper's name kept to letters, digits, `-` and `_`).
+    fn draw(self, out: &str, gripper: &str) -> Result<(), String> {
+        let name: String = gripper
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        mixcone_grasp::report::plots::bar_figure(
+            &crate::figure_stem(out, &format!("-{name}")),
+            &format!(
+                "Certified Q1, {gripper}: the planner against annealing (Figs. 7-8 of Liu et al.)"
+            ),
+            "Q1 (certified lower bound)",
+            &self.labels,
+            &[
+                ("plan", self.plan),
+                ("anneal, samples (best run)", self.samples),
+                ("anneal, surface (best run)", self.surface),
+            ],
+        )
+        .map_err(|e| e.to_string())
+    }
 }
