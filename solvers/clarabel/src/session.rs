@@ -313,7 +313,7 @@ impl BoundSession for ClarabelSession<'_> {
         Ok(solution)
     }
 
-    /// Conic-certificate cuts of the last solve (see [`crate::cone_cuts`]):
+    /// Conic-certificate cuts of the last solve (module `cone_cuts`):
     /// a row per second-order cone from its dual optimum or infeasibility
     /// certificate, or the kept certificate that refuted its box.
     fn certificate_cuts(&self) -> Vec<LinearRow> {
