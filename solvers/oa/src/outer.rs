@@ -267,3 +267,81 @@ impl OuterSession for CutSession<'_> {
         self.learnt
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mixcone_api::{ConeBlock, ConeKind, ConeRows, CscMatrix, Sense};
+    use mixcone_highs::HighsBackend;
+
+    /// Minimise `t` subject to `t >= ||(x - 1, x + 1)||`, `x` in `[-5, 5]`:
+    /// `sqrt(2)` at `x = 0`.
+    fn tilted_cone() -> StandardForm {
+        StandardForm {
+            sense: Sense::Minimize,
+            objective: vec![1.0, 0.0],
+            col_lower: vec![0.0, -5.0],
+            col_upper: vec![10.0, 5.0],
+            integer: vec![false, false],
+            cones: ConeRows {
+                matrix: CscMatrix::from_triplets(3, 2, &[(0, 0, 1.0), (1, 1, 1.0), (2, 1, 1.0)])
+                    .unwrap(),
+                offset: vec![0.0, -1.0, 1.0],
+                blocks: vec![ConeBlock {
+                    kind: ConeKind::SecondOrder,
+                    dim: 3,
+                }],
+            },
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn added_cuts_bind_the_linear_program_and_a_foreign_column_is_an_error() {
+        let form = tilted_cone();
+        let cuts = TangentCuts::new(Box::new(HighsBackend::default()));
+        let mut session = cuts.outer_session(&form).unwrap();
+        let options = SolveOptions::default();
+        let before = session.cuts();
+        // x >= 2 holds on no optimum of the form, but is a row the caller vouches for
+        let row = LinearRow {
+            terms: vec![(1, -1.0)],
+            lower: f64::NEG_INFINITY,
+            upper: -2.0,
+        };
+        session.add_cuts(&[row]).unwrap();
+        assert_eq!(session.cuts(), before + 1);
+        let s = session
+            .solve_within(&form.col_lower, &form.col_upper, true, &options)
+            .unwrap();
+        let learnt = session.cuts();
+        let x = s.solution.x.unwrap();
+        assert!(x[1] >= 2.0 - 1e-7, "{x:?}");
+        // at x = 2 the cone needs t >= sqrt(10)
+        assert!(s.solution.objective.unwrap() > 10f64.sqrt() - 1e-3);
+        let foreign = LinearRow {
+            terms: vec![(2, 1.0)],
+            lower: f64::NEG_INFINITY,
+            upper: 1.0,
+        };
+        assert!(matches!(
+            session.add_cuts(&[foreign]),
+            Err(BackendError::InvalidForm(
+                mixcone_api::FormError::Dimension {
+                    found: 3,
+                    expected: 2,
+                    ..
+                }
+            ))
+        ));
+        assert_eq!(session.cuts(), learnt, "nothing of a refused batch is kept");
+        // a row of NaN is dropped, not learnt
+        let nan = LinearRow {
+            terms: vec![(0, f64::NAN)],
+            lower: f64::NEG_INFINITY,
+            upper: 1.0,
+        };
+        session.add_cuts(&[nan]).unwrap();
+        assert_eq!(session.cuts(), learnt);
+    }
+}
