@@ -99,12 +99,22 @@ impl CertificatePool {
         self.kept.insert(0, c);
     }
 
-    /// The row of a kept certificate that refutes the box, if one does; that
-    /// certificate moves to the front.
-    pub(crate) fn refutes(&mut self, lower: &[f64], upper: &[f64]) -> Option<LinearRow> {
-        let i = self.kept.iter().position(|c| c.refutes(lower, upper))?;
-        self.kept[..=i].rotate_right(1);
-        Some(self.kept[0].row())
+    /// Whether a kept certificate refutes the box; the one that does moves
+    /// to the front.
+    pub(crate) fn refutes(&mut self, lower: &[f64], upper: &[f64]) -> bool {
+        match self.kept.iter().position(|c| c.refutes(lower, upper)) {
+            Some(i) => {
+                self.kept[..=i].rotate_right(1);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// The row of the front certificate (the one that refuted the last box
+    /// [`CertificatePool::refutes`] refuted, until the next `keep`).
+    pub(crate) fn front_row(&self) -> Option<LinearRow> {
+        self.kept.first().map(Certificate::row)
     }
 }
 
@@ -132,19 +142,21 @@ mod tests {
         let mut pool = CertificatePool::default();
         // the bound-row part is dropped: x0 <= 1 is refuted by the cone row alone
         pool.keep(&data, &z, &[-1.0, -1.0], &[1.0, 1.0]);
-        let row = pool.refutes(&[-1.0, -1.0], &[1.0, 1.0]).expect("refuted");
-        // the row is x0 >= 2, as -x0 <= -2
+        assert!(pool.refutes(&[-1.0, -1.0], &[1.0, 1.0]));
+        // its row is x0 >= 2, as -x0 <= -2
+        let row = pool.front_row().expect("a kept certificate");
         assert_eq!(row.terms, vec![(0, -1.0)]);
         assert!((row.upper + 2.0).abs() < 1e-6);
-        assert!(pool.refutes(&[-5.0, 0.0], &[1.9, 0.0]).is_some());
+        assert!(pool.refutes(&[-5.0, 0.0], &[1.9, 0.0]));
         assert!(
-            pool.refutes(&[-1.0, -1.0], &[2.0, 1.0]).is_none(),
+            !pool.refutes(&[-1.0, -1.0], &[2.0, 1.0]),
             "x0 = 2 meets the cone"
         );
-        assert!(pool.refutes(&[-1.0, -1.0], &[f64::INFINITY, 1.0]).is_none());
+        assert!(!pool.refutes(&[-1.0, -1.0], &[f64::INFINITY, 1.0]));
         // a dual that refutes nothing for its own box is not kept
         let mut empty = CertificatePool::default();
         empty.keep(&data, &z, &[-1.0, -1.0], &[3.0, 1.0]);
-        assert!(empty.refutes(&[-1.0, -1.0], &[1.0, 1.0]).is_none());
+        assert!(!empty.refutes(&[-1.0, -1.0], &[1.0, 1.0]));
+        assert!(empty.front_row().is_none());
     }
 }

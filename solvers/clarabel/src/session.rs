@@ -51,8 +51,8 @@ enum LastDual {
     None,
     /// A dual optimum or an infeasibility certificate on the rows of `base`.
     Run(Vec<f64>),
-    /// The kept certificate that refuted the box.
-    Kept(LinearRow),
+    /// The kept certificate that refuted the box, at the front of the pool.
+    Kept,
 }
 
 /// What one Clarabel run returned.
@@ -225,8 +225,8 @@ impl BoundSession for ClarabelSession<'_> {
         if let Some(empty) = empty_box(self.form.num_cols(), lower, upper)? {
             return Ok(empty);
         }
-        if let Some(row) = self.certificates.refutes(lower, upper) {
-            self.last_dual = LastDual::Kept(row);
+        if self.certificates.refutes(lower, upper) {
+            self.last_dual = LastDual::Kept;
             let mut refuted = Solution::with_status(Status::Infeasible);
             refuted.seconds = start.elapsed().as_secs_f64();
             return Ok(refuted);
@@ -322,7 +322,7 @@ impl BoundSession for ClarabelSession<'_> {
             LastDual::Run(z) => {
                 cone_cuts(&self.base, z, &self.form.col_lower, &self.form.col_upper)
             }
-            LastDual::Kept(row) => vec![row.clone()],
+            LastDual::Kept => self.certificates.front_row().into_iter().collect(),
         }
     }
 }
