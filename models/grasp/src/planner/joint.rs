@@ -108,6 +108,15 @@ impl Search<'_> {
         self.test_joint(batch);
     }
 
+    /// Whether the joint reach at the acceptance's tolerance proves that no
+    /// configuration at leaf `tuple` passes the exact acceptance: the last
+    /// word on a leaf whose check's answer does not polish.
+    pub(super) fn refuted_at_acceptance(&self, tuple: &[usize]) -> bool {
+        self.exact_reach
+            .as_ref()
+            .is_some_and(|reach| !reach.admits(&self.point_regions(tuple)))
+    }
+
     /// Whether the joint reach has refused leaf `tuple` already.
     pub(super) fn joint_refused(&self, tuple: &[usize]) -> bool {
         self.joint_memo.get(tuple) == Some(&false)

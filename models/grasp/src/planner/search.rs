@@ -77,6 +77,9 @@ pub(super) struct Search<'a> {
     /// refuses nothing), and its verdicts on leaf tuples (`joint.rs`).
     pub(super) joint_reach: Option<JointReach>,
     pub(super) joint_memo: HashMap<Vec<usize>, bool>,
+    /// The joint reach at the acceptance's tolerance: the last word on a
+    /// leaf whose answer does not polish (`joint.rs`).
+    pub(super) exact_reach: Option<JointReach>,
     /// Leaf tuples whose local solve failed in the seed.
     pub(super) local_failed: HashSet<Vec<usize>>,
     /// Leaf checks start with the local solve (off once the seed spent
@@ -164,11 +167,19 @@ impl<'a> Search<'a> {
             reach_refused: list.as_ref().map_or(0, |l| l.refused_sets()),
             ..PlanStats::default()
         };
-        let joint_reach = policy
-            .joint_reach
-            .then(|| JointReach::new(gripper, &JointReachOptions::default()))
-            .transpose()?
-            .filter(JointReach::refuses_anything);
+        let acceptance = Acceptance {
+            eps: problem.eps,
+            tolerance: LocalOptions::default().tolerance,
+        };
+        let joint_reach_at = |options: JointReachOptions| {
+            policy
+                .joint_reach
+                .then(|| JointReach::new(gripper, &options))
+                .transpose()
+                .map(|r| r.filter(JointReach::refuses_anything))
+        };
+        let joint_reach = joint_reach_at(JointReachOptions::default())?;
+        let exact_reach = joint_reach_at(JointReachOptions::at_tolerance(acceptance.tolerance))?;
         Ok(Search {
             gripper,
             object,
@@ -182,6 +193,7 @@ impl<'a> Search<'a> {
             local_failed: HashSet::new(),
             joint_reach,
             joint_memo: HashMap::new(),
+            exact_reach,
             leaf_local: policy.local,
             checked_ahead: HashMap::new(),
             leaves_checked: HashSet::new(),
@@ -218,10 +230,7 @@ impl<'a> Search<'a> {
                 tolerance: problem.q1_tolerance,
                 ..Q1Options::default()
             },
-            acceptance: Acceptance {
-                eps: problem.eps,
-                tolerance: LocalOptions::default().tolerance,
-            },
+            acceptance,
             stats,
             seconds: PhaseSeconds {
                 precompute: clock.elapsed().as_secs_f64(),

@@ -227,6 +227,12 @@ impl Walk {
                 let q1_search = search.table.q1(&distinct);
                 match search.grasp_at(&members, q1_search, answer)? {
                     Some(g) => self.accept(g),
+                    None if search.refuted_at_acceptance(&members) => {
+                        // no configuration passes the acceptance here
+                        search.bb[b].feasible = Some(false);
+                        search.stats.cut_by_kinematics += 1;
+                        search.stats.refuted_at_acceptance += 1;
+                    }
                     None => {
                         // not an exact configuration: no grasp, and no
                         // proof that none exists

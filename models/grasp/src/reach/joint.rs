@@ -10,7 +10,10 @@
 //! invariants (distance, angle between the normals, each normal's angle to
 //! the line; see [`crate::reach::pair`]) lie within reach of the contacts',
 //! widened by how far the tips can move and turn within the box (the same
-//! Lipschitz bounds) and by the normal thresholds. A kept box is halved
+//! Lipschitz bounds) and by the normal thresholds, and every triple's
+//! normals, written in the frame of its three points, lie within their
+//! cones ([`crate::reach::triple`]): the pairs alone cannot tell a normal
+//! from its mirror image through the plane of the contacts. A kept box is halved
 //! along the dof that moves the tips most, until one is small enough
 //! ([`JointReachOptions::resolution`]): then the regions pass. When every
 //! box is dropped, no joint values reach the regions together, and the
@@ -35,8 +38,9 @@ use nalgebra::{Isometry3, Point3, Unit, Vector3};
 
 use crate::error::GraspError;
 use crate::hand::gripper::{joint_motion, Gripper, JointKind};
-use crate::object::contact::Contact;
 use crate::reach::pair::{angle, lipschitz, Invariants};
+pub use crate::reach::region::ContactRegion;
+use crate::reach::triple::{region_triples, TipBounds};
 
 /// Most dofs and fingers the bisection works with (its boxes are arrays of
 /// this size, so the test allocates nothing per box).
@@ -72,50 +76,26 @@ impl Default for JointReachOptions {
     }
 }
 
-/// Where a finger's contact may be: a ball of points and a cone of inward
-/// normals around which the fingertip's normal must lie.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ContactRegion {
-    /// The ball's centre (object coordinates).
-    pub centre: Point3<f64>,
-    /// The ball's radius (0: a point).
-    pub radius: f64,
-    /// The cone's unit axis.
-    pub axis: Vector3<f64>,
-    /// The most angle between the fingertip's normal and the axis (radians;
-    /// the normal threshold's `theta` for a point contact).
-    pub angle: f64,
-}
-
-impl ContactRegion {
-    /// A point contact at normal threshold `eps` (squared chord).
-    pub fn point(contact: &Contact, eps: f64) -> ContactRegion {
-        ContactRegion {
-            centre: contact.point,
-            radius: 0.0,
-            axis: contact.inward_normal,
-            angle: chord_angle(eps),
+impl JointReachOptions {
+    /// The test at an exact acceptance's fingertip tolerance (object
+    /// units): the position slack is the tolerance itself, and boxes are
+    /// halved until the tips move less than it, within 2^22 boxes. Its
+    /// refusal proves that no configuration within the joint limits puts
+    /// every fingertip within `tolerance` of its contact with its normal
+    /// in the contact's cone.
+    ///
+    /// ```
+    /// use mixcone_grasp::reach::joint::JointReachOptions;
+    /// let exact = JointReachOptions::at_tolerance(1e-5);
+    /// assert_eq!((exact.resolution, exact.position_slack), (1e-5, 1e-5));
+    /// ```
+    pub fn at_tolerance(tolerance: f64) -> Self {
+        JointReachOptions {
+            resolution: tolerance,
+            position_slack: tolerance,
+            max_boxes: 1 << 22,
+            ..JointReachOptions::default()
         }
-    }
-
-    /// A ball of squared radius `radius2` with the normal cone whose chord
-    /// bound is `eps_prime` (a KD-tree node's, [`crate::tree::bounds::eps_prime`]).
-    pub fn ball(centre: Point3<f64>, radius2: f64, axis: Vector3<f64>, eps_prime: f64) -> Self {
-        ContactRegion {
-            centre,
-            radius: radius2.max(0.0).sqrt(),
-            axis,
-            angle: chord_angle(eps_prime),
-        }
-    }
-}
-
-/// The angle whose chord on the unit circle squares to `eps`.
-fn chord_angle(eps: f64) -> f64 {
-    if eps >= 4.0 {
-        PI
-    } else {
-        2.0 * (eps.max(0.0).sqrt() / 2.0).asin()
     }
 }
 
@@ -343,6 +323,7 @@ impl JointReach {
         if pairs.is_empty() {
             return true;
         }
+        let triples = region_triples(regions);
         let m = self.root.len();
         let mut root = JointBox {
             bounds: [(0.0, 0.0); MOST_DOFS],
@@ -370,14 +351,14 @@ impl JointReach {
             b.stale = 0;
             let (moves, turns) = self.widening(&b.bounds[..m]);
             let slack = self.options.position_slack;
-            let tips = Tips {
+            let tips = TipBounds {
                 points: &b.points[..k],
                 normals: &b.normals[..k],
                 moves: &moves[..k],
                 turns: &turns[..k],
                 slack,
             };
-            if !pairs.iter().all(|p| p.holds(&tips)) {
+            if !pairs.iter().all(|p| p.holds(&tips)) || !triples.iter().all(|t| t.holds(&tips)) {
                 continue;
             }
             if moves[..k].iter().all(|&d| d <= self.options.resolution) {
@@ -419,16 +400,6 @@ impl JointReach {
     }
 }
 
-/// The tips at a box's centre, with how far each may move and turn within it.
-struct Tips<'a> {
-    points: &'a [Point3<f64>],
-    normals: &'a [Vector3<f64>],
-    moves: &'a [f64],
-    turns: &'a [f64],
-    /// Position slack of an exact answer.
-    slack: f64,
-}
-
 fn region_is_finite(r: &ContactRegion) -> bool {
     r.centre
         .coords
@@ -465,7 +436,7 @@ impl RegionPair {
     /// Whether the tips at a box's centre, moving and turning within it,
     /// may match this pair; the invariants are computed one at a time, the
     /// cheapest first, so a box fails at the first that does not match.
-    fn holds(&self, tips: &Tips) -> bool {
+    fn holds(&self, tips: &TipBounds) -> bool {
         let (i, j) = (self.i, self.j);
         let tol = 1e-9;
         let v = tips.points[j] - tips.points[i];
@@ -490,6 +461,8 @@ mod tests {
     use super::*;
     use crate::math::rng::SplitMix64 as Rng;
     use crate::math::rotation;
+    use crate::object::contact::Contact;
+    use crate::reach::region::chord_angle;
 
     /// Turns `v` by `angle` about an axis at right angles to it, drawn from `rng`.
     fn turned(v: &Vector3<f64>, angle: f64, rng: &mut Rng) -> Vector3<f64> {
@@ -592,6 +565,174 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// Normals mirrored through the plane of the contacts keep every
+    /// pairwise invariant, yet no rigid motion gives them: the triple's
+    /// frame refuses those no other joint values reach.
+    #[test]
+    fn mirrored_normals_are_refused_by_the_triple() {
+        let g = Gripper::builtin("barrett").unwrap();
+        let reach = JointReach::new(&g, &JointReachOptions::default()).unwrap();
+        let eps = 0.05;
+        let (mut refused, mut tried) = (0, 0);
+        for trial in 0..40 {
+            let kin = g.forward(&g.random(trial)).unwrap();
+            let contacts =
+                kin.contacts_on_object(&rotation::exp(&Vector3::zeros()), &Vector3::zeros());
+            let p: Vec<Point3<f64>> = contacts.iter().map(|c| c.point).collect();
+            let plane = (p[1] - p[0]).cross(&(p[2] - p[0]));
+            if plane.norm() < 1e-4 {
+                continue;
+            }
+            let z = plane.normalize();
+            let mirrored: Vec<Contact> = contacts
+                .iter()
+                .map(|c| Contact {
+                    point: c.point,
+                    inward_normal: c.inward_normal - 2.0 * c.inward_normal.dot(&z) * z,
+                })
+                .collect();
+            let turned = mirrored
+                .iter()
+                .zip(&contacts)
+                .any(|(m, c)| angle(&m.inward_normal, &c.inward_normal) > 1.0);
+            if !turned {
+                continue;
+            }
+            for (a, b) in [(0, 1), (0, 2), (1, 2)] {
+                let x = Invariants::of(
+                    &contacts[a].point,
+                    &contacts[a].inward_normal,
+                    &contacts[b].point,
+                    &contacts[b].inward_normal,
+                );
+                let y = Invariants::of(
+                    &mirrored[a].point,
+                    &mirrored[a].inward_normal,
+                    &mirrored[b].point,
+                    &mirrored[b].inward_normal,
+                );
+                assert!(
+                    (x.distance - y.distance).abs() < 1e-12 && (x.normals - y.normals).abs() < 1e-9
+                );
+                assert!((x.first - y.first).abs() < 1e-9 && (x.second - y.second).abs() < 1e-9);
+            }
+            let regions: Vec<ContactRegion> = mirrored
+                .iter()
+                .map(|c| ContactRegion::point(c, eps))
+                .collect();
+            tried += 1;
+            refused += usize::from(!reach.admits(&regions));
+        }
+        assert!(tried >= 20, "{tried} mirrored sets");
+        // the pairs alone refuse none of them; some mirrored sets are
+        // reached by other joint values
+        assert!(refused * 4 >= tried, "{refused} of {tried} refused");
+    }
+
+    /// The test at the acceptance's tolerance admits every exact
+    /// configuration within that tolerance, and refutes two leaves of the
+    /// Barrett hand (on the mug and the prism) that the default test
+    /// admits and whose best configurations miss the normal threshold
+    /// (squared chords 0.057 and 0.058 against 0.05).
+    #[test]
+    fn the_test_at_the_acceptance_tolerance_settles_near_misses() {
+        let g = Gripper::builtin("barrett").unwrap();
+        let tolerance = 1e-5;
+        let exact = JointReach::new(&g, &JointReachOptions::at_tolerance(tolerance)).unwrap();
+        let coarse = JointReach::new(&g, &JointReachOptions::default()).unwrap();
+        let eps = 0.05;
+        let theta = chord_angle(eps);
+        let mut rng = Rng::new(17);
+        for trial in 0..12 {
+            let kin = g.forward(&g.random(trial)).unwrap();
+            let axis_angle = Vector3::new(rng.uniform(), rng.uniform(), rng.uniform()) * 2.0;
+            let mut contacts =
+                kin.contacts_on_object(&rotation::exp(&axis_angle), &Vector3::zeros());
+            for c in &mut contacts {
+                c.inward_normal = turned(&c.inward_normal, theta * 0.999 * rng.uniform(), &mut rng);
+                let shift = Vector3::new(rng.normal(), rng.normal(), rng.normal());
+                c.point += shift.normalize() * 0.9 * tolerance;
+            }
+            let regions: Vec<ContactRegion> = contacts
+                .iter()
+                .map(|c| ContactRegion::point(c, eps))
+                .collect();
+            assert!(exact.admits(&regions), "trial {trial}");
+        }
+        let near_misses = [
+            [
+                (
+                    [
+                        0.014531071505218696,
+                        -0.03567423779480394,
+                        0.07460959270849794,
+                    ],
+                    [-0.3827036594741389, 0.9238711539089757, 0.0],
+                ),
+                (
+                    [
+                        0.018264956676256987,
+                        -0.03412751614106849,
+                        0.005359780090743755,
+                    ],
+                    [-0.3827036594741389, 0.9238711539089757, 0.0],
+                ),
+                (
+                    [
+                        0.0035907755192400048,
+                        0.07635147853080215,
+                        0.0507747906086773,
+                    ],
+                    [
+                        -0.2892924838587015,
+                        -0.9572406531563723,
+                        0.000436723739851227,
+                    ],
+                ),
+            ],
+            [
+                (
+                    [
+                        -0.14634947562632486,
+                        -0.0849331974211458,
+                        -0.04915050652661677,
+                    ],
+                    [0.0, -0.37197513864897674, 0.9282426925255456],
+                ),
+                (
+                    [
+                        -0.20855426467651778,
+                        -0.09512152755403436,
+                        -0.05323328093927768,
+                    ],
+                    [0.0, -0.37197513864897674, 0.9282426925255456],
+                ),
+                (
+                    [
+                        -0.16972481766058475,
+                        -0.09138216389392703,
+                        0.05545825596176121,
+                    ],
+                    [0.0, -0.3719627277862473, -0.9282476658402186],
+                ),
+            ],
+        ];
+        for (m, leaf) in near_misses.iter().enumerate() {
+            let regions: Vec<ContactRegion> = leaf
+                .iter()
+                .map(|&(p, n)| {
+                    let contact = Contact {
+                        point: Point3::from(p),
+                        inward_normal: Vector3::from(n),
+                    };
+                    ContactRegion::point(&contact, eps)
+                })
+                .collect();
+            assert!(coarse.admits(&regions), "near miss {m}");
+            assert!(!exact.admits(&regions), "near miss {m}");
         }
     }
 
