@@ -684,3 +684,34 @@ fn annealing_on_the_surface_reports_real_grasps() {
     // hands settle onto their contacts (two of the three walks here)
     assert!(found >= 1, "no walk found a surface grasp");
 }
+
+/// Under a time limit the seed's local solves stop after a quarter of the
+/// time left, so that the search gets its turn: on the torus with the
+/// 3-finger gripper, where they fail, a thousand of them would take the
+/// whole limit before the first BBNode.
+#[test]
+fn the_seed_leaves_the_search_its_time() {
+    let path = mixcone_grasp::object::catalogue::path("torus.obj");
+    let unit = Object::load(&path, 1.0).unwrap();
+    let object = Object::load(&path, 0.06 / unit.r_max).unwrap();
+    let gripper = Gripper::builtin("three-finger").unwrap();
+    let options = PlanOptions {
+        problem: PlanProblem {
+            points: 40,
+            cells: 2,
+            ..Default::default()
+        },
+        limits: mixcone_grasp::PlanLimits {
+            time_limit: Some(4.0),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let result = plan(&object, &gripper, &options, &mut ()).unwrap();
+    assert!(result.stats.nodes > 0, "{:?}", result.stats);
+    assert!(
+        result.stats.seed_local_solves < options.policy.seed_tuples as u64,
+        "{:?}",
+        result.stats
+    );
+}

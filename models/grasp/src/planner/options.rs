@@ -154,6 +154,7 @@ pub struct SearchPolicy {
     /// leaves' checks skip the local solve as well and go straight to the
     /// MICP (whose answers are still polished by it): every leaf check is
     /// then the same whenever it runs, so spare threads check leaves ahead.
+    /// Under a time limit the seed stops after a quarter of the time left.
     /// The optimum is the same.
     pub seed_tuples: usize,
     /// With the tuple list, an internal BBNode is refuted only when it

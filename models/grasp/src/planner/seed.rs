@@ -19,6 +19,11 @@
 //! Tuples are tried `threads` at a time; results are read in list order
 //! and stop at the `best`-th grasp, the rest of the batch unread, so the
 //! outcome is the same for every number of threads.
+//!
+//! Under a time limit the seed takes at most [`SEED_TIME_SHARE`] of the
+//! time left: on an object where the local solves fail, a thousand of them
+//! with the 3-finger gripper's fifteen dofs would take the whole limit
+//! before the first BBNode (the torus at 300 s).
 
 use std::time::Instant;
 
@@ -31,6 +36,9 @@ use crate::ik::model::IkAnswer;
 use super::result::Grasp;
 use super::search::Search;
 use super::tuples::TupleList;
+
+/// The share of the plan's time left that the seed may take.
+const SEED_TIME_SHARE: f64 = 0.25;
 
 impl Search<'_> {
     /// The seed's grasps, best first, with `budget` tuples at most (none
@@ -109,8 +117,12 @@ impl Search<'_> {
         tuples.retain(|(_, t)| !self.joint_refused(t));
         let width = self.threads.max(1);
         let mut grasps = Vec::new();
+        let stop = self.deadline.map(|d| {
+            let now = Instant::now();
+            now + d.saturating_duration_since(now).mul_f64(SEED_TIME_SHARE)
+        });
         'batches: for batch in tuples.chunks(width) {
-            if self.deadline.is_some_and(|d| Instant::now() >= d) {
+            if stop.is_some_and(|d| Instant::now() >= d) {
                 break;
             }
             let this = &*self;
