@@ -200,8 +200,15 @@ proptest! {
             let opts = EncodingOptions { sos: encoding, ..Default::default() };
             let s = m.solve_with_encoding(&HighsBackend::default(), &SolveOptions::default(), &opts).unwrap();
             prop_assert_eq!(s.status, Status::Optimal, "{:?}", encoding);
-            // HiGHS's feasibility tolerances let its optimum sit a little below
-            prop_assert!((s.objective.unwrap() - best).abs() < 1e-6 * (1.0 + best.abs()), "{:?}: {} vs {}", encoding, s.objective.unwrap(), best);
+            // HiGHS's feasibility tolerances (1e-6 on an integer, 1e-7 on a
+            // row) let its optimum sit a little below, by up to about
+            // 1e-5 here (a weight leaking across a segment of slope up to
+            // 30); never above: a point the encoding wrongly excludes
+            // would raise it, one it wrongly admits lowers it by far more
+            let objective = s.objective.unwrap();
+            let scale = 1.0 + best.abs();
+            prop_assert!(objective <= best + 1e-6 * scale, "{:?}: {} above {}", encoding, objective, best);
+            prop_assert!(objective >= best - 1e-4 * scale, "{:?}: {} below {}", encoding, objective, best);
         }
         let native = EncodingOptions { sos: SosEncoding::Native, ..Default::default() };
         for name in ["bnb", "oa"] {
