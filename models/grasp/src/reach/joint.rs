@@ -32,13 +32,12 @@
 //! its box budget ([`JointReachOptions::max_boxes`]) passes, so a tuple is
 //! only ever refused on a complete proof.
 
-use std::f64::consts::PI;
-
 use nalgebra::{Isometry3, Point3, Unit, Vector3};
 
 use crate::error::GraspError;
 use crate::hand::gripper::{joint_motion, Gripper, JointKind};
 use crate::reach::pair::{angle, lipschitz, Invariants};
+use crate::reach::region::turn_of_line;
 pub use crate::reach::region::ContactRegion;
 use crate::reach::triple::{region_triples, TipBounds};
 
@@ -96,16 +95,6 @@ impl JointReachOptions {
             max_boxes: 1 << 22,
             ..JointReachOptions::default()
         }
-    }
-}
-
-/// The angle a vector of length `length` turns at most when its ends move
-/// by `moved` together.
-fn turn_of_line(moved: f64, length: f64) -> f64 {
-    if moved < length {
-        (moved / length).asin()
-    } else {
-        PI
     }
 }
 

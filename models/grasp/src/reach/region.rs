@@ -53,3 +53,13 @@ pub(crate) fn chord_angle(eps: f64) -> f64 {
         2.0 * (eps.max(0.0).sqrt() / 2.0).asin()
     }
 }
+
+/// The angle a vector of length `length` turns at most when its ends move
+/// by `moved` together.
+pub(crate) fn turn_of_line(moved: f64, length: f64) -> f64 {
+    if moved < length {
+        (moved / length).asin()
+    } else {
+        PI
+    }
+}

@@ -24,7 +24,7 @@ use std::f64::consts::PI;
 use nalgebra::{Matrix3, Point3, Vector3};
 
 use crate::reach::pair::angle;
-use crate::reach::region::ContactRegion;
+use crate::reach::region::{turn_of_line, ContactRegion};
 
 /// Three regions of a joint reach test, with their
 /// normals' axes in the frame of their centres.
@@ -79,16 +79,6 @@ fn chord(a: f64) -> f64 {
     2.0 * (0.5 * a.min(PI)).sin()
 }
 
-/// The angle a vector of length `length` turns at most when its end moves by
-/// `moved` (pi when it may pass through zero).
-fn turn(moved: f64, length: f64) -> f64 {
-    if moved < length {
-        (moved / length).asin()
-    } else {
-        PI
-    }
-}
-
 /// How far (an angle) the coordinates of a unit vector in the frame of
 /// three points can move when the points move: `u = |b - a|`,
 /// `w = |c - a|`, `cross = |(b - a) x (c - a)|`, and the edges move by at
@@ -103,8 +93,8 @@ fn turn(moved: f64, length: f64) -> f64 {
 /// assert_eq!(frame_turn(0.05, 0.05, 0.0025, 0.1, 0.1), std::f64::consts::PI);
 /// ```
 pub fn frame_turn(u: f64, w: f64, cross: f64, du: f64, dw: f64) -> f64 {
-    let first = turn(du, u);
-    let third = turn(du * w + (u + du) * dw, cross);
+    let first = turn_of_line(du, u);
+    let third = turn_of_line(du * w + (u + du) * dw, cross);
     if first >= PI || third >= PI {
         return PI;
     }
