@@ -36,15 +36,19 @@ use nalgebra::{Isometry3, Point3, Unit, Vector3};
 
 use crate::error::GraspError;
 use crate::hand::gripper::{joint_motion, Gripper, JointKind};
-use crate::reach::pair::{angle, lipschitz, Invariants};
-use crate::reach::region::turn_of_line;
+use crate::reach::pair::{lipschitz, pivots, Invariants};
 pub use crate::reach::region::ContactRegion;
+use crate::reach::region::{rough_angle, turn_of_line, ROUGH_ANGLE_ERROR};
 use crate::reach::triple::{region_triples, TipBounds};
 
 /// Most dofs and fingers the bisection works with (its boxes are arrays of
 /// this size, so the test allocates nothing per box).
 const MOST_DOFS: usize = 8;
 const MOST_FINGERS: usize = 8;
+/// Most joints of one chain whose lever arms at a box's centre
+/// [`TipChain::tip_within`] uses; a longer chain's tips move by the global
+/// bounds alone.
+const MOST_TURNS: usize = 16;
 
 /// How far [`JointReach`] bisects.
 #[derive(Clone, Debug, PartialEq)]
@@ -139,10 +143,8 @@ pub struct JointReach {
     root: Vec<(f64, f64)>,
     /// Per finger: its chain of transforms from the palm to the tip.
     chains: Vec<TipChain>,
-    /// Per finger, per box dof: how far its tip moves and its normal turns
-    /// per radian.
+    /// Per finger, per box dof: how far its tip moves per radian.
     position: Vec<Vec<f64>>,
-    normal: Vec<Vec<f64>>,
     /// Per box dof: the fingers it moves, as a bit set.
     moves_fingers: Vec<u32>,
     /// Per box dof: how far it moves all the tips per radian.
@@ -159,6 +161,9 @@ struct Turn {
     dof: usize,
     multiplier: f64,
     offset: f64,
+    /// How far the joint's pivot can be from the tip's contact point
+    /// ([`crate::reach::pair::pivots`]).
+    pivot: f64,
 }
 
 /// A fingertip's pose as `fixed[0] * R_0 * fixed[1] * ... * R_n-1 * fixed[n]`,
@@ -179,7 +184,7 @@ impl TipChain {
         let mut fixed = vec![Isometry3::identity()];
         let mut turns = Vec::new();
         let axes = gripper.axes();
-        for &l in gripper.finger_chain(f).iter().rev() {
+        for (l, pivot) in pivots(gripper, f).into_iter().rev() {
             let joint = &gripper.links[l].joint;
             let last = fixed.last_mut().expect("one fixed part");
             *last *= joint.origin.isometry();
@@ -191,6 +196,7 @@ impl TipChain {
                         dof: dofs.binary_search(&d).expect("a finger's dof"),
                         multiplier: joint.multiplier,
                         offset: joint.offset,
+                        pivot,
                     });
                     fixed.push(joint.after.isometry());
                 }
@@ -209,16 +215,74 @@ impl TipChain {
         }
     }
 
-    /// The tip's point and unit normal at box dof values `q`.
-    fn tip(&self, q: &[f64]) -> (Point3<f64>, Vector3<f64>) {
+    /// The tip at the centre `q` of a box of half widths `half` (box dofs),
+    /// and how far it can move and turn within the box.
+    ///
+    /// A revolute joint turning by `dq` moves the tip by at most its lever
+    /// arm (the distance to the joint's axis) times `dq`, and turns the
+    /// normal by at most `dq`. The lever arm does not change with the joint
+    /// itself or the joints before it (they move the tip and the axis
+    /// together), only with the joints after it, each of which moves the
+    /// tip by at most its pivot distance per radian. So along the segment
+    /// from the centre to any point of the box the tip moves by at most
+    /// `sum_j |m_j| h_j (lever_j(centre) + sum_{k after j} |m_k| h_k pivot_k)`,
+    /// each lever also at most its pivot distance (`m` the joint's
+    /// multiplier, `h` its dof's half width; a slide moves the tip by
+    /// `|m| h` and turns nothing).
+    fn tip_within(&self, q: &[f64], half: &[f64]) -> TipInBox {
         let mut pose = self.fixed[0];
-        for (turn, after) in self.turns.iter().zip(&self.fixed[1..]) {
+        let mut axes = [(Point3::origin(), Vector3::zeros()); MOST_TURNS];
+        for (t, (turn, after)) in self.turns.iter().zip(&self.fixed[1..]).enumerate() {
+            if let Some(slot) = axes.get_mut(t) {
+                *slot = (
+                    Point3::from(pose.translation.vector),
+                    pose.rotation * turn.axis.into_inner(),
+                );
+            }
             let angle = turn.offset + turn.multiplier * q[turn.dof];
             pose *= joint_motion(turn.kind, &turn.axis, angle);
             pose *= after;
         }
-        (pose * self.point, (pose * self.normal).normalize())
+        let point = pose * self.point;
+        let centred = self.turns.len() <= MOST_TURNS;
+        let (mut moves, mut turns, mut after) = (0.0, 0.0, 0.0);
+        for (t, turn) in self.turns.iter().enumerate().rev() {
+            let step = turn.multiplier.abs() * half[turn.dof];
+            match turn.kind {
+                JointKind::Revolute => {
+                    let lever = if centred {
+                        let (origin, axis) = axes[t];
+                        (point - origin).cross(&axis).norm() + after
+                    } else {
+                        turn.pivot
+                    };
+                    moves += step * lever.min(turn.pivot);
+                    turns += step;
+                    after += step * turn.pivot;
+                }
+                JointKind::Prismatic => {
+                    moves += step;
+                    after += step;
+                }
+            }
+        }
+        TipInBox {
+            point,
+            normal: (pose * self.normal).normalize(),
+            moves,
+            turns,
+        }
     }
+}
+
+/// A fingertip at a box's centre, with how far it moves and turns within
+/// the box.
+#[derive(Clone, Copy)]
+struct TipInBox {
+    point: Point3<f64>,
+    normal: Vector3<f64>,
+    moves: f64,
+    turns: f64,
 }
 
 /// A box of the bisection, with the tips at its parent's centre and which
@@ -228,6 +292,8 @@ struct JointBox {
     bounds: [(f64, f64); MOST_DOFS],
     points: [Point3<f64>; MOST_FINGERS],
     normals: [Vector3<f64>; MOST_FINGERS],
+    moves: [f64; MOST_FINGERS],
+    turns: [f64; MOST_FINGERS],
     /// Fingers whose tip is not yet at this box's centre (a bit set).
     stale: u32,
 }
@@ -255,12 +321,7 @@ impl JointReach {
         let limits = gripper.limits();
         let per_box =
             |per_dof: Vec<f64>| -> Vec<f64> { dofs.iter().map(|&d| per_dof[d]).collect() };
-        let (position, normal): (Vec<Vec<f64>>, Vec<Vec<f64>>) = (0..k)
-            .map(|f| {
-                let (p, n) = lipschitz(gripper, f);
-                (per_box(p), per_box(n))
-            })
-            .unzip();
+        let position: Vec<Vec<f64>> = (0..k).map(|f| per_box(lipschitz(gripper, f).0)).collect();
         let moves_fingers = (0..dofs.len())
             .map(|u| {
                 (0..k.min(MOST_FINGERS))
@@ -276,7 +337,6 @@ impl JointReach {
             root: dofs.iter().map(|&d| limits[d]).collect(),
             chains: (0..k).map(|f| TipChain::new(gripper, f, &dofs)).collect(),
             position,
-            normal,
             moves_fingers,
             tips_per_radian,
         })
@@ -318,39 +378,49 @@ impl JointReach {
             bounds: [(0.0, 0.0); MOST_DOFS],
             points: [Point3::origin(); MOST_FINGERS],
             normals: [Vector3::zeros(); MOST_FINGERS],
+            moves: [0.0; MOST_FINGERS],
+            turns: [0.0; MOST_FINGERS],
             stale: (1u32 << k) - 1,
         };
         root.bounds[..m].copy_from_slice(&self.root);
         let mut stack = vec![root];
         let mut centre = [0.0; MOST_DOFS];
+        let mut half = [0.0; MOST_DOFS];
         let mut boxes = 0usize;
         while let Some(mut b) = stack.pop() {
             boxes += 1;
             if boxes > max_boxes {
                 return true;
             }
-            for (c, &(lo, hi)) in centre.iter_mut().zip(&b.bounds[..m]) {
-                *c = 0.5 * (lo + hi);
+            for (u, &(lo, hi)) in b.bounds[..m].iter().enumerate() {
+                centre[u] = 0.5 * (lo + hi);
+                half[u] = 0.5 * (hi - lo);
             }
             for (f, chain) in self.chains.iter().enumerate() {
                 if b.stale >> f & 1 == 1 {
-                    (b.points[f], b.normals[f]) = chain.tip(&centre[..m]);
+                    let tip = chain.tip_within(&centre[..m], &half[..m]);
+                    b.points[f] = tip.point;
+                    b.normals[f] = tip.normal;
+                    // never wider than the chain's global bounds
+                    b.moves[f] = tip.moves.min(self.global_moves(f, &half[..m]));
+                    b.turns[f] = tip.turns;
                 }
             }
             b.stale = 0;
-            let (moves, turns) = self.widening(&b.bounds[..m]);
             let slack = self.options.position_slack;
             let tips = TipBounds {
                 points: &b.points[..k],
                 normals: &b.normals[..k],
-                moves: &moves[..k],
-                turns: &turns[..k],
+                moves: &b.moves[..k],
+                turns: &b.turns[..k],
                 slack,
             };
             if !pairs.iter().all(|p| p.holds(&tips)) || !triples.iter().all(|t| t.holds(&tips)) {
                 continue;
             }
-            if moves[..k].iter().all(|&d| d <= self.options.resolution) {
+            // the box's size decides when to stop, not the tighter bound:
+            // a box small by the lever arms alone can still be refuted
+            if (0..k).all(|f| self.global_moves(f, &half[..m]) <= self.options.resolution) {
                 return true;
             }
             let split = self.widest(&b.bounds[..m]);
@@ -366,18 +436,21 @@ impl JointReach {
         false
     }
 
-    /// Per finger, how far its tip moves and its normal turns within box `b`.
-    fn widening(&self, b: &[(f64, f64)]) -> ([f64; MOST_FINGERS], [f64; MOST_FINGERS]) {
-        let mut moves = [0.0; MOST_FINGERS];
-        let mut turns = [0.0; MOST_FINGERS];
-        for (f, (p, n)) in self.position.iter().zip(&self.normal).enumerate() {
-            for (u, &(lo, hi)) in b.iter().enumerate() {
-                let half = 0.5 * (hi - lo);
-                moves[f] += p[u] * half;
-                turns[f] += n[u] * half;
-            }
-        }
-        (moves, turns)
+    /// The gripper dof of each box dof (test helper).
+    #[cfg(test)]
+    fn dofs_of_box(&self, gripper: &Gripper) -> Vec<usize> {
+        let mut dofs: Vec<usize> = (0..self.chains.len())
+            .flat_map(|f| gripper.finger_dofs(f))
+            .collect();
+        dofs.sort_unstable();
+        dofs.dedup();
+        dofs
+    }
+
+    /// How far finger `f`'s tip moves within a box of half widths `half`
+    /// by the chain's global Lipschitz bounds.
+    fn global_moves(&self, f: usize, half: &[f64]) -> f64 {
+        self.position[f].iter().zip(half).map(|(p, h)| p * h).sum()
     }
 
     /// The dof of box `b` that moves the fingertips most.
@@ -434,14 +507,17 @@ impl RegionPair {
         if (distance - self.x.distance).abs() > spread + self.distance + tol {
             return false;
         }
+        // each angle within the rough arccosine's error
+        let tol = tol + ROUGH_ANGLE_ERROR;
         let (ni, nj) = (&tips.normals[i], &tips.normals[j]);
-        let normals = angle(ni, nj);
+        let normals = rough_angle(ni, nj);
         if (normals - self.x.normals).abs() > tips.turns[i] + tips.turns[j] + self.normals + tol {
             return false;
         }
         let line = turn_of_line(spread, distance);
-        (angle(ni, &v) - self.x.first).abs() <= tips.turns[i] + line + self.first + tol
-            && (angle(nj, &(-v)) - self.x.second).abs() <= tips.turns[j] + line + self.second + tol
+        (rough_angle(ni, &v) - self.x.first).abs() <= tips.turns[i] + line + self.first + tol
+            && (rough_angle(nj, &(-v)) - self.x.second).abs()
+                <= tips.turns[j] + line + self.second + tol
     }
 }
 
@@ -451,6 +527,7 @@ mod tests {
     use crate::math::rng::SplitMix64 as Rng;
     use crate::math::rotation;
     use crate::object::contact::Contact;
+    use crate::reach::pair::angle;
     use crate::reach::region::chord_angle;
 
     /// Turns `v` by `angle` about an axis at right angles to it, drawn from `rng`.
@@ -545,15 +622,60 @@ mod tests {
                 let q = g.random(trial);
                 let kin = g.forward(&q).unwrap();
                 let box_q: Vec<f64> = dofs.iter().map(|&d| q[d]).collect();
+                let still = vec![0.0; dofs.len()];
                 for (f, chain) in reach.chains.iter().enumerate() {
-                    let (p, n) = chain.tip(&box_q);
+                    let tip = chain.tip_within(&box_q, &still);
+                    let (p, n) = (tip.point, tip.normal);
                     assert!((p - kin.tip_points[f]).norm() < 1e-12, "{name} {trial} {f}");
                     assert!(
                         (n - kin.tip_normals[f]).norm() < 1e-12,
                         "{name} {trial} {f}"
                     );
+                    assert_eq!((tip.moves, tip.turns), (0.0, 0.0));
                 }
             }
+        }
+    }
+
+    /// Within a box, every tip stays within the distance and the angle
+    /// `tip_within` gives at its centre, and the lever arms at the centre
+    /// make that distance shorter than the global bounds.
+    #[test]
+    fn the_tips_move_within_their_bound_in_a_box() {
+        let mut rng = Rng::new(23);
+        for name in ["barrett", "three-finger"] {
+            let g = Gripper::builtin(name).unwrap();
+            let reach = JointReach::new(&g, &JointReachOptions::default()).unwrap();
+            let (mut centred, mut global) = (0.0, 0.0);
+            for trial in 0..300 {
+                // a box around a random centre, at most a quarter of each range wide
+                let q = g.random(trial);
+                let (centre, half): (Vec<f64>, Vec<f64>) = reach
+                    .root
+                    .iter()
+                    .zip(&reach.dofs_of_box(&g))
+                    .map(|(&(lo, hi), &d)| (q[d], 0.125 * (hi - lo) * rng.uniform()))
+                    .unzip();
+                for (f, chain) in reach.chains.iter().enumerate() {
+                    let at_centre = chain.tip_within(&centre, &half);
+                    let zero = vec![0.0; half.len()];
+                    centred += at_centre.moves;
+                    global += reach.global_moves(f, &half);
+                    for _ in 0..20 {
+                        let inside: Vec<f64> = centre
+                            .iter()
+                            .zip(&half)
+                            .map(|(c, h)| c + h * (2.0 * rng.uniform() - 1.0))
+                            .collect();
+                        let there = chain.tip_within(&inside, &zero);
+                        let moved = (there.point - at_centre.point).norm();
+                        let turned = angle(&there.normal, &at_centre.normal);
+                        assert!(moved <= at_centre.moves + 1e-12, "{name} {trial} {f}");
+                        assert!(turned <= at_centre.turns + 1e-9, "{name} {trial} {f}");
+                    }
+                }
+            }
+            assert!(centred < 0.9 * global, "{name}: {centred} against {global}");
         }
     }
 

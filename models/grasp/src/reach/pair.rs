@@ -426,10 +426,8 @@ impl SampleReach {
 pub(crate) fn lipschitz(gripper: &Gripper, f: usize) -> (Vec<f64>, Vec<f64>) {
     let dofs = gripper.dofs.len();
     let (mut position, mut normal) = (vec![0.0; dofs], vec![0.0; dofs]);
-    let mut below = Vector3::from(gripper.fingertips[f].point).norm();
-    for &l in &gripper.finger_chain(f) {
+    for (l, pivot) in pivots(gripper, f) {
         let joint = &gripper.links[l].joint;
-        let pivot = Vector3::from(joint.after.translation).norm() + below + gripper.slide_reach(l);
         if let Some(k) = gripper.link_dofs()[l] {
             match joint.kind {
                 JointKind::Revolute => {
@@ -439,9 +437,24 @@ pub(crate) fn lipschitz(gripper: &Gripper, f: usize) -> (Vec<f64>, Vec<f64>) {
                 JointKind::Prismatic => position[k] += joint.multiplier.abs(),
             }
         }
-        below = pivot + Vector3::from(joint.origin.translation).norm();
     }
     (position, normal)
+}
+
+/// Each link of finger `f`'s chain, from the fingertip's link towards the
+/// palm, with an upper bound on the distance of its joint's pivot from the
+/// fingertip's contact point over every configuration (the translations
+/// after it and the slides, by the triangle inequality).
+pub(crate) fn pivots(gripper: &Gripper, f: usize) -> Vec<(usize, f64)> {
+    let mut below = Vector3::from(gripper.fingertips[f].point).norm();
+    let mut out = Vec::new();
+    for &l in &gripper.finger_chain(f) {
+        let joint = &gripper.links[l].joint;
+        let pivot = Vector3::from(joint.after.translation).norm() + below + gripper.slide_reach(l);
+        out.push((l, pivot));
+        below = pivot + Vector3::from(joint.origin.translation).norm();
+    }
+    out
 }
 
 /// The cell centre `m` of `count` cells over `(lo, hi)`.

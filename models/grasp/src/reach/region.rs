@@ -1,7 +1,7 @@
 //! Where a finger's contact may be, for the reach tests: a ball of points
 //! with a cone of inward normals ([`ContactRegion`]).
 
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use nalgebra::{Point3, Vector3};
 
@@ -54,12 +54,93 @@ pub(crate) fn chord_angle(eps: f64) -> f64 {
     }
 }
 
-/// The angle a vector of length `length` turns at most when its ends move
-/// by `moved` together.
+/// An upper bound on the angle a vector of length `length` turns when its
+/// ends move by `moved` together: `asin(moved / length)`, within
+/// [`ROUGH_ANGLE_ERROR`] above.
 pub(crate) fn turn_of_line(moved: f64, length: f64) -> f64 {
     if moved < length {
-        (moved / length).asin()
+        rough_asin_above(moved / length)
     } else {
         PI
+    }
+}
+
+/// How far [`rough_acos`] may be from `acos` (radians): Abramowitz and
+/// Stegun bound their polynomial's error by 2e-8; the rest is room for
+/// rounding.
+pub(crate) const ROUGH_ANGLE_ERROR: f64 = 1e-7;
+
+/// The coefficients `a0..a7` of Abramowitz and Stegun, Handbook of
+/// Mathematical Functions, 4.4.46.
+const ACOS_POLYNOMIAL: [f64; 8] = [
+    1.570_796_305_0,
+    -0.214_598_801_6,
+    0.088_978_987_4,
+    -0.050_174_304_6,
+    0.030_891_881_0,
+    -0.017_088_125_6,
+    0.006_670_090_1,
+    -0.001_262_491_1,
+];
+
+/// `acos(x)` within [`ROUGH_ANGLE_ERROR`] (`x` clamped to `[-1, 1]`), by
+/// the polynomial of Abramowitz and Stegun 4.4.46:
+/// `acos(x) = sqrt(1 - x) (a0 + a1 x + ... + a7 x^7)` on `[0, 1]`, and
+/// `acos(-x) = pi - acos(x)`. The reach tests compare many angles per box;
+/// this is cheaper than `acos`, and each comparison widens by the error.
+pub(crate) fn rough_acos(x: f64) -> f64 {
+    let x = x.clamp(-1.0, 1.0);
+    let a = x.abs();
+    let poly = ACOS_POLYNOMIAL
+        .iter()
+        .rev()
+        .fold(0.0, |acc, &c| acc * a + c);
+    let r = (1.0 - a).sqrt() * poly;
+    if x >= 0.0 {
+        r
+    } else {
+        PI - r
+    }
+}
+
+/// At least `asin(y)` for `y` in `[0, 1]`, and at most
+/// [`ROUGH_ANGLE_ERROR`] more.
+pub(crate) fn rough_asin_above(y: f64) -> f64 {
+    (FRAC_PI_2 - rough_acos(y) + ROUGH_ANGLE_ERROR).min(PI)
+}
+
+/// The angle between two vectors within [`ROUGH_ANGLE_ERROR`] (0 when one
+/// is zero).
+pub(crate) fn rough_angle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    let n = a.norm() * b.norm();
+    if n <= 0.0 {
+        return 0.0;
+    }
+    rough_acos(a.dot(b) / n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The polynomial stays within its error over `[-1, 1]`, ends included.
+    #[test]
+    fn the_rough_arccosine_is_within_its_error() {
+        let steps = 2_000_000;
+        let mut worst: f64 = 0.0;
+        for k in 0..=steps {
+            let x = -1.0 + 2.0 * k as f64 / steps as f64;
+            worst = worst.max((rough_acos(x) - x.acos()).abs());
+            let y = k as f64 / steps as f64;
+            let above = rough_asin_above(y) - y.asin();
+            assert!(
+                (0.0..=2.0 * ROUGH_ANGLE_ERROR).contains(&above),
+                "{y}: {above}"
+            );
+        }
+        assert!(worst <= 0.7 * ROUGH_ANGLE_ERROR, "{worst}");
+        let (a, b) = (Vector3::new(1.0, 0.0, 0.0), Vector3::new(1.0, 1.0, 0.0));
+        assert!((rough_angle(&a, &b) - PI / 4.0).abs() <= ROUGH_ANGLE_ERROR);
+        assert_eq!(rough_angle(&a, &Vector3::zeros()), 0.0);
     }
 }

@@ -23,8 +23,9 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Point3, Vector3};
 
-use crate::reach::pair::angle;
-use crate::reach::region::{turn_of_line, ContactRegion};
+use crate::reach::region::{
+    rough_angle, rough_asin_above, turn_of_line, ContactRegion, ROUGH_ANGLE_ERROR,
+};
 
 /// Three regions of a joint reach test, with their
 /// normals' axes in the frame of their centres.
@@ -103,7 +104,7 @@ pub fn frame_turn(u: f64, w: f64, cross: f64, du: f64, dw: f64) -> f64 {
     if c >= 2.0 {
         PI
     } else {
-        2.0 * (0.5 * c).asin()
+        (2.0 * rough_asin_above(0.5 * c)).min(PI)
     }
 }
 
@@ -161,10 +162,10 @@ impl RegionTriple {
         let Some((f, _)) = frame(&tips.points[a], &tips.points[b], &tips.points[c]) else {
             return true;
         };
-        let tol = 1e-9;
+        let tol = 1e-9 + ROUGH_ANGLE_ERROR;
         self.fingers.iter().enumerate().all(|(s, &finger)| {
             let n = f * tips.normals[finger];
-            angle(&n, &self.axes[s]) <= tips.turns[finger] + slack + self.angle[s] + tol
+            rough_angle(&n, &self.axes[s]) <= tips.turns[finger] + slack + self.angle[s] + tol
         })
     }
 }
@@ -173,6 +174,7 @@ impl RegionTriple {
 mod tests {
     use super::*;
     use crate::math::rng::SplitMix64 as Rng;
+    use crate::reach::pair::angle;
     use nalgebra::{Rotation3, Unit};
 
     fn random_point(rng: &mut Rng, scale: f64) -> Point3<f64> {
