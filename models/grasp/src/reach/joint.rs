@@ -9,13 +9,17 @@
 //! that move a fingertip) is kept while, at its centre, every pair's four
 //! invariants (distance, angle between the normals, each normal's angle to
 //! the line; see [`crate::reach::pair`]) lie within reach of the contacts',
-//! widened by how far the tips can move and turn within the box (the same
-//! Lipschitz bounds) and by the normal thresholds, and every triple's
+//! widened by how far the tips can move and turn within the box (by the
+//! joints' lever arms at the box's centre, `TipChain::tip_within`, never
+//! more than the chains' global Lipschitz bounds) and by the normal
+//! thresholds, and every triple's
 //! normals, written in the frame of its three points, lie within their
 //! cones ([`crate::reach::triple`]): the pairs alone cannot tell a normal
 //! from its mirror image through the plane of the contacts. A kept box is halved
 //! along the dof that moves the tips most, until one is small enough
-//! ([`JointReachOptions::resolution`]): then the regions pass. When every
+//! ([`JointReachOptions::resolution`], by the global bounds): then the
+//! regions pass. Angles are compared through a polynomial arccosine within
+//! 1e-7 rad of the exact one, each comparison widened by that. When every
 //! box is dropped, no joint values reach the regions together, and the
 //! BBNode is infeasible without an MICP.
 //!
