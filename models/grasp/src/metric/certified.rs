@@ -19,7 +19,9 @@
 //!   distances are used.
 //!
 //! `lower` is positive only for a set in force closure (a ball around the
-//! origin inside `W`). A set is proved to be in no force closure, with
+//! origin inside `W`), and only above [`FORCE_CLOSURE_FLOOR`]: below it,
+//! rounding decides whether the origin is inside, so a smaller certified
+//! radius is reported as 0 (lowering a lower bound keeps it a bound). A set is proved to be in no force closure, with
 //! `upper = 0`, by a direction whose support is at most 0; a flat wrench
 //! set has one (its normal).
 
@@ -52,7 +54,9 @@ impl Q1Bracket {
         }
     }
 
-    /// Whether the set is proved to be in force closure (`lower > 0`).
+    /// Whether the set is proved to be in force closure (`lower > 0`, which
+    /// [`WrenchSpace::q1_certified`] reports only above
+    /// [`FORCE_CLOSURE_FLOOR`]).
     pub fn in_force_closure(&self) -> bool {
         self.lower > 0.0
     }
@@ -88,6 +92,14 @@ impl Default for Q1Options {
 
 /// The default relative gap of a certified Q1.
 pub const DEFAULT_Q1_TOLERANCE: f64 = 1e-3;
+
+/// The least certified Q1 that counts as force closure, in units of the
+/// unit-normal-force wrench (forces of norm 1, torques scaled by the
+/// metric's `lambda`, so a good grasp's Q1 is of order 0.1). A wrench
+/// set's rounding errors are of order 1e-16 of its size, so a ball of
+/// radius 1e-9 around the origin is far above them; a smaller one is
+/// not trusted, and such a set is reported as in no force closure.
+pub const FORCE_CLOSURE_FLOOR: f64 = 1e-9;
 
 /// New hulls from scratch when the incremental one loses its conditioning.
 const MAX_REBUILDS: usize = 4;
@@ -253,7 +265,8 @@ impl WrenchSpace {
                 }
             }
         }
-        bracket.lower = certified_lower(&polytope).min(bracket.upper);
+        let lower = certified_lower(&polytope).min(bracket.upper);
+        bracket.lower = if lower > FORCE_CLOSURE_FLOOR { lower } else { 0.0 };
         bracket
     }
 

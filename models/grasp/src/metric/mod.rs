@@ -21,7 +21,7 @@ mod certified;
 mod hull;
 mod polytope;
 
-pub use certified::{Q1Bracket, Q1Options, DEFAULT_Q1_TOLERANCE};
+pub use certified::{Q1Bracket, Q1Options, DEFAULT_Q1_TOLERANCE, FORCE_CLOSURE_FLOOR};
 
 use crate::error::GraspError;
 use crate::math::directions::{wrench_directions, Wrench};

@@ -7,6 +7,7 @@ use std::collections::BinaryHeap;
 use std::time::Instant;
 
 use crate::error::GraspError;
+use crate::metric::FORCE_CLOSURE_FLOOR;
 
 use super::options::PlanOptions;
 use super::result::{Grasp, PlanResult, PlanStatus, Progress};
@@ -20,14 +21,21 @@ pub trait PlanObserver {
 
 impl PlanObserver for () {}
 
-/// Whether a BBNode of bound `bound` may hold a grasp: one in force
-/// closure, of positive Q1. The search's Q1 is an upper bound on the exact
-/// one ([`crate::metric::WrenchSpace::q1_on`]), so a tuple it puts at 0
-/// has wrenches in a half-space and no force closure: it is no grasp,
-/// whatever the kinematics.
+/// Whether a BBNode of bound `bound` may hold a grasp: one whose certified
+/// Q1 can pass [`FORCE_CLOSURE_FLOOR`]. The search's Q1 is an upper bound
+/// on the exact one ([`crate::metric::WrenchSpace::q1_on`]) up to its
+/// rounding (`SURROGATE_ROUNDING`), so a tuple it puts at most that far
+/// below the floor has a certified Q1 of 0: it is no grasp, whatever the
+/// kinematics.
 pub(super) fn holds_force_closure(bound: f64) -> bool {
-    bound > 0.0
+    bound > FORCE_CLOSURE_FLOOR - SURROGATE_ROUNDING
 }
+
+/// How far the search's Q1 (a minimum over directions of maxima of dot
+/// products of unit directions and wrenches of norm of order 1) can fall
+/// below its exact value by rounding: a thousand times the double
+/// precision's error of such sums.
+const SURROGATE_ROUNDING: f64 = 1e-12;
 
 /// Orders grasps best first: by certified Q1, then by sample indices (so
 /// ties break the same way on every run).
