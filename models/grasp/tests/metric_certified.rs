@@ -3,7 +3,7 @@
 //! contacts, and is 0 exactly without force closure.
 
 use mixcone_grasp::math::directions::wrench_directions;
-use mixcone_grasp::metric::{Q1Bracket, Q1Options};
+use mixcone_grasp::metric::{Q1Bracket, Q1Options, FORCE_CLOSURE_FLOOR};
 use mixcone_grasp::{Contact, WrenchSpace};
 use nalgebra::{Point3, Vector3};
 use proptest::prelude::*;
@@ -21,6 +21,7 @@ fn contact(p: [f64; 3], n: [f64; 3]) -> Contact {
 fn certified(ws: &WrenchSpace, contacts: &[Contact]) -> Q1Bracket {
     let q = ws.q1_certified(contacts, &Q1Options::default());
     assert!(q.lower >= 0.0 && q.lower <= q.upper, "{q:?}");
+    assert!(q.lower == 0.0 || q.lower > FORCE_CLOSURE_FLOOR, "{q:?}");
     q
 }
 
@@ -70,6 +71,29 @@ fn with_friction_the_cube_grasp_is_in_force_closure_below_the_pure_torque_suppor
     assert!(q.in_force_closure(), "{q:?}");
     assert!(q.upper <= mu / r_max * (1.0 + 2e-3), "{q:?}");
     assert!(q.gap() <= 1e-3, "{q:?}");
+}
+
+#[test]
+fn a_radius_below_the_floor_is_no_force_closure() {
+    // with friction mu the cube grasp's Q1 is at most mu / r_max: at mu =
+    // 1e-12 it is positive but below the floor, so rounding cannot certify
+    // it; at mu = 1e-4 it is far above the floor (and above the absolute
+    // tolerance, below which the bracket stops refining)
+    let r_max = 3f64.sqrt();
+    let faces = cube_face_centres();
+    let tiny = certified(
+        &WrenchSpace::new(Point3::origin(), r_max, 1e-12).unwrap(),
+        &faces,
+    );
+    assert_eq!(tiny.lower, 0.0, "{tiny:?}");
+    assert!(!tiny.in_force_closure());
+    assert!(tiny.upper <= FORCE_CLOSURE_FLOOR, "{tiny:?}");
+    let small = certified(
+        &WrenchSpace::new(Point3::origin(), r_max, 1e-4).unwrap(),
+        &faces,
+    );
+    assert!(small.in_force_closure(), "{small:?}");
+    assert!(small.lower > FORCE_CLOSURE_FLOOR, "{small:?}");
 }
 
 #[test]

@@ -266,7 +266,11 @@ impl WrenchSpace {
             }
         }
         let lower = certified_lower(&polytope).min(bracket.upper);
-        bracket.lower = if lower > FORCE_CLOSURE_FLOOR { lower } else { 0.0 };
+        bracket.lower = if lower > FORCE_CLOSURE_FLOOR {
+            lower
+        } else {
+            0.0
+        };
         bracket
     }
 

@@ -411,3 +411,20 @@ pub(super) fn search_best_first(
     let ending = walk.run(&mut search, options, plan_clock, observer)?;
     Ok(walk.finish(search, ending, options, plan_clock))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_bounds_that_can_pass_the_force_closure_floor_hold_a_grasp() {
+        // rounding leaves a flat tuple's search Q1 at about 1e-16
+        for flat in [0.0, 8.5e-16, 1e-12, 0.5 * FORCE_CLOSURE_FLOOR] {
+            assert!(!holds_force_closure(flat), "{flat}");
+        }
+        // a bound at the floor may still hold a tuple certified just above it
+        for open in [FORCE_CLOSURE_FLOOR, 1e-6, 0.2] {
+            assert!(holds_force_closure(open), "{open}");
+        }
+    }
+}
