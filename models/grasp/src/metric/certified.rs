@@ -21,9 +21,10 @@
 //! `lower` is positive only for a set in force closure (a ball around the
 //! origin inside `W`), and only above [`FORCE_CLOSURE_FLOOR`]: below it,
 //! rounding decides whether the origin is inside, so a smaller certified
-//! radius is reported as 0 (lowering a lower bound keeps it a bound). A set is proved to be in no force closure, with
-//! `upper = 0`, by a direction whose support is at most 0; a flat wrench
-//! set has one (its normal).
+//! radius is reported as 0 (lowering a lower bound keeps it a bound). A
+//! set is proved to be in no force closure, with `upper = 0`, by a
+//! direction whose support is at most 0; a flat wrench set has one (its
+//! normal).
 
 use serde::{Deserialize, Serialize};
 

@@ -24,7 +24,7 @@ impl PlanObserver for () {}
 /// Whether a BBNode of bound `bound` may hold a grasp: one whose certified
 /// Q1 can pass [`FORCE_CLOSURE_FLOOR`]. The search's Q1 is an upper bound
 /// on the exact one ([`crate::metric::WrenchSpace::q1_on`]) up to its
-/// rounding (`SURROGATE_ROUNDING`), so a tuple it puts at most that far
+/// rounding (`SURROGATE_ROUNDING`), so a tuple it puts at least that far
 /// below the floor has a certified Q1 of 0: it is no grasp, whatever the
 /// kinematics.
 pub(super) fn holds_force_closure(bound: f64) -> bool {

@@ -319,9 +319,7 @@ impl JointReach {
             ));
         }
         let k = gripper.fingertips.len();
-        let mut dofs: Vec<usize> = (0..k).flat_map(|f| gripper.finger_dofs(f)).collect();
-        dofs.sort_unstable();
-        dofs.dedup();
+        let dofs = box_dofs(gripper);
         let limits = gripper.limits();
         let per_box =
             |per_dof: Vec<f64>| -> Vec<f64> { dofs.iter().map(|&d| per_dof[d]).collect() };
@@ -440,17 +438,6 @@ impl JointReach {
         false
     }
 
-    /// The gripper dof of each box dof (test helper).
-    #[cfg(test)]
-    fn dofs_of_box(&self, gripper: &Gripper) -> Vec<usize> {
-        let mut dofs: Vec<usize> = (0..self.chains.len())
-            .flat_map(|f| gripper.finger_dofs(f))
-            .collect();
-        dofs.sort_unstable();
-        dofs.dedup();
-        dofs
-    }
-
     /// How far finger `f`'s tip moves within a box of half widths `half`
     /// by the chain's global Lipschitz bounds.
     fn global_moves(&self, f: usize, half: &[f64]) -> f64 {
@@ -464,6 +451,17 @@ impl JointReach {
             .max_by(|&u, &v| effect(u).total_cmp(&effect(v)))
             .expect("a dof")
     }
+}
+
+/// The dofs that move some fingertip, ascending: the gripper dof of each
+/// box dof.
+fn box_dofs(gripper: &Gripper) -> Vec<usize> {
+    let mut dofs: Vec<usize> = (0..gripper.fingertips.len())
+        .flat_map(|f| gripper.finger_dofs(f))
+        .collect();
+    dofs.sort_unstable();
+    dofs.dedup();
+    dofs
 }
 
 fn region_is_finite(r: &ContactRegion) -> bool {
@@ -614,14 +612,7 @@ mod tests {
         for name in ["barrett", "three-finger"] {
             let g = Gripper::builtin(name).unwrap();
             let reach = JointReach::new(&g, &JointReachOptions::default()).unwrap();
-            let dofs: Vec<usize> = {
-                let mut d: Vec<usize> = (0..g.fingertips.len())
-                    .flat_map(|f| g.finger_dofs(f))
-                    .collect();
-                d.sort_unstable();
-                d.dedup();
-                d
-            };
+            let dofs = box_dofs(&g);
             for trial in 0..50 {
                 let q = g.random(trial);
                 let kin = g.forward(&q).unwrap();
@@ -657,7 +648,7 @@ mod tests {
                 let (centre, half): (Vec<f64>, Vec<f64>) = reach
                     .root
                     .iter()
-                    .zip(&reach.dofs_of_box(&g))
+                    .zip(&box_dofs(&g))
                     .map(|(&(lo, hi), &d)| (q[d], 0.125 * (hi - lo) * rng.uniform()))
                     .unzip();
                 for (f, chain) in reach.chains.iter().enumerate() {

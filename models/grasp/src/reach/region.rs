@@ -55,8 +55,8 @@ pub(crate) fn chord_angle(eps: f64) -> f64 {
 }
 
 /// An upper bound on the angle a vector of length `length` turns when its
-/// ends move by `moved` together: `asin(moved / length)`, within
-/// [`ROUGH_ANGLE_ERROR`] above.
+/// ends move by `moved` together: `asin(moved / length)`, within twice
+/// [`ROUGH_ANGLE_ERROR`] above ([`rough_asin_above`]).
 pub(crate) fn turn_of_line(moved: f64, length: f64) -> f64 {
     if moved < length {
         rough_asin_above(moved / length)
@@ -103,8 +103,9 @@ pub(crate) fn rough_acos(x: f64) -> f64 {
     }
 }
 
-/// At least `asin(y)` for `y` in `[0, 1]`, and at most
-/// [`ROUGH_ANGLE_ERROR`] more.
+/// At least `asin(y)` for `y` in `[0, 1]`, and at most twice
+/// [`ROUGH_ANGLE_ERROR`] more (`pi/2 - acos`, the arccosine's error added
+/// once to stay above).
 pub(crate) fn rough_asin_above(y: f64) -> f64 {
     (FRAC_PI_2 - rough_acos(y) + ROUGH_ANGLE_ERROR).min(PI)
 }
