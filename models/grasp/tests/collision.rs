@@ -181,11 +181,12 @@ fn a_spent_time_budget_leaves_the_check_unresolved_never_infeasible() {
 
 /// A collision the rows cannot see: at N = 2 the Barrett's interpolated
 /// links can be apart where the exact ones (at the reconstructed joints)
-/// collide. The rows of that collision then leave the MICP's answer where
-/// it was, and the loop stops at the repeat, unresolved (never infeasible),
-/// instead of solving the same model until its cap.
+/// collide. The rows of that collision leave the MICP's answer where it
+/// was; the loop then asks, for the same hits, for the depth plus the
+/// model's error at the answer, which moves it, and the next answer
+/// polishes to an exact configuration free of collisions.
 #[test]
-fn a_collision_loop_that_cannot_move_its_answer_stops_unresolved() {
+fn a_collision_the_model_cannot_see_gets_rows_beyond_its_error() {
     use mixcone_grasp::solve_node_ik;
     let g = Gripper::builtin("barrett").unwrap();
     let request = micp_only_at_n2();
@@ -193,17 +194,75 @@ fn a_collision_loop_that_cannot_move_its_answer_stops_unresolved() {
     // configuration's fingertips and wide normal cones
     let region = wide_regions(&barrett_contacts(&g));
     let outcome = solve_node_ik(&g, None, &region, &request, None).unwrap();
-    assert_eq!(outcome.feasible(), None, "{outcome:?}");
-    assert!(outcome.collisions_added > 0);
-    assert!(outcome.micp_solves < request.max_solves, "{outcome:?}");
+    assert_eq!(outcome.feasible(), Some(true), "{outcome:?}");
     assert!(
-        matches!(outcome.unresolved(), Some(Unresolved::Stalled)),
+        matches!(
+            outcome.verdict,
+            IkVerdict::Feasible {
+                by: Found::Polished,
+                ..
+            }
+        ),
         "{outcome:?}"
     );
+    // the first rows, the repeat, the rows beyond the model's error
+    assert_eq!((outcome.micp_solves, outcome.collisions_added), (3, 2));
+    let a = outcome.answer().unwrap();
+    let kin = g.forward(&a.joints).unwrap();
+    assert!(detect(&g, None, &kin, &a.rotation, &a.translation).is_empty());
+}
+
+/// The same collision step by step: its rows of Eqs. 9-10 hold at the
+/// answer that collides (the stall), the rows beyond the model's error do
+/// not, and that error is the distance between the model's witness points
+/// and the exact ones.
+#[test]
+fn rows_beyond_the_model_error_cut_the_answer_that_the_plain_rows_keep() {
+    use mixcone_grasp::ik::collision_rows::ExactPose;
+    let g = Gripper::builtin("barrett").unwrap();
+    let region = wide_regions(&barrett_contacts(&g));
+    let options = micp_only_at_n2().ik;
+    let mut ik = IkModel::build_node(&g, &region, &options).unwrap();
+    let mut rows = CollisionRows::new(8);
+    let (values, _) = ik.solve_from(&options, None).unwrap().unwrap();
+    let config = ik.configuration(&g, &values);
+    let kin = g.forward(&config.joints).unwrap();
+    let hits = detect(&g, None, &kin, &config.rotation, &config.translation);
+    assert!(!hits.is_empty());
+    for h in &hits {
+        rows.add(&mut ik, &g, h).unwrap();
+    }
+    let start = rows.extend_start(values, ik.model.num_vars());
+    let (again, _) = ik.solve_from(&options, Some(&start)).unwrap().unwrap();
+    assert!(ik.model.check(&again, 1e-6).unwrap().is_feasible());
+    let repeat = ik.configuration(&g, &again);
+    let moved = repeat
+        .joints
+        .iter()
+        .zip(&config.joints)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    assert!(moved < 1e-9, "the plain rows moved the joints by {moved}");
+    let kin = g.forward(&repeat.joints).unwrap();
+    let hits = detect(&g, None, &kin, &repeat.rotation, &repeat.translation);
+    assert!(!hits.is_empty(), "the plain rows were expected to stall");
+    let at = ExactPose {
+        values: &again,
+        kin: &kin,
+        rotation: &repeat.rotation,
+        translation: &repeat.translation,
+    };
+    for h in &hits {
+        let error = rows.add_beyond_model_error(&mut ik, &g, h, &at).unwrap();
+        assert!(error > h.depth, "model error {error}, depth {}", h.depth);
+    }
+    let report = ik.model.check(&again, 1e-6).unwrap();
+    assert!(!report.is_feasible(), "the answer still meets every row");
 }
 
 /// `refute_only`: the first MICP answer ends the call, colliding or not
-/// (the region of the stalled loop above, whose first answer collides); it
+/// (the region of the collision the model cannot see above, whose first
+/// answer collides); it
 /// is a relaxation of the whole check, and proves infeasibility where the
 /// whole check's first MICP does.
 #[test]

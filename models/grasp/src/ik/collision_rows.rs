@@ -11,15 +11,22 @@
 //! where `A` and `B` are the witness points as the model moves them (`R a + t`
 //! for the object, the grid interpolation of the link pose for a link). `M`
 //! comes from the workspace bounds.
+//!
+//! The interpolated witness points are not the exact ones: an answer whose
+//! exact links collide can have its model's points apart, and then meets
+//! these rows as it stands. [`CollisionRows::add_beyond_model_error`] asks
+//! for `D + e` instead, `e` the distance of the model's two points from the
+//! exact ones at that answer, which the answer then violates (the
+//! separation the rows can see is at most `D + e` in every direction).
 
 use std::collections::HashMap;
 
 use mixcone::{Constraint, LinExpr, Var, VarDef};
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Point3, Rotation3, Vector3};
 
 use crate::error::GraspError;
 use crate::hand::collision::{Hit, Pair};
-use crate::hand::gripper::Gripper;
+use crate::hand::gripper::{Gripper, Kinematics};
 use crate::ik::model::IkModel;
 use crate::math::directions::sphere_directions;
 
@@ -102,12 +109,42 @@ impl CollisionRows {
         }
     }
 
-    /// Adds the rows of Eqs. 9-10 for one hit to the model.
+    /// Adds the rows of Eqs. 9-10 for one hit to the model, with the hit's
+    /// depth `D` as the separation they ask for.
     pub fn add(
         &mut self,
         ik: &mut IkModel,
         gripper: &Gripper,
         hit: &Hit,
+    ) -> Result<(), GraspError> {
+        self.add_with_margin(ik, gripper, hit, None)
+    }
+
+    /// [`CollisionRows::add`] for a hit the model does not see: the MICP's
+    /// answer `values`, whose exact configuration (link poses `kin`, object
+    /// pose `rotation`, `translation`) collides, already meets the hit's rows
+    /// because the model's interpolated witness points are apart where the
+    /// exact ones penetrate. The rows then ask for the separation `D + e`,
+    /// where `e` is how far the model's two witness points lie from the exact
+    /// ones at that answer, so that they cut it off. Returns `e`.
+    pub fn add_beyond_model_error(
+        &mut self,
+        ik: &mut IkModel,
+        gripper: &Gripper,
+        hit: &Hit,
+        at: &ExactPose<'_>,
+    ) -> Result<f64, GraspError> {
+        let mut error = 0.0;
+        self.add_with_margin(ik, gripper, hit, Some((at, &mut error)))?;
+        Ok(error)
+    }
+
+    fn add_with_margin(
+        &mut self,
+        ik: &mut IkModel,
+        gripper: &Gripper,
+        hit: &Hit,
+        at: Option<(&ExactPose<'_>, &mut f64)>,
     ) -> Result<(), GraspError> {
         let err = GraspError::model("collision rows");
         // the first body: the object's point R a + t, or the first link's point
@@ -130,7 +167,15 @@ impl CollisionRows {
             Pair::LinkLink { b: (lb, _), .. } => lb,
         };
         let (second, second_bound) = Self::link_point(ik, gripper, second_link, &hit.b)?;
-        let big_m = first_bound + second_bound + hit.depth;
+        let mut depth = hit.depth;
+        if let Some((pose, error)) = at {
+            let (exact_first, exact_second) = pose.witnesses(hit);
+            let model =
+                |e: &[LinExpr]| Point3::from(Vector3::from_fn(|c, _| e[c].value(pose.values)));
+            *error = (model(&first) - exact_first).norm() + (model(&second) - exact_second).norm();
+            depth += *error;
+        }
+        let big_m = first_bound + second_bound + depth;
         let s = self.directions.len();
         let gammas = match self.weights.get(&hit.pair) {
             Some(g) => g.clone(),
@@ -157,10 +202,39 @@ impl CollisionRows {
                 .map(|c| dir[c] * (first[c].clone() - second[c].clone()))
                 .sum();
             ik.model
-                .add((lhs + big_m * gammas[k]).leq(big_m - hit.depth))
+                .add((lhs + big_m * gammas[k]).leq(big_m - depth))
                 .map_err(err)?;
             self.rows += 1;
         }
         Ok(())
+    }
+}
+
+/// An MICP answer and its exact configuration, where the model's witness
+/// points are compared with the exact ones.
+pub struct ExactPose<'a> {
+    /// The MICP's values.
+    pub values: &'a [f64],
+    /// Forward kinematics at the answer's joints.
+    pub kin: &'a Kinematics,
+    /// The object's rotation at the answer.
+    pub rotation: &'a Rotation3<f64>,
+    /// The object's translation at the answer.
+    pub translation: &'a Vector3<f64>,
+}
+
+impl ExactPose<'_> {
+    /// A hit's two witness points where the exact configuration puts them.
+    fn witnesses(&self, hit: &Hit) -> (Point3<f64>, Point3<f64>) {
+        match hit.pair {
+            Pair::LinkObject { link, .. } => (
+                self.rotation * hit.a + self.translation,
+                self.kin.links[link] * hit.b,
+            ),
+            Pair::LinkLink {
+                a: (la, _),
+                b: (lb, _),
+            } => (self.kin.links[la] * hit.a, self.kin.links[lb] * hit.b),
+        }
     }
 }

@@ -52,7 +52,9 @@ pub enum Unresolved {
     /// The plan's time limit had passed when the check was due.
     PlanTimeLimit,
     /// The collision rows left the MICP's answer where it was: its links,
-    /// interpolated over the grid, are apart where the exact ones collide.
+    /// interpolated over the grid, are apart where the exact ones collide,
+    /// and even rows asking for the depth plus the model's error there
+    /// did not move it.
     Stalled,
     /// The collision loop reached its cap of MICP solves still colliding.
     CollisionCap {

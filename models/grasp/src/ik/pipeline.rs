@@ -11,7 +11,7 @@ use crate::error::GraspError;
 use crate::hand::collision::detect;
 use crate::hand::configuration::Configuration;
 use crate::hand::gripper::Gripper;
-use crate::ik::collision_rows::CollisionRows;
+use crate::ik::collision_rows::{CollisionRows, ExactPose};
 use crate::ik::local::{solve_local, LocalOptions};
 use crate::ik::model::{answer_at, IkAnswer, IkModel, IkOptions};
 use crate::ik::outcome::{Found, IkOutcome, IkVerdict, Refutation, Unresolved};
@@ -151,7 +151,9 @@ fn local_first(
 /// at its answer, the rows of Eqs. 9-10 for every collision, and the MICP
 /// again from the last answer, until an answer is free of collisions (or
 /// polishes to an exact one), the MICP is infeasible, or a cap or limit
-/// ends the loop without proof.
+/// ends the loop without proof. An answer the rows leave in place (the
+/// model's interpolated links apart where the exact ones collide) gets the
+/// rows again, asking for the depth plus the model's error at it.
 fn collision_loop(
     gripper: &Gripper,
     object: Option<&Object>,
@@ -170,6 +172,7 @@ fn collision_loop(
     let mut last: Option<Vec<f64>> = None;
     let mut micp_options = request.ik.clone();
     let mut previous: Option<Configuration> = None;
+    let mut beyond_model_error = false;
     while outcome.micp_solves < request.max_solves {
         if let Some(budget) = request.time_budget {
             let left = budget - clock.elapsed().as_secs_f64();
@@ -221,23 +224,26 @@ fn collision_loop(
             };
             break;
         }
-        if previous
+        let unseen = previous
             .as_ref()
-            .is_some_and(|p| same_configuration(p, &config))
-        {
-            // more rows at the same witness points change nothing
+            .is_some_and(|p| same_configuration(p, &config));
+        if unseen && beyond_model_error {
+            // even rows beyond the model's error left the answer where it was
             outcome.verdict = IkVerdict::Unresolved {
                 why: Unresolved::Stalled,
             };
             break;
         }
         previous = Some(config.clone());
-        if let Some(exact) = solve_local(gripper, targets, object, Some(&config), polish)? {
-            outcome.verdict = IkVerdict::Feasible {
-                answer: exact,
-                by: Found::Polished,
-            };
-            break;
+        // a repeated answer failed its polish already
+        if !unseen {
+            if let Some(exact) = solve_local(gripper, targets, object, Some(&config), polish)? {
+                outcome.verdict = IkVerdict::Feasible {
+                    answer: exact,
+                    by: Found::Polished,
+                };
+                break;
+            }
         }
         let kin = gripper.forward(&config.joints)?;
         let hits = detect(gripper, object, &kin, &config.rotation, &config.translation);
@@ -249,10 +255,24 @@ fn collision_loop(
             break;
         }
         outcome.colliding = hits.iter().map(|h| colliding_pair(gripper, h)).collect();
+        // The rows left the answer where it was: its links, interpolated
+        // over the grid, are apart where the exact ones collide. Its hits
+        // get rows asking for the depth plus the model's error at them.
+        let exact = ExactPose {
+            values: &values,
+            kin: &kin,
+            rotation: &config.rotation,
+            translation: &config.translation,
+        };
         for h in &hits {
-            rows.add(&mut ik, gripper, h)?;
+            if unseen {
+                rows.add_beyond_model_error(&mut ik, gripper, h, &exact)?;
+            } else {
+                rows.add(&mut ik, gripper, h)?;
+            }
             outcome.collisions_added += 1;
         }
+        beyond_model_error = unseen;
         last = Some(rows.extend_start(values, ik.model.num_vars()));
     }
     if outcome.feasible() == Some(true) {

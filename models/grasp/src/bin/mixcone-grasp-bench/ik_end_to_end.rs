@@ -190,12 +190,14 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
          branching, as in process.\n\
          - *end to end*: `solve_grasp_ik` without the local solve, as `mixcone-grasp ik --no-local`: the MICP, \
          the exact collision queries between the fingers' links at its answer, the lazy rows of Eqs. 9-10 and the \
-         MICP again, each answer polished by the local solve. *loop* is its time after the first MICP solve, \
+         MICP again, each answer polished by the local solve; an answer the rows leave in place (its links \
+         interpolated over the grid apart where the exact ones collide) gets rows asking for the depth plus the \
+         model's error at it. *loop* is its time after the first MICP solve, \
          *solves* its MICP solves.\n\
          - *SCIP*: SCIP 10 on the exported file, one thread (`python3 benches/scip/cblib_scip.py {} --time-limit {}`).\n\n\
          `>=` marks a run without proof: a solve stopped by the time limit, or an end-to-end run left \
-         unresolved, with the reason in *verdict* (*stalled*: the collision rows left the MICP's answer where it \
-         was, its links interpolated over the grid apart where the exact ones collide). Medians with such runs are \
+         unresolved, with the reason in *verdict* (*stalled*: even the rows beyond the model's error left the \
+         MICP's answer where it was). Medians with such runs are \
          lower bounds.\n",
         bench.trials,
         crate::join(bench.cells),
