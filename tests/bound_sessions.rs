@@ -1,7 +1,8 @@
 //! Bound sessions: one Clarabel solver re-solved under changing column
 //! boxes (fixed columns substituted out, bounds turning infinite) gives the
 //! answers of fresh solves, and on LPs the answers of HiGHS, whatever the
-//! session's policy for iterative refinement; one HiGHS instance re-solved
+//! session's policy for iterative refinement and whether it drops the
+//! fixed columns (`compress_share`); one HiGHS instance re-solved
 //! under changing boxes gives the answers of fresh HiGHS solves.
 
 use mixcone::{Backend, Constraint, LinExpr, Model, SolveOptions, StandardForm, Status};
@@ -116,11 +117,17 @@ proptest! {
             Just(Refinement::OnTrouble),
             Just(Refinement::Never),
         ],
+        compress_share in prop_oneof![Just(0.0), Just(0.6), Just(1.0)],
     ) {
         let form = form_of(&p);
-        // the fresh solves refine every KKT solve, the session as drawn
-        let clarabel = ClarabelBackend { refinement: Refinement::Always, ..Default::default() };
-        let in_session = ClarabelBackend { refinement, ..Default::default() };
+        // the fresh solves refine every KKT solve and keep every column,
+        // the session refines and drops fixed columns as drawn
+        let clarabel = ClarabelBackend {
+            refinement: Refinement::Always,
+            compress_share: 0.0,
+            ..Default::default()
+        };
+        let in_session = ClarabelBackend { refinement, compress_share, ..Default::default() };
         let options = SolveOptions::default();
         let mut session = in_session.session(&form).unwrap();
         for changes in &boxes {
@@ -128,7 +135,14 @@ proptest! {
             let reused = session.solve_within(&lower, &upper, &options).unwrap();
             let fresh_form = within(&form, &lower, &upper);
             let fresh = clarabel.solve(&fresh_form, &options).unwrap();
-            prop_assert_eq!(reused.status, fresh.status, "{:?} {:?}", lower, upper);
+            let both_proven = reused.status.is_definitive() && fresh.status.is_definitive();
+            if both_proven || compress_share == 0.0 {
+                prop_assert_eq!(reused.status, fresh.status, "{:?} {:?}", lower, upper);
+            }
+            // else a compressed box, whose interior-point run differs, may
+            // prove what the full one leaves in numerical trouble or the
+            // other way round (an infeasibility certificate's residual on a
+            // column without bounds): never two different proofs
             if reused.status == Status::Optimal {
                 prop_assert!(close(reused.objective, fresh.objective), "{:?} vs {:?}", reused.objective, fresh.objective);
                 let x = reused.x.as_ref().unwrap();

@@ -21,6 +21,11 @@
 //! symbolic factorisation and updates only the numbers between solves; a
 //! single [`Backend::solve`] is a session used once.
 //!
+//! Deep in a tree most columns can be fixed by the box; such a box is
+//! solved by a fresh solver on its free columns alone
+//! ([`ClarabelBackend::compress_share`]), whose points are expanded to the
+//! full data before any proof is drawn from them.
+//!
 //! Clarabel's iterative refinement of the KKT solves runs only on a repeat
 //! of a run that ended in numerical trouble ([`Refinement::OnTrouble`]):
 //! it doubled the cost of every interior-point iteration of the grasp IK
@@ -47,6 +52,7 @@
 #![warn(missing_docs)]
 
 mod certificates;
+mod compress;
 mod cone_cuts;
 mod conic_data;
 mod safe_bound;
@@ -69,6 +75,14 @@ pub struct ClarabelBackend {
     /// When Clarabel refines each KKT solve iteratively (default
     /// [`Refinement::OnTrouble`]).
     pub refinement: Refinement,
+    /// A session's solve whose box leaves at most this share of the columns
+    /// free runs a fresh solver on the free columns alone, without the
+    /// fixed ones and the rows only they bound (default 0.6; 0 never, 1
+    /// always). Above it the persistent solver, whose factorisation pattern
+    /// is reused, is cheaper than a fresh solver's ordering. On the grasp
+    /// IK at N = 8, whose grid weights outside the open cells are fixed at
+    /// most nodes, it shortens branch-and-bound by 1.2 to 1.9 times.
+    pub compress_share: f64,
 }
 
 /// When Clarabel's iterative refinement of the KKT solves runs.
@@ -97,6 +111,7 @@ impl Default for ClarabelBackend {
             tolerance: 1e-8,
             max_iter: 200,
             refinement: Refinement::default(),
+            compress_share: compress::DEFAULT_SHARE,
         }
     }
 }

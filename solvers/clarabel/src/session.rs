@@ -10,7 +10,9 @@
 //! sparsity pattern of `A` never changes, so Clarabel's data updates
 //! (`update_A`, `update_b`, `update_q`, presolve off) reuse the scaling, the
 //! KKT pattern and its symbolic factorisation. The layout is rebuilt, with a
-//! fresh solver, only when a bound becomes finite or infinite.
+//! fresh solver, only when a bound becomes finite or infinite. A box that
+//! leaves few columns free goes instead to a fresh solver on those columns
+//! alone (module `compress`).
 
 use std::time::Instant;
 
@@ -21,6 +23,7 @@ use mixcone_api::{
 };
 
 use crate::certificates::CertificatePool;
+use crate::compress::Compressed;
 use crate::cone_cuts::cone_cuts;
 use crate::conic_data::{ColumnLayout, ConicData};
 use crate::safe_bound;
@@ -43,6 +46,8 @@ pub struct ClarabelSession<'a> {
     certificates: CertificatePool,
     /// What the last solve's dual certifies, for [`BoundSession::certificate_cuts`].
     last_dual: LastDual,
+    /// The columns the last box fixes (substituted out of `node`).
+    fixed: Vec<bool>,
 }
 
 /// The dual evidence of the last solve.
@@ -82,6 +87,7 @@ impl<'a> ClarabelSession<'a> {
             solver: None,
             certificates: CertificatePool::default(),
             last_dual: LastDual::None,
+            fixed: vec![false; form.num_cols()],
         }
     }
 
@@ -122,7 +128,8 @@ impl<'a> ClarabelSession<'a> {
         let mut constant = 0.0;
         let (mut box_lower, mut box_upper) = (lower.to_vec(), upper.to_vec());
         for j in 0..lower.len() {
-            if lower[j] == upper[j] {
+            self.fixed[j] = lower[j] == upper[j];
+            if self.fixed[j] {
                 let v = lower[j];
                 self.node.fix_column(j, v);
                 constant += q[j] * v;
@@ -167,6 +174,11 @@ impl<'a> ClarabelSession<'a> {
     ) -> Result<Run, BackendError> {
         let settings = self.settings(options, refine)?;
         let error = |e: String| self.backend.error(e);
+        if let Some(compressed) =
+            Compressed::of(&self.node, q, &self.fixed, self.backend.compress_share)
+        {
+            return self.run_compressed(&compressed, settings);
+        }
         let solver = match &mut self.solver {
             Some(solver) => {
                 solver
@@ -206,6 +218,36 @@ impl<'a> ClarabelSession<'a> {
             outcome: map_status(s.status),
             x: s.x.clone(),
             z: s.z.clone(),
+            primal: s.obj_val,
+            dual: s.obj_val_dual,
+            iterations: u64::from(s.iterations),
+        })
+    }
+
+    /// Runs a fresh Clarabel solver on the node without its fixed columns
+    /// (module `compress`), and expands its points to the node's full data.
+    fn run_compressed(
+        &self,
+        compressed: &Compressed,
+        settings: DefaultSettings<f64>,
+    ) -> Result<Run, BackendError> {
+        let n = compressed.q.len();
+        let p = ClarabelCsc::<f64>::zeros((n, n));
+        let mut solver = DefaultSolver::new(
+            &p,
+            &compressed.q,
+            &compressed.a,
+            &compressed.b,
+            &compressed.cones,
+            settings,
+        )
+        .map_err(|e| self.backend.error(e.to_string()))?;
+        solver.solve();
+        let s = &solver.solution;
+        Ok(Run {
+            outcome: map_status(s.status),
+            x: compressed.expand_x(&s.x, self.node.n),
+            z: compressed.expand_z(&s.z, self.node.b.len()),
             primal: s.obj_val,
             dual: s.obj_val_dual,
             iterations: u64::from(s.iterations),
