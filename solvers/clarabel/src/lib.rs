@@ -81,7 +81,7 @@ pub struct ClarabelBackend {
     /// always). Above it the persistent solver, whose factorisation pattern
     /// is reused, is cheaper than a fresh solver's ordering. On the grasp
     /// IK at N = 8, whose grid weights outside the open cells are fixed at
-    /// most nodes, it shortens branch-and-bound by 1.2 to 1.9 times.
+    /// most nodes, it shortens branch-and-bound by 1.2 to 2.1 times.
     pub compress_share: f64,
 }
 
