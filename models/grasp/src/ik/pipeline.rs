@@ -172,7 +172,7 @@ fn collision_loop(
     let mut last: Option<Vec<f64>> = None;
     let mut micp_options = request.ik.clone();
     let mut previous: Option<Configuration> = None;
-    let mut beyond_model_error = false;
+    let mut last_rows_beyond_error = false;
     while outcome.micp_solves < request.max_solves {
         if let Some(budget) = request.time_budget {
             let left = budget - clock.elapsed().as_secs_f64();
@@ -224,10 +224,10 @@ fn collision_loop(
             };
             break;
         }
-        let unseen = previous
+        let repeated = previous
             .as_ref()
             .is_some_and(|p| same_configuration(p, &config));
-        if unseen && beyond_model_error {
+        if repeated && last_rows_beyond_error {
             // even rows beyond the model's error left the answer where it was
             outcome.verdict = IkVerdict::Unresolved {
                 why: Unresolved::Stalled,
@@ -236,7 +236,7 @@ fn collision_loop(
         }
         previous = Some(config.clone());
         // a repeated answer failed its polish already
-        if !unseen {
+        if !repeated {
             if let Some(exact) = solve_local(gripper, targets, object, Some(&config), polish)? {
                 outcome.verdict = IkVerdict::Feasible {
                     answer: exact,
@@ -255,9 +255,9 @@ fn collision_loop(
             break;
         }
         outcome.colliding = hits.iter().map(|h| colliding_pair(gripper, h)).collect();
-        // The rows left the answer where it was: its links, interpolated
-        // over the grid, are apart where the exact ones collide. Its hits
-        // get rows asking for the depth plus the model's error at them.
+        // A repeated answer: the rows left it where it was, its links,
+        // interpolated over the grid, apart where the exact ones collide.
+        // Its hits get rows asking for the depth plus the model's error.
         let exact = ExactPose {
             values: &values,
             kin: &kin,
@@ -265,14 +265,14 @@ fn collision_loop(
             translation: &config.translation,
         };
         for h in &hits {
-            if unseen {
+            if repeated {
                 rows.add_beyond_model_error(&mut ik, gripper, h, &exact)?;
             } else {
                 rows.add(&mut ik, gripper, h)?;
             }
             outcome.collisions_added += 1;
         }
-        beyond_model_error = unseen;
+        last_rows_beyond_error = repeated;
         last = Some(rows.extend_start(values, ik.model.num_vars()));
     }
     if outcome.feasible() == Some(true) {
