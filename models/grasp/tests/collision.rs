@@ -248,9 +248,8 @@ fn rows_beyond_the_model_error_cut_the_answer_that_the_plain_rows_keep() {
     assert!(!hits.is_empty(), "the plain rows were expected to stall");
     let at = ExactPose {
         values: &again,
+        configuration: &repeat,
         kin: &kin,
-        rotation: &repeat.rotation,
-        translation: &repeat.translation,
     };
     for h in &hits {
         let error = rows.add_beyond_model_error(&mut ik, &g, h, &at).unwrap();

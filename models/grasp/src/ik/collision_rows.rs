@@ -22,10 +22,11 @@
 use std::collections::HashMap;
 
 use mixcone::{Constraint, LinExpr, Var, VarDef};
-use nalgebra::{Point3, Rotation3, Vector3};
+use nalgebra::{Point3, Vector3};
 
 use crate::error::GraspError;
 use crate::hand::collision::{Hit, Pair};
+use crate::hand::configuration::Configuration;
 use crate::hand::gripper::{Gripper, Kinematics};
 use crate::ik::model::IkModel;
 use crate::math::directions::sphere_directions;
@@ -215,20 +216,19 @@ impl CollisionRows {
 pub struct ExactPose<'a> {
     /// The MICP's values.
     pub values: &'a [f64],
-    /// Forward kinematics at the answer's joints.
+    /// The configuration they stand for ([`IkModel::configuration`]).
+    pub configuration: &'a Configuration,
+    /// Forward kinematics at its joints.
     pub kin: &'a Kinematics,
-    /// The object's rotation at the answer.
-    pub rotation: &'a Rotation3<f64>,
-    /// The object's translation at the answer.
-    pub translation: &'a Vector3<f64>,
 }
 
 impl ExactPose<'_> {
     /// A hit's two witness points where the exact configuration puts them.
     fn witnesses(&self, hit: &Hit) -> (Point3<f64>, Point3<f64>) {
+        let c = self.configuration;
         match hit.pair {
             Pair::LinkObject { link, .. } => (
-                self.rotation * hit.a + self.translation,
+                c.rotation * hit.a + c.translation,
                 self.kin.links[link] * hit.b,
             ),
             Pair::LinkLink {

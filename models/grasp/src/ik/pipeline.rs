@@ -260,9 +260,8 @@ fn collision_loop(
         // Its hits get rows asking for the depth plus the model's error.
         let exact = ExactPose {
             values: &values,
+            configuration: &config,
             kin: &kin,
-            rotation: &config.rotation,
-            translation: &config.translation,
         };
         for h in &hits {
             if repeated {
