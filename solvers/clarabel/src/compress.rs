@@ -63,10 +63,12 @@ impl Compressed {
         fixed: &[bool],
         share: f64,
     ) -> Option<Compressed> {
-        let columns: Vec<usize> = (0..node.n).filter(|&j| !fixed[j]).collect();
-        if columns.is_empty() || columns.len() as f64 > share * node.n as f64 {
+        // counted before anything is built: most boxes of a search stay whole
+        let free = fixed.iter().filter(|&&f| !f).count();
+        if free == 0 || free as f64 > share * node.n as f64 {
             return None;
         }
+        let columns: Vec<usize> = (0..node.n).filter(|&j| !fixed[j]).collect();
         let kinds = row_kinds(&node.cones)?;
         let mut binds_free_column = vec![false; kinds.len()];
         for &j in &columns {

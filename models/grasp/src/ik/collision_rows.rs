@@ -118,7 +118,7 @@ impl CollisionRows {
         gripper: &Gripper,
         hit: &Hit,
     ) -> Result<(), GraspError> {
-        self.add_with_margin(ik, gripper, hit, None)
+        self.add_with_margin(ik, gripper, hit, None).map(|_| ())
     }
 
     /// [`CollisionRows::add`] for a hit the model does not see: the MICP's
@@ -135,18 +135,18 @@ impl CollisionRows {
         hit: &Hit,
         at: &ExactPose<'_>,
     ) -> Result<f64, GraspError> {
-        let mut error = 0.0;
-        self.add_with_margin(ik, gripper, hit, Some((at, &mut error)))?;
-        Ok(error)
+        self.add_with_margin(ik, gripper, hit, Some(at))
     }
 
+    /// The rows of one hit, asking for its depth plus the model's error at
+    /// `at` when given; returns that error (0 without `at`).
     fn add_with_margin(
         &mut self,
         ik: &mut IkModel,
         gripper: &Gripper,
         hit: &Hit,
-        at: Option<(&ExactPose<'_>, &mut f64)>,
-    ) -> Result<(), GraspError> {
+        at: Option<&ExactPose<'_>>,
+    ) -> Result<f64, GraspError> {
         let err = GraspError::model("collision rows");
         // the first body: the object's point R a + t, or the first link's point
         let (first, first_bound) = match hit.pair {
@@ -168,14 +168,13 @@ impl CollisionRows {
             Pair::LinkLink { b: (lb, _), .. } => lb,
         };
         let (second, second_bound) = Self::link_point(ik, gripper, second_link, &hit.b)?;
-        let mut depth = hit.depth;
-        if let Some((pose, error)) = at {
+        let error = at.map_or(0.0, |pose| {
             let (exact_first, exact_second) = pose.witnesses(hit);
             let model =
                 |e: &[LinExpr]| Point3::from(Vector3::from_fn(|c, _| e[c].value(pose.values)));
-            *error = (model(&first) - exact_first).norm() + (model(&second) - exact_second).norm();
-            depth += *error;
-        }
+            (model(&first) - exact_first).norm() + (model(&second) - exact_second).norm()
+        });
+        let depth = hit.depth + error;
         let big_m = first_bound + second_bound + depth;
         let s = self.directions.len();
         let gammas = match self.weights.get(&hit.pair) {
@@ -207,7 +206,7 @@ impl CollisionRows {
                 .map_err(err)?;
             self.rows += 1;
         }
-        Ok(())
+        Ok(error)
     }
 }
 
