@@ -2,7 +2,7 @@
 //! random object pose are met exactly; a found answer always meets every
 //! exact constraint; far targets are never claimed.
 
-use mixcone_grasp::hand::collision::random_free_configuration;
+use mixcone_grasp::hand::collision::{detect, random_free_configuration};
 use mixcone_grasp::math::rng::SplitMix64;
 use mixcone_grasp::math::rotation;
 use mixcone_grasp::{solve_local, Configuration, Contact, FingerTarget, Gripper, LocalOptions};
@@ -105,4 +105,76 @@ fn a_wrong_number_of_targets_is_an_error() {
     let g = Gripper::builtin("three-finger").unwrap();
     let ts = targets(&g, 1);
     assert!(solve_local(&g, &ts[..2], None, None, &LocalOptions::default()).is_err());
+}
+
+/// Targets reached with joints at their limits: the warm start holds
+/// those joints at the limits and turns the others away. A step that
+/// pushes a joint at a limit outwards is solved again without it, so the
+/// other joints still get the step they need (the projected descent alone
+/// loses it).
+#[test]
+fn targets_reached_at_the_joint_limits_are_met_from_a_nearby_start() {
+    let g = Gripper::builtin("three-finger").unwrap();
+    let limits = g.limits();
+    let mut met = 0;
+    let mut trials = 0;
+    for seed in 0..40 {
+        let mut rng = SplitMix64::new(100 + seed);
+        // every other dof at a limit, the rest random
+        let q: Vec<f64> = limits
+            .iter()
+            .enumerate()
+            .map(|(d, &(lo, hi))| match d % 3 {
+                1 => lo,
+                2 => hi,
+                _ => lo + rng.uniform() * (hi - lo),
+            })
+            .collect();
+        let kin = g.forward(&q).unwrap();
+        let id = nalgebra::Rotation3::identity();
+        if !detect(&g, None, &kin, &id, &Vector3::zeros()).is_empty() {
+            continue; // the fingers collide there: no exact answer
+        }
+        trials += 1;
+        let ts: Vec<FingerTarget> = kin
+            .tip_points
+            .iter()
+            .zip(&kin.tip_normals)
+            .map(|(p, n)| {
+                FingerTarget::Point(Contact {
+                    point: *p,
+                    inward_normal: *n,
+                })
+            })
+            .collect();
+        let start: Vec<f64> = q
+            .iter()
+            .zip(&limits)
+            .enumerate()
+            .map(|(d, (&x, &(lo, hi)))| {
+                if d % 3 == 0 {
+                    (x + 0.6 * (hi - lo) * (rng.uniform() - 0.5)).clamp(lo, hi)
+                } else {
+                    x
+                }
+            })
+            .collect();
+        let warm = Configuration {
+            joints: start,
+            rotation: nalgebra::Rotation3::identity(),
+            translation: Vector3::zeros(),
+        };
+        let options = LocalOptions {
+            starts: 1,
+            ..Default::default()
+        };
+        if let Some(a) = solve_local(&g, &ts, None, Some(&warm), &options).unwrap() {
+            assert!(a.position_residual <= 1e-5 && a.normal_residual <= 0.05);
+            met += 1;
+        }
+    }
+    assert!(
+        trials >= 8 && met >= trials - 1,
+        "only {met} of {trials} met"
+    );
 }

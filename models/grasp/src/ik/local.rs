@@ -9,8 +9,13 @@
 //! at a point target, hinges `max(0, |tip - R c - t| - r)` for spheres and
 //! `max(0, |n_tip - R m| - sqrt(eps))` for normals, and the total
 //! penetration depth between links of different fingers and, when an object
-//! is given, against its convex parts (with parry). The joint limits are kept by projection. The Jacobian is
-//! by forward differences (forward kinematics is cheap). Starts: the warm
+//! is given, against its convex parts (with parry). The joint limits are
+//! kept by projection, with an active set: a joint at a limit that the
+//! step would push past it is held, and the step solved again over the
+//! others (`Problem::bounded_step`); the projection alone would cut the
+//! step the other joints need, and grasps at the edge of the hand's reach
+//! have several joints at their limits. The Jacobian is by forward
+//! differences (forward kinematics is cheap). Starts: the warm
 //! start when one is given, then the mid-range and seeded random
 //! configurations, each with the object placed by the Kabsch alignment of
 //! the targets onto the fingertips.
@@ -140,6 +145,48 @@ impl Problem<'_> {
         r.iter().map(|x| x * x).sum()
     }
 
+    /// The damped Gauss-Newton step at `s` with the joints held that sit
+    /// at a limit the step would push them past: such a joint is taken out
+    /// of the system and the step solved again over the others, so that
+    /// the projection does not cut the step that the free joints need
+    /// (the active set of a projected Newton method). `None` when the
+    /// damped system is not positive definite.
+    fn bounded_step(
+        &self,
+        s: &Configuration,
+        jtj: &DMatrix<f64>,
+        g: &DVector<f64>,
+        lambda: f64,
+    ) -> Option<DVector<f64>> {
+        let n = jtj.nrows();
+        let mut held = vec![false; n];
+        loop {
+            let mut a = jtj.clone();
+            let mut rhs = g.clone();
+            for k in 0..n {
+                a[(k, k)] += lambda * (1.0 + jtj[(k, k)]);
+            }
+            for k in (0..n).filter(|&k| held[k]) {
+                a.row_mut(k).fill(0.0);
+                a.column_mut(k).fill(0.0);
+                a[(k, k)] = 1.0;
+                rhs[k] = 0.0;
+            }
+            let step = -a.cholesky()?.solve(&rhs);
+            let mut newly_held = false;
+            for (k, (q, &(lo, hi))) in s.joints.iter().zip(&self.limits).enumerate() {
+                let outward = (*q <= lo && step[k] < 0.0) || (*q >= hi && step[k] > 0.0);
+                if outward && !held[k] {
+                    held[k] = true;
+                    newly_held = true;
+                }
+            }
+            if !newly_held {
+                return Some(step);
+            }
+        }
+    }
+
     /// Projected Levenberg-Marquardt from `s`.
     fn descend(&self, mut s: Configuration, iterations: usize, tolerance: f64) -> Configuration {
         let n = s.joints.len() + 6;
@@ -182,15 +229,10 @@ impl Problem<'_> {
             let g = jac.transpose() * rv;
             let mut improved = false;
             for _ in 0..10 {
-                let mut a = jtj.clone();
-                for k in 0..n {
-                    a[(k, k)] += lambda * (1.0 + jtj[(k, k)]);
-                }
-                let Some(chol) = a.cholesky() else {
+                let Some(step) = self.bounded_step(&s, &jtj, &g, lambda) else {
                     lambda *= 10.0;
                     continue;
                 };
-                let step = -chol.solve(&g);
                 let next = self.moved(&s, &step);
                 if let Some(rn) = self.residuals(&next) {
                     let c = Self::cost(&rn);
@@ -283,28 +325,7 @@ pub fn solve_local(
     warm: Option<&Configuration>,
     options: &LocalOptions,
 ) -> Result<Option<IkAnswer>, GraspError> {
-    let k = gripper.fingertips.len();
-    if targets.len() != k {
-        return Err(GraspError::input(
-            "targets",
-            format!(
-                "gripper {} has {k} fingers, got {}",
-                gripper.name,
-                targets.len()
-            ),
-        ));
-    }
-    let scale = object.map(|o| o.r_max).unwrap_or(0.05).max(1e-6);
-    let problem = Problem {
-        gripper,
-        shapes: LinkShapes::new(gripper),
-        targets,
-        object,
-        eps: options.eps,
-        limits: gripper.limits(),
-        collision_weight: 10.0,
-    };
-    let (points, normals): (Vec<_>, Vec<_>) = targets.iter().map(anchor).unzip();
+    let problem = Problem::new(gripper, targets, object, options)?;
     let mut starts: Vec<Configuration> = warm.into_iter().cloned().collect();
     for i in 0..options.starts.saturating_sub(starts.len()) {
         let joints = if i == 0 {
@@ -312,21 +333,70 @@ pub fn solve_local(
         } else {
             gripper.random(options.seed.wrapping_add(i as u64))
         };
-        let kin = gripper.forward(&joints)?;
+        starts.push(problem.aligned_start(joints)?);
+    }
+    problem.first_passing(starts, options)
+}
+
+impl<'a> Problem<'a> {
+    /// The local solve's problem, one target per finger.
+    fn new(
+        gripper: &'a Gripper,
+        targets: &'a [FingerTarget],
+        object: Option<&'a Object>,
+        options: &LocalOptions,
+    ) -> Result<Problem<'a>, GraspError> {
+        let k = gripper.fingertips.len();
+        if targets.len() != k {
+            return Err(GraspError::input(
+                "targets",
+                format!(
+                    "gripper {} has {k} fingers, got {}",
+                    gripper.name,
+                    targets.len()
+                ),
+            ));
+        }
+        Ok(Problem {
+            gripper,
+            shapes: LinkShapes::new(gripper),
+            targets,
+            object,
+            eps: options.eps,
+            limits: gripper.limits(),
+            collision_weight: 10.0,
+        })
+    }
+
+    /// A start at `joints`, the object placed by the Kabsch alignment of
+    /// the targets onto the fingertips.
+    fn aligned_start(&self, joints: Vec<f64>) -> Result<Configuration, GraspError> {
+        let scale = self.object.map(|o| o.r_max).unwrap_or(0.05).max(1e-6);
+        let (points, normals): (Vec<_>, Vec<_>) = self.targets.iter().map(anchor).unzip();
+        let kin = self.gripper.forward(&joints)?;
         let (r, t) = kabsch(&points, &normals, &kin.tip_points, &kin.tip_normals, scale);
-        starts.push(Configuration {
+        Ok(Configuration {
             joints,
             rotation: r,
             translation: t,
-        });
+        })
     }
-    for start in starts {
-        let s = problem.descend(start, options.iterations, options.tolerance);
-        if let Some(answer) = accept(&problem, &s, options)? {
-            return Ok(Some(answer));
+
+    /// The descent from each start in turn, until one meets every exact
+    /// constraint.
+    fn first_passing(
+        &self,
+        starts: Vec<Configuration>,
+        options: &LocalOptions,
+    ) -> Result<Option<IkAnswer>, GraspError> {
+        for start in starts {
+            let s = self.descend(start, options.iterations, options.tolerance);
+            if let Some(answer) = accept(self, &s, options)? {
+                return Ok(Some(answer));
+            }
         }
+        Ok(None)
     }
-    Ok(None)
 }
 
 /// The answer at `s` when it meets every exact constraint.
