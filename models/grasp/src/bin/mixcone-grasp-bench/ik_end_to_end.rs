@@ -7,7 +7,8 @@ use std::time::Instant;
 
 use mixcone::{EncodingOptions, SolveOptions};
 use mixcone_grasp::{
-    solve_grasp_ik, Gripper, IkModel, IkOptions, IkRequest, IkVerdict, MicpAlgorithm, Unresolved,
+    solve_grasp_ik, Gripper, IkModel, IkOptions, IkRequest, IkVerdict, LocalOptions, MicpAlgorithm,
+    Unresolved,
 };
 
 use crate::{median, targets, write_table};
@@ -35,6 +36,8 @@ struct Trial {
     file_same: Timed,
     json_same: Timed,
     end_to_end: Timed,
+    /// `mixcone-grasp ik` as it runs by default: the local solve first.
+    local_first: Timed,
     first_micp: f64,
     micp_solves: usize,
     collisions: usize,
@@ -128,6 +131,10 @@ fn run_trial(
     };
     let clock = Instant::now();
     let outcome = solve_grasp_ik(g, None, &ts, &request).map_err(|e| e.to_string())?;
+    let end_to_end = Timed {
+        seconds: clock.elapsed().as_secs_f64().min(bench.time_limit),
+        proven: outcome.feasible().is_some(),
+    };
     let verdict = match &outcome.verdict {
         IkVerdict::Feasible { .. } => "feasible",
         IkVerdict::Infeasible { .. } => "infeasible",
@@ -138,6 +145,17 @@ fn run_trial(
             Unresolved::CollisionCap { .. } => "unresolved: collision cap",
         },
     };
+    // as `mixcone-grasp ik` runs by default: the local solve first
+    let request = IkRequest {
+        local: Some(LocalOptions::default()),
+        ..request
+    };
+    let clock = Instant::now();
+    let with_local = solve_grasp_ik(g, None, &ts, &request).map_err(|e| e.to_string())?;
+    let local_first = Timed {
+        seconds: clock.elapsed().as_secs_f64().min(bench.time_limit),
+        proven: with_local.feasible().is_some(),
+    };
     Ok(Trial {
         file: format!("ik-n{n}-t{trial}.cbf"),
         micp,
@@ -145,10 +163,8 @@ fn run_trial(
         file_tree,
         file_same,
         json_same,
-        end_to_end: Timed {
-            seconds: clock.elapsed().as_secs_f64().min(bench.time_limit),
-            proven: outcome.feasible().is_some(),
-        },
+        end_to_end,
+        local_first,
         first_micp: outcome.first_micp_seconds,
         micp_solves: outcome.micp_solves,
         collisions: outcome.collisions_added,
@@ -194,6 +210,10 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
          interpolated over the grid apart where the exact ones collide) gets rows asking for the depth plus the \
          model's error at it. *loop* is its time after the first MICP solve, \
          *solves* its MICP solves.\n\
+         - *local first*: `solve_grasp_ik` as `mixcone-grasp ik` runs by default: the local exact solve \
+         (Levenberg-Marquardt from mid-range and seeded starts) first, and the MICP with its collision loop \
+         only where it finds nothing. The targets are reachable by construction, so the local solve settles \
+         most of them; the MICP settles the rest.\n\
          - *SCIP*: SCIP 10 on the exported file, one thread (`python3 benches/scip/cblib_scip.py {} --time-limit {}`).\n\n\
          `>=` marks a run without proof: a solve stopped by the time limit, or an end-to-end run left \
          unresolved, with the reason in *verdict* (*stalled*: even the rows beyond the model's error left the \
@@ -217,14 +237,14 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
     let mut summary = String::new();
     writeln!(
         summary,
-        "| N | MICP | file, mixcone solve | file, oa_tree | file, the IK's {0} | JSON, the IK's {0} | end to end | loop | SCIP | end to end unresolved |",
+        "| N | MICP | file, mixcone solve | file, oa_tree | file, the IK's {0} | JSON, the IK's {0} | end to end | loop | local first | SCIP | end to end unresolved |",
         bench.algorithm_name
     )
     .unwrap();
-    writeln!(summary, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
+    writeln!(summary, "|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
     let mut rows = String::new();
-    writeln!(rows, "| file | MICP | file, mixcone solve | file, oa_tree | file, the IK's {0} | JSON, the IK's {0} | end to end | loop | solves | collision rows | verdict | SCIP |", bench.algorithm_name).unwrap();
-    writeln!(rows, "|---|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
+    writeln!(rows, "| file | MICP | file, mixcone solve | file, oa_tree | file, the IK's {0} | JSON, the IK's {0} | end to end | loop | solves | collision rows | verdict | local first | SCIP |", bench.algorithm_name).unwrap();
+    writeln!(rows, "|---|---|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
     for &n in bench.cells {
         let mut trials = Vec::new();
         for trial in 0..bench.trials {
@@ -242,7 +262,7 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
             });
             writeln!(
                 rows,
-                "| {} | {} | {} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {scip_cell} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {} | {scip_cell} |",
                 t.file,
                 t.micp.cell(),
                 t.file_auto.cell(),
@@ -253,7 +273,8 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
                 (t.end_to_end.seconds - t.first_micp).max(0.0),
                 t.micp_solves,
                 t.collisions,
-                t.verdict
+                t.verdict,
+                t.local_first.cell()
             )
             .unwrap();
         }
@@ -269,7 +290,7 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
         };
         writeln!(
             summary,
-            "| {n} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {scip_median} | {} of {} |",
+            "| {n} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {scip_median} | {} of {} |",
             med(&|t| t.micp.seconds),
             med(&|t| t.file_auto.seconds),
             med(&|t| t.file_tree.seconds),
@@ -277,6 +298,7 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
             med(&|t| t.json_same.seconds),
             med(&|t| t.end_to_end.seconds),
             med(&|t| (t.end_to_end.seconds - t.first_micp).max(0.0)),
+            med(&|t| t.local_first.seconds),
             trials.iter().filter(|t| !t.end_to_end.proven).count(),
             trials.len()
         )
