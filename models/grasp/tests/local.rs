@@ -5,8 +5,10 @@
 use mixcone_grasp::hand::collision::{detect, random_free_configuration};
 use mixcone_grasp::math::rng::SplitMix64;
 use mixcone_grasp::math::rotation;
-use mixcone_grasp::{solve_local, Configuration, Contact, FingerTarget, Gripper, LocalOptions};
-use nalgebra::Vector3;
+use mixcone_grasp::{
+    solve_local, Configuration, Contact, FingerTarget, Gripper, Kinematics, LocalOptions,
+};
+use nalgebra::{Rotation3, Vector3};
 
 fn targets(g: &Gripper, seed: u64) -> Vec<FingerTarget> {
     let q = random_free_configuration(g, seed, 1000).unwrap();
@@ -15,6 +17,14 @@ fn targets(g: &Gripper, seed: u64) -> Vec<FingerTarget> {
     let r = rotation::exp(&Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 4.0));
     let t = Vector3::from_fn(|_, _| (rng.uniform() - 0.5) * 0.1);
     k.contacts_on_object(&r, &t)
+        .into_iter()
+        .map(FingerTarget::Point)
+        .collect()
+}
+
+/// The fingertips of `kin` as point targets, the object at the palm's frame.
+fn tips_as_targets(kin: &Kinematics) -> Vec<FingerTarget> {
+    kin.contacts_on_object(&Rotation3::identity(), &Vector3::zeros())
         .into_iter()
         .map(FingerTarget::Point)
         .collect()
@@ -59,20 +69,10 @@ fn a_warm_start_at_the_answer_is_kept() {
     let g = Gripper::builtin("three-finger").unwrap();
     let q = random_free_configuration(&g, 11, 1000).unwrap();
     let kin = g.forward(&q).unwrap();
-    let ts: Vec<FingerTarget> = kin
-        .tip_points
-        .iter()
-        .zip(&kin.tip_normals)
-        .map(|(p, n)| {
-            FingerTarget::Point(Contact {
-                point: *p,
-                inward_normal: *n,
-            })
-        })
-        .collect();
+    let ts = tips_as_targets(&kin);
     let warm = Configuration {
         joints: q.clone(),
-        rotation: nalgebra::Rotation3::identity(),
+        rotation: Rotation3::identity(),
         translation: Vector3::zeros(),
     };
     let options = LocalOptions {
@@ -131,22 +131,12 @@ fn targets_reached_at_the_joint_limits_are_met_from_a_nearby_start() {
             })
             .collect();
         let kin = g.forward(&q).unwrap();
-        let id = nalgebra::Rotation3::identity();
+        let id = Rotation3::identity();
         if !detect(&g, None, &kin, &id, &Vector3::zeros()).is_empty() {
             continue; // the fingers collide there: no exact answer
         }
         trials += 1;
-        let ts: Vec<FingerTarget> = kin
-            .tip_points
-            .iter()
-            .zip(&kin.tip_normals)
-            .map(|(p, n)| {
-                FingerTarget::Point(Contact {
-                    point: *p,
-                    inward_normal: *n,
-                })
-            })
-            .collect();
+        let ts = tips_as_targets(&kin);
         let start: Vec<f64> = q
             .iter()
             .zip(&limits)
@@ -161,7 +151,7 @@ fn targets_reached_at_the_joint_limits_are_met_from_a_nearby_start() {
             .collect();
         let warm = Configuration {
             joints: start,
-            rotation: nalgebra::Rotation3::identity(),
+            rotation: Rotation3::identity(),
             translation: Vector3::zeros(),
         };
         let options = LocalOptions {

@@ -244,7 +244,11 @@ pub(crate) fn ik_end_to_end(bench: &EndToEndBench<'_>) -> Result<(), String> {
     writeln!(summary, "|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
     let mut rows = String::new();
     writeln!(rows, "| file | MICP | file, mixcone solve | file, oa_tree | file, the IK's {0} | JSON, the IK's {0} | end to end | loop | solves | collision rows | verdict | local first | SCIP |", bench.algorithm_name).unwrap();
-    writeln!(rows, "|---|---|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
+    writeln!(
+        rows,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    )
+    .unwrap();
     for &n in bench.cells {
         let mut trials = Vec::new();
         for trial in 0..bench.trials {
