@@ -107,8 +107,8 @@ fn a_wrong_number_of_targets_is_an_error() {
     assert!(solve_local(&g, &ts[..2], None, None, &LocalOptions::default()).is_err());
 }
 
-/// Targets reached with joints at their limits: the warm start holds
-/// those joints at the limits and turns the others away. A step that
+/// Targets reached with two of each finger's three dofs at their limits:
+/// the warm start keeps those at the limits and turns the third away. A step that
 /// pushes a joint at a limit outwards is solved again without it, so the
 /// other joints still get the step they need (the projected descent alone
 /// loses it).
@@ -120,7 +120,7 @@ fn targets_reached_at_the_joint_limits_are_met_from_a_nearby_start() {
     let mut trials = 0;
     for seed in 0..40 {
         let mut rng = SplitMix64::new(100 + seed);
-        // every other dof at a limit, the rest random
+        // each finger's second dof at its lower limit, third at its upper, first random
         let q: Vec<f64> = limits
             .iter()
             .enumerate()
