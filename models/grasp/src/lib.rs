@@ -13,7 +13,7 @@
 //! | [`tree`] | the KD-tree ([`KdTree`]) and its nodes' bounding volumes ([`NodeBounds`]) |
 //! | [`metric`] | Q1 and Q_VEW ([`WrenchSpace`]), certified brackets |
 //! | [`hand`] | grippers with forward kinematics ([`Gripper`]), URDF hands, collision shapes |
-//! | [`reach`] | necessary conditions of reach ([`PairReach`], [`JointReach`]) |
+//! | [`reach`] | necessary conditions of reach ([`PairReach`], [`JointReach`], [`PoseReach`]) |
 //! | [`ik`] | the IK MICP ([`IkModel`], Dai et al.'s [`DaiModel`]), collision rows, the local solve, the pipeline ([`solve_node_ik`]), the acceptance rule ([`GraspCheck`]) |
 //! | [`planner`] | the two-level branch-and-bound ([`plan`]) |
 //! | [`mod@anneal`] | the annealing baseline ([`anneal()`]) |
@@ -78,6 +78,8 @@ pub use planner::{
 };
 pub use reach::joint::{ContactRegion, JointReach, JointReachOptions};
 pub use reach::pair::{PairReach, ReachOptions, SampleReach};
+pub use reach::pose::{PoseReach, PoseReachOptions, PoseVerdict, PoseWitness};
+pub use reach::tips::TipReach;
 pub use tree::bounds::{bounding_sphere, eps_prime, normal_cone, NormalCone, Sphere};
 pub use tree::kdtree::{KdNode, KdTree};
 pub use tree::node_bounds::NodeBounds;

@@ -124,9 +124,11 @@ impl Search<'_> {
         if !self.joint_admits(targets, tuple) {
             // nor do any joint values reach these targets together
             // (joint.rs)
-            return Ok(IkOutcome::without_solve(IkVerdict::Infeasible {
-                by: Refutation::JointReach,
-            }));
+            let by = self
+                .joint_reach
+                .as_ref()
+                .map_or(Refutation::JointReach, |r| r.refutation());
+            return Ok(IkOutcome::without_solve(IkVerdict::Infeasible { by }));
         }
         let mut request = self.request.clone();
         let leaf = tuple.is_some();

@@ -10,6 +10,7 @@ use rayon::prelude::*;
 
 use crate::ik::target::FingerTarget;
 use crate::reach::joint::ContactRegion;
+use crate::reach::pose::PoseVerdict;
 
 use super::Search;
 
@@ -47,7 +48,11 @@ impl Search<'_> {
                 let eps = self.request.ik.eps;
                 let regions: Vec<ContactRegion> =
                     targets.iter().map(|t| region_of(t, eps)).collect();
-                reach.admits_within(&regions, reach.max_boxes() / INTERNAL_BOX_SHARE)
+                reach.admits_within(
+                    &regions,
+                    reach.max_boxes() / INTERNAL_BOX_SHARE,
+                    self.deadline,
+                )
             }
         }
     }
@@ -108,13 +113,17 @@ impl Search<'_> {
         self.test_joint(batch);
     }
 
-    /// Whether the joint reach at the acceptance's tolerance proves that no
-    /// configuration at leaf `tuple` passes the exact acceptance: the last
-    /// word on a leaf whose check's answer does not polish.
-    pub(super) fn refuted_at_acceptance(&self, tuple: &[usize]) -> bool {
+    /// The joint or pose reach at the acceptance's tolerance on leaf
+    /// `tuple`: the last word on a leaf whose check's answer does not
+    /// polish. A refusal proves that no configuration passes the exact
+    /// acceptance there; the pose reach's pass comes with a configuration
+    /// near one that reaches the contacts, a start for the local solve.
+    pub(super) fn reach_at_acceptance(&self, tuple: &[usize]) -> PoseVerdict {
         self.exact_reach
             .as_ref()
-            .is_some_and(|reach| !reach.admits(&self.point_regions(tuple)))
+            .map_or(PoseVerdict::Unsettled, |reach| {
+                reach.search(&self.point_regions(tuple), reach.max_boxes(), self.deadline)
+            })
     }
 
     /// Whether the joint reach has refused leaf `tuple` already.

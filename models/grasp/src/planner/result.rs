@@ -140,17 +140,23 @@ pub struct PlanStats {
     /// had a positive upper bound at the cap on its work.
     pub uncertified: u64,
     /// Leaves whose check found a configuration that failed the exact
-    /// acceptance ([`GraspCheck`]) and that the joint reach at the
-    /// acceptance's tolerance did not refute: not grasps, counted as
-    /// unresolved.
+    /// acceptance ([`GraspCheck`]) and that the joint or pose reach at the
+    /// acceptance's tolerance neither refuted nor turned into a grasp: not
+    /// grasps, counted as unresolved.
     pub unverified: u64,
     /// Leaves whose check's answer failed the exact acceptance and where
-    /// the joint reach at the acceptance's tolerance
-    /// ([`crate::reach::joint::JointReachOptions::at_tolerance`]) then
+    /// the joint or pose reach at the acceptance's tolerance
+    /// ([`crate::reach::joint::JointReachOptions::at_tolerance`],
+    /// [`crate::reach::pose::PoseReachOptions::at_tolerance`]) then
     /// proved that no configuration passes it (each also in
     /// `cut_by_kinematics`).
     #[serde(default)]
     pub refuted_at_acceptance: u64,
+    /// Leaves whose check's answer failed the exact acceptance and where
+    /// the pose reach at the acceptance's tolerance passed with a
+    /// configuration that the local solve turned into a grasp.
+    #[serde(default)]
+    pub found_by_reach: u64,
     /// MICP solves.
     pub micp_solves: u64,
     /// Kinematics checks settled by the local solve.

@@ -20,8 +20,10 @@ use crate::metric::{search_directions, Q1Bracket, Q1Options, WrenchSpace};
 use crate::object::contact::Contact;
 use crate::object::sampling::{sample_surface, SampleOptions, SurfaceSamples};
 use crate::object::Object;
-use crate::reach::joint::{JointReach, JointReachOptions};
+use crate::reach::joint::JointReachOptions;
 use crate::reach::pair::{PairReach, SampleReach};
+use crate::reach::pose::PoseReachOptions;
+use crate::reach::tips::TipReach;
 use crate::tree::kdtree::KdTree;
 use crate::tree::node_bounds::NodeBounds;
 
@@ -73,13 +75,14 @@ pub(super) struct Search<'a> {
     pub(super) tuples: Option<tuples::TupleList>,
     /// The gripper's pairwise reach on the samples (`pair_reach`).
     pub(super) pair_reach: Option<Arc<SampleReach>>,
-    /// The joint reach of all fingertips (`joint_reach`; `None` where it
-    /// refuses nothing), and its verdicts on leaf tuples (`joint.rs`).
-    pub(super) joint_reach: Option<JointReach>,
+    /// The joint or the pose reach of all fingertips (`joint_reach`; `None`
+    /// where neither can refuse anything), and its verdicts on leaf tuples
+    /// (`joint.rs`).
+    pub(super) joint_reach: Option<TipReach>,
     pub(super) joint_memo: HashMap<Vec<usize>, bool>,
-    /// The joint reach at the acceptance's tolerance: the last word on a
+    /// The same test at the acceptance's tolerance: the last word on a
     /// leaf whose answer does not polish (`joint.rs`).
-    pub(super) exact_reach: Option<JointReach>,
+    pub(super) exact_reach: Option<TipReach>,
     /// Leaf tuples whose local solve failed in the seed.
     pub(super) local_failed: HashSet<Vec<usize>>,
     /// Leaf checks start with the local solve (off once the seed spent
@@ -171,15 +174,20 @@ impl<'a> Search<'a> {
             eps: problem.eps,
             tolerance: LocalOptions::default().tolerance,
         };
-        let joint_reach_at = |options: JointReachOptions| {
-            policy
-                .joint_reach
-                .then(|| JointReach::new(gripper, &options))
-                .transpose()
-                .map(|r| r.filter(JointReach::refuses_anything))
+        // the pose reach only at the acceptance: in the search its coarse
+        // test costs more than the MICP solves it saves
+        let joint_reach = match policy.joint_reach {
+            true => TipReach::by_joints(gripper, &JointReachOptions::default())?,
+            false => None,
         };
-        let joint_reach = joint_reach_at(JointReachOptions::default())?;
-        let exact_reach = joint_reach_at(JointReachOptions::at_tolerance(acceptance.tolerance))?;
+        let exact_reach = match policy.joint_reach {
+            true => TipReach::of(
+                gripper,
+                &JointReachOptions::at_tolerance(acceptance.tolerance),
+                &PoseReachOptions::at_tolerance(acceptance.tolerance),
+            )?,
+            false => None,
+        };
         Ok(Search {
             gripper,
             object,

@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use crate::error::GraspError;
 use crate::metric::FORCE_CLOSURE_FLOOR;
+use crate::reach::pose::PoseVerdict;
 
 use super::options::PlanOptions;
 use super::result::{Grasp, PlanResult, PlanStatus, Progress};
@@ -233,13 +234,28 @@ impl Walk {
                     .clone()
                     .expect("a feasible leaf has its answer");
                 let q1_search = search.table.q1(&distinct);
-                match search.grasp_at(&members, q1_search, answer)? {
-                    Some(g) => self.accept(g),
-                    None if search.refuted_at_acceptance(&members) => {
+                if let Some(g) = search.grasp_at(&members, q1_search, answer)? {
+                    self.accept(g);
+                    return Ok(());
+                }
+                let found = match search.reach_at_acceptance(&members) {
+                    PoseVerdict::Refused => {
                         // no configuration passes the acceptance here
                         search.bb[b].feasible = Some(false);
                         search.stats.cut_by_kinematics += 1;
                         search.stats.refuted_at_acceptance += 1;
+                        return Ok(());
+                    }
+                    // the reach's configuration, polished
+                    PoseVerdict::Passed(near) => {
+                        search.grasp_at(&members, q1_search, near.into_answer())?
+                    }
+                    PoseVerdict::Unsettled => None,
+                };
+                match found {
+                    Some(g) => {
+                        search.stats.found_by_reach += 1;
+                        self.accept(g);
                     }
                     None => {
                         // not an exact configuration: no grasp, and no
