@@ -11,7 +11,7 @@
 //! pose box, each finger on its own must put its tip within reach of its
 //! contact's image and its normal within the image of the contact's cone;
 //! each finger keeps the boxes of its own joints that may (a lazily
-//! bisected tree per finger, [`FingerTree`]). A pose box is dropped when
+//! bisected tree per finger, `FingerTree`). A pose box is dropped when
 //! some finger keeps none, and halved otherwise, along the coordinate that
 //! moves the contacts most, until it and the kept joint boxes are smaller
 //! than [`PoseReachOptions::resolution`]: then the regions pass.
@@ -23,7 +23,7 @@
 //! at distance `l` from `o` moves by at most `|h| l` and its normal turns by
 //! at most `|h|`; within a translation box, by at most its half diagonal.
 //! Within a joint box, the tip moves and turns by at most the chain's bounds
-//! ([`TipChain::tip_within`]).
+//! (`TipChain::tip_within` in `reach::chain`).
 //!
 //! Soundness: a pose box holding a pose at which every finger reaches its
 //! region is never dropped (every test widens by the bounds above), and a
@@ -44,7 +44,7 @@ use crate::reach::chain::{TipChain, TipInBox};
 use crate::reach::pair::lipschitz;
 use crate::reach::region::ContactRegion;
 
-/// How many pose boxes [`PoseReach::admits_before`] looks at between two
+/// How many pose boxes [`PoseReach::search`] looks at between two
 /// looks at the clock.
 pub const DEADLINE_EVERY: usize = 1024;
 
