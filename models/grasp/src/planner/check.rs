@@ -58,6 +58,7 @@ use crate::ik::model::IkAnswer;
 use crate::ik::outcome::{IkOutcome, IkVerdict, Refutation, Unresolved};
 use crate::ik::pipeline::solve_node_ik;
 use crate::ik::target::FingerTarget;
+use crate::reach::tips::TipReach;
 
 use super::Search;
 
@@ -124,10 +125,10 @@ impl Search<'_> {
         if !self.joint_admits(targets, tuple) {
             // nor do any joint values reach these targets together
             // (joint.rs)
-            let by = self
-                .joint_reach
-                .as_ref()
-                .map_or(Refutation::JointReach, |r| r.refutation());
+            let by = match self.joint_reach {
+                Some(TipReach::Pose(_)) => Refutation::PoseReach,
+                _ => Refutation::JointReach,
+            };
             return Ok(IkOutcome::without_solve(IkVerdict::Infeasible { by }));
         }
         let mut request = self.request.clone();

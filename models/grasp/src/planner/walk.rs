@@ -7,8 +7,9 @@ use std::collections::BinaryHeap;
 use std::time::Instant;
 
 use crate::error::GraspError;
+use crate::ik::model::IkAnswer;
 use crate::metric::FORCE_CLOSURE_FLOOR;
-use crate::reach::pose::PoseVerdict;
+use crate::reach::pose::{PoseVerdict, PoseWitness};
 
 use super::options::PlanOptions;
 use super::result::{Grasp, PlanResult, PlanStatus, Progress};
@@ -248,7 +249,7 @@ impl Walk {
                     }
                     // the reach's configuration, polished
                     PoseVerdict::Passed(near) => {
-                        search.grasp_at(&members, q1_search, near.into_answer())?
+                        search.grasp_at(&members, q1_search, answer_at(near))?
                     }
                     PoseVerdict::Unsettled => None,
                 };
@@ -426,6 +427,18 @@ pub(super) fn search_best_first(
     let mut walk = Walk::start(&mut search, grasps, best, search_clock);
     let ending = walk.run(&mut search, options, plan_clock, observer)?;
     Ok(walk.finish(search, ending, options, plan_clock))
+}
+
+/// The pose reach's configuration as an IK answer, its residuals not yet
+/// measured (infinite).
+fn answer_at(near: PoseWitness) -> IkAnswer {
+    IkAnswer {
+        joints: near.joints,
+        rotation: near.rotation,
+        translation: near.translation,
+        position_residual: f64::INFINITY,
+        normal_residual: f64::INFINITY,
+    }
 }
 
 #[cfg(test)]

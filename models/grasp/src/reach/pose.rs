@@ -38,7 +38,6 @@ use nalgebra::{Point3, Vector3};
 
 use crate::error::GraspError;
 use crate::hand::gripper::Gripper;
-use crate::ik::model::IkAnswer;
 use crate::math::rotation;
 use crate::reach::chain::{TipChain, TipInBox};
 use crate::reach::pair::lipschitz;
@@ -153,20 +152,6 @@ pub struct PoseWitness {
     pub rotation: nalgebra::Rotation3<f64>,
     /// The object's translation in the hand frame.
     pub translation: Vector3<f64>,
-}
-
-impl PoseWitness {
-    /// The configuration as an IK answer, its residuals not yet measured
-    /// (infinite).
-    pub fn into_answer(self) -> IkAnswer {
-        IkAnswer {
-            joints: self.joints,
-            rotation: self.rotation,
-            translation: self.translation,
-            position_residual: f64::INFINITY,
-            normal_residual: f64::INFINITY,
-        }
-    }
 }
 
 /// One finger of [`PoseReach`]: its chain over its own dofs, their limits

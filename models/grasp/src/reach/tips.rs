@@ -8,7 +8,6 @@ use std::time::Instant;
 
 use crate::error::GraspError;
 use crate::hand::gripper::Gripper;
-use crate::ik::outcome::Refutation;
 use crate::reach::joint::{JointReach, JointReachOptions};
 use crate::reach::pose::{PoseReach, PoseReachOptions, PoseVerdict};
 use crate::reach::region::ContactRegion;
@@ -19,14 +18,14 @@ use crate::reach::region::ContactRegion;
 /// use mixcone_grasp::reach::joint::JointReachOptions;
 /// use mixcone_grasp::reach::pose::PoseReachOptions;
 /// use mixcone_grasp::reach::tips::TipReach;
-/// use mixcone_grasp::{Gripper, Refutation};
+/// use mixcone_grasp::Gripper;
 /// let joint = JointReachOptions::default();
 /// let pose = PoseReachOptions::default();
 /// let barrett = Gripper::builtin("barrett").unwrap();
 /// let three = Gripper::builtin("three-finger").unwrap();
-/// let of = |g: &Gripper| TipReach::of(g, &joint, &pose).unwrap().unwrap().refutation();
-/// assert_eq!(of(&barrett), Refutation::JointReach);
-/// assert_eq!(of(&three), Refutation::PoseReach);
+/// let of = |g: &Gripper| TipReach::of(g, &joint, &pose).unwrap().unwrap();
+/// assert!(matches!(of(&barrett), TipReach::Joint(_)));
+/// assert!(matches!(of(&three), TipReach::Pose(_)));
 /// ```
 #[derive(Clone, Debug)]
 pub enum TipReach {
@@ -106,14 +105,6 @@ impl TipReach {
         match self {
             TipReach::Joint(reach) => reach.max_boxes(),
             TipReach::Pose(reach) => reach.max_boxes(),
-        }
-    }
-
-    /// How an [`crate::IkOutcome`] names this test's refusal.
-    pub fn refutation(&self) -> Refutation {
-        match self {
-            TipReach::Joint(_) => Refutation::JointReach,
-            TipReach::Pose(_) => Refutation::PoseReach,
         }
     }
 }
