@@ -43,7 +43,7 @@ use crate::hand::gripper::Gripper;
 use crate::reach::chain::TipChain;
 use crate::reach::pair::{lipschitz, Invariants};
 pub use crate::reach::region::ContactRegion;
-use crate::reach::region::{rough_angle, turn_of_line, ROUGH_ANGLE_ERROR};
+use crate::reach::region::{check_bisection, rough_angle, turn_of_line, ROUGH_ANGLE_ERROR};
 use crate::reach::triple::{region_triples, TipBounds};
 
 /// Most dofs and fingers the bisection works with (its boxes are arrays of
@@ -168,19 +168,12 @@ struct JointBox {
 impl JointReach {
     /// The test of `gripper`.
     pub fn new(gripper: &Gripper, options: &JointReachOptions) -> Result<Self, GraspError> {
-        let positive = |x: f64| x.is_finite() && x > 0.0;
-        if !positive(options.resolution) || options.max_boxes == 0 {
-            return Err(GraspError::input(
-                "joint_reach",
-                "needs a positive resolution and at least one box",
-            ));
-        }
-        if !(options.position_slack.is_finite() && options.position_slack >= 0.0) {
-            return Err(GraspError::input(
-                "joint_reach.position_slack",
-                format!("must be at least 0, got {}", options.position_slack),
-            ));
-        }
+        check_bisection(
+            "joint_reach",
+            options.resolution,
+            options.max_boxes,
+            options.position_slack,
+        )?;
         let k = gripper.fingertips.len();
         let dofs = box_dofs(gripper);
         let limits = gripper.limits();
@@ -230,7 +223,7 @@ impl JointReach {
         if regions.len() != k {
             return false;
         }
-        if !self.refuses_anything() || regions.iter().any(|r| !region_is_finite(r)) {
+        if !self.refuses_anything() || regions.iter().any(|r| !r.is_finite()) {
             return true;
         }
         let pairs = region_pairs(regions);
@@ -325,16 +318,6 @@ fn box_dofs(gripper: &Gripper) -> Vec<usize> {
     dofs.sort_unstable();
     dofs.dedup();
     dofs
-}
-
-fn region_is_finite(r: &ContactRegion) -> bool {
-    r.centre
-        .coords
-        .iter()
-        .chain(r.axis.iter())
-        .all(|x| x.is_finite())
-        && r.radius.is_finite()
-        && r.angle.is_finite()
 }
 
 /// Every pair of regions `(i < j)` with its invariants' half widths.

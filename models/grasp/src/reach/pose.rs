@@ -41,7 +41,7 @@ use crate::hand::gripper::Gripper;
 use crate::math::rotation;
 use crate::reach::chain::{TipChain, TipInBox};
 use crate::reach::pair::lipschitz;
-use crate::reach::region::ContactRegion;
+use crate::reach::region::{check_bisection, ContactRegion};
 
 /// How many pose boxes [`PoseReach::search`] looks at between two
 /// looks at the clock.
@@ -181,9 +181,10 @@ struct Finger {
 ///     .map(|(p, n)| ContactRegion { centre: *p, radius: 0.0, axis: *n, angle: 0.2 })
 ///     .collect();
 /// assert!(reach.admits(&tips));
-/// // contacts spread three times as wide are out of reach
+/// // contacts spread eight times as wide about their centroid are out of reach
+/// let centroid = tips.iter().map(|r| r.centre.coords).sum::<nalgebra::Vector3<f64>>() / 3.0;
 /// let wide: Vec<ContactRegion> = tips.iter()
-///     .map(|r| ContactRegion { centre: r.centre * 3.0, ..*r })
+///     .map(|r| ContactRegion { centre: (r.centre - centroid) * 8.0 + centroid, ..*r })
 ///     .collect();
 /// assert!(!reach.admits(&wide));
 /// ```
@@ -200,19 +201,12 @@ pub struct PoseReach {
 impl PoseReach {
     /// The test of `gripper`.
     pub fn new(gripper: &Gripper, options: &PoseReachOptions) -> Result<Self, GraspError> {
-        let positive = |x: f64| x.is_finite() && x > 0.0;
-        if !positive(options.resolution) || options.max_boxes == 0 {
-            return Err(GraspError::input(
-                "pose_reach",
-                "needs a positive resolution and at least one box",
-            ));
-        }
-        if !(options.position_slack.is_finite() && options.position_slack >= 0.0) {
-            return Err(GraspError::input(
-                "pose_reach.position_slack",
-                format!("must be at least 0, got {}", options.position_slack),
-            ));
-        }
+        check_bisection(
+            "pose_reach",
+            options.resolution,
+            options.max_boxes,
+            options.position_slack,
+        )?;
         let k = gripper.fingertips.len();
         let dofs: Vec<Vec<usize>> = (0..k)
             .map(|f| {
@@ -290,7 +284,7 @@ impl PoseReach {
         max_boxes: usize,
         deadline: Option<Instant>,
     ) -> PoseVerdict {
-        if !self.refuses_anything() || regions.iter().any(|r| !is_finite(r)) {
+        if !self.refuses_anything() || regions.iter().any(|r| !r.is_finite()) {
             return PoseVerdict::Unsettled;
         }
         if regions.len() != self.fingers.len() {
@@ -765,17 +759,6 @@ impl<'a> FingerTree<'a> {
         self.todo = todo;
         kept
     }
-}
-
-fn is_finite(r: &ContactRegion) -> bool {
-    r.centre
-        .coords
-        .iter()
-        .chain(r.axis.iter())
-        .all(|x| x.is_finite())
-        && r.radius.is_finite()
-        && r.angle.is_finite()
-        && r.axis.norm() > 0.0
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use nalgebra::{Point3, Vector3};
 
+use crate::error::GraspError;
 use crate::object::contact::Contact;
 
 /// Where a finger's contact may be: a ball of points and a cone of inward
@@ -43,6 +44,45 @@ impl ContactRegion {
             angle: chord_angle(eps_prime),
         }
     }
+}
+
+impl ContactRegion {
+    /// Whether every coordinate, the radius and the angle are finite and
+    /// the axis is not zero: the reach tests pass any other region.
+    pub fn is_finite(&self) -> bool {
+        self.centre
+            .coords
+            .iter()
+            .chain(self.axis.iter())
+            .all(|x| x.is_finite())
+            && self.radius.is_finite()
+            && self.angle.is_finite()
+            && self.axis.norm() > 0.0
+    }
+}
+
+/// Checks a reach bisection's options: a positive finite resolution, at
+/// least one box and a finite slack of at least 0; the error names
+/// `test` (`joint_reach`, `pose_reach`).
+pub(crate) fn check_bisection(
+    test: &str,
+    resolution: f64,
+    max_boxes: usize,
+    position_slack: f64,
+) -> Result<(), GraspError> {
+    if !(resolution.is_finite() && resolution > 0.0) || max_boxes == 0 {
+        return Err(GraspError::input(
+            test,
+            "needs a positive resolution and at least one box",
+        ));
+    }
+    if !(position_slack.is_finite() && position_slack >= 0.0) {
+        return Err(GraspError::input(
+            format!("{test}.position_slack"),
+            format!("must be at least 0, got {position_slack}"),
+        ));
+    }
+    Ok(())
 }
 
 /// The angle whose chord on the unit circle squares to `eps`.
