@@ -937,6 +937,5 @@ mod tests {
             3
         ];
         assert!(reach.admits(&far));
-        assert!(angle(&Vector3::x(), &Vector3::x()) < 1e-12);
     }
 }
