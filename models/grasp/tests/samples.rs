@@ -220,6 +220,11 @@ fn spacing_is_that_of_a_poisson_disk_set() {
 #[test]
 fn bad_meshes_are_typed_errors() {
     assert!(Object::load(objects::path("missing.obj"), 1.0).is_err());
+    // a missing file is named as missing, not as an unknown format
+    let e = Object::load(objects::path("teddy"), 1.0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("teddy") && !e.contains("format"), "{e}");
     assert!(Object::load(objects::path("prism.obj"), 0.0).is_err());
     assert!(Object::load(objects::path("prism.obj"), f64::NAN).is_err());
     let open = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";

@@ -32,6 +32,11 @@ impl Mesh {
                 format!("must be a positive number, got {scale}"),
             ));
         }
+        // a missing file is named as missing, whatever its extension
+        std::fs::metadata(path).map_err(|source| GraspError::Io {
+            path: name.clone(),
+            source,
+        })?;
         let ext = path
             .extension()
             .and_then(|e| e.to_str())
