@@ -36,9 +36,6 @@ pub enum Refutation {
     /// The joint reach of all fingertips refuses the targets
     /// ([`crate::reach::joint`]).
     JointReach,
-    /// The pose reach of all fingertips refuses the targets
-    /// ([`crate::reach::pose`]).
-    PoseReach,
 }
 
 /// Why a check proved nothing either way.
@@ -217,13 +214,13 @@ impl IkOutcome {
         }
     }
 
-    /// Whether the joint or the pose reach of all fingertips refused the
-    /// targets before any solve.
+    /// Whether the joint reach of all fingertips refused the targets before
+    /// any solve.
     pub fn joint_refused(&self) -> bool {
         matches!(
             self.verdict,
             IkVerdict::Infeasible {
-                by: Refutation::JointReach | Refutation::PoseReach
+                by: Refutation::JointReach
             }
         )
     }

@@ -58,7 +58,6 @@ use crate::ik::model::IkAnswer;
 use crate::ik::outcome::{IkOutcome, IkVerdict, Refutation, Unresolved};
 use crate::ik::pipeline::solve_node_ik;
 use crate::ik::target::FingerTarget;
-use crate::reach::tips::TipReach;
 
 use super::Search;
 
@@ -125,11 +124,9 @@ impl Search<'_> {
         if !self.joint_admits(targets, tuple) {
             // nor do any joint values reach these targets together
             // (joint.rs)
-            let by = match self.joint_reach {
-                Some(TipReach::Pose(_)) => Refutation::PoseReach,
-                _ => Refutation::JointReach,
-            };
-            return Ok(IkOutcome::without_solve(IkVerdict::Infeasible { by }));
+            return Ok(IkOutcome::without_solve(IkVerdict::Infeasible {
+                by: Refutation::JointReach,
+            }));
         }
         let mut request = self.request.clone();
         let leaf = tuple.is_some();

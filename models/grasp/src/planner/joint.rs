@@ -48,11 +48,7 @@ impl Search<'_> {
                 let eps = self.request.ik.eps;
                 let regions: Vec<ContactRegion> =
                     targets.iter().map(|t| region_of(t, eps)).collect();
-                reach.admits_within(
-                    &regions,
-                    reach.max_boxes() / INTERNAL_BOX_SHARE,
-                    self.deadline,
-                )
+                reach.admits_within(&regions, reach.max_boxes() / INTERNAL_BOX_SHARE)
             }
         }
     }

@@ -20,7 +20,7 @@ use crate::metric::{search_directions, Q1Bracket, Q1Options, WrenchSpace};
 use crate::object::contact::Contact;
 use crate::object::sampling::{sample_surface, SampleOptions, SurfaceSamples};
 use crate::object::Object;
-use crate::reach::joint::JointReachOptions;
+use crate::reach::joint::{JointReach, JointReachOptions};
 use crate::reach::pair::{PairReach, SampleReach};
 use crate::reach::pose::PoseReachOptions;
 use crate::reach::tips::TipReach;
@@ -75,13 +75,14 @@ pub(super) struct Search<'a> {
     pub(super) tuples: Option<tuples::TupleList>,
     /// The gripper's pairwise reach on the samples (`pair_reach`).
     pub(super) pair_reach: Option<Arc<SampleReach>>,
-    /// The joint or the pose reach of all fingertips (`joint_reach`; `None`
-    /// where neither can refuse anything), and its verdicts on leaf tuples
+    /// The joint reach of all fingertips (`joint_reach`; `None` where it
+    /// cannot refuse anything), and its verdicts on leaf tuples
     /// (`joint.rs`).
-    pub(super) joint_reach: Option<TipReach>,
+    pub(super) joint_reach: Option<JointReach>,
     pub(super) joint_memo: HashMap<Vec<usize>, bool>,
-    /// The same test at the acceptance's tolerance: the last word on a
-    /// leaf whose answer does not polish (`joint.rs`).
+    /// The joint reach, or where it cannot refuse anything the pose reach,
+    /// at the acceptance's tolerance: the last word on a leaf whose answer
+    /// does not polish (`joint.rs`).
     pub(super) exact_reach: Option<TipReach>,
     /// Leaf tuples whose local solve failed in the seed.
     pub(super) local_failed: HashSet<Vec<usize>>,
@@ -177,7 +178,8 @@ impl<'a> Search<'a> {
         // the pose reach only at the acceptance: in the search its coarse
         // test costs more than the MICP solves it saves
         let joint_reach = match policy.joint_reach {
-            true => TipReach::by_joints(gripper, &JointReachOptions::default())?,
+            true => Some(JointReach::new(gripper, &JointReachOptions::default())?)
+                .filter(JointReach::refuses_anything),
             false => None,
         };
         let exact_reach = match policy.joint_reach {

@@ -14,7 +14,9 @@
 //! bisected tree per finger, `FingerTree`). A pose box is dropped when
 //! some finger keeps none, and halved otherwise, along the coordinate that
 //! moves the contacts most, until it and the kept joint boxes are smaller
-//! than [`PoseReachOptions::resolution`]: then the regions pass.
+//! than [`PoseReachOptions::resolution`] and turn the normals by less than
+//! [`PoseReachOptions::turn_resolution`]: then the regions pass, with the
+//! configuration at the boxes' centres as a witness.
 //!
 //! Bounds. Within a rotation-vector box of centre `r0` and half widths `h`,
 //! every rotation is within angle `|h|` of `R(r0)` (Hartley and Kahl,
@@ -73,13 +75,22 @@ const TRANSLATION_WEIGHT: f64 = 0.25;
 /// the root's).
 const WORKSPACE_SHARE: f64 = 0.05;
 
+/// [`PoseReachOptions::at_tolerance`]'s turn resolution (radians).
+const EXACT_TURN_RESOLUTION: f64 = 1e-2;
+
 /// How far [`PoseReach`] bisects.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PoseReachOptions {
     /// A kept pose box whose contacts move less than this within it, with
     /// kept joint boxes whose tips move less than this (metres; default
-    /// 1 mm), passes.
+    /// 1 mm), passes, when it and the joint boxes also turn the normals by
+    /// less than [`PoseReachOptions::turn_resolution`].
     pub resolution: f64,
+    /// How far a passing box may turn the contacts' normals (the pose's
+    /// rotation) and the fingertips' normals (each kept joint box) at most,
+    /// in radians (default 0.05). A pass's witness has its normals within
+    /// about twice this of the cones.
+    pub turn_resolution: f64,
     /// Most pose boxes one test looks at (default 16,384); past it the test
     /// passes.
     pub max_boxes: usize,
@@ -91,6 +102,7 @@ impl Default for PoseReachOptions {
     fn default() -> Self {
         PoseReachOptions {
             resolution: 0.001,
+            turn_resolution: 0.05,
             max_boxes: 1 << 14,
             position_slack: 1e-4,
         }
@@ -103,18 +115,20 @@ impl PoseReachOptions {
     /// Its refusal proves that no configuration within the joint limits
     /// puts every fingertip within `tolerance` of its contact with its
     /// normal in the contact's cone. Boxes are halved until the contacts
-    /// and tips move less than ten times the tolerance: a box that small is
-    /// a start from which the local solve reaches the tolerance, and the
-    /// refusals come at far coarser boxes.
+    /// and tips move less than ten times the tolerance and turn less than
+    /// 0.01 rad: a box that small is a start from which the local solve
+    /// reaches the tolerance, and the refusals come at far coarser boxes.
     ///
     /// ```
     /// use mixcone_grasp::reach::pose::PoseReachOptions;
     /// let exact = PoseReachOptions::at_tolerance(1e-5);
     /// assert_eq!((exact.resolution, exact.position_slack), (1e-4, 1e-5));
+    /// assert_eq!(exact.turn_resolution, 0.01);
     /// ```
     pub fn at_tolerance(tolerance: f64) -> Self {
         PoseReachOptions {
             resolution: 10.0 * tolerance,
+            turn_resolution: EXACT_TURN_RESOLUTION,
             position_slack: tolerance,
             max_boxes: 1 << 22,
         }
@@ -207,6 +221,12 @@ impl PoseReach {
             options.max_boxes,
             options.position_slack,
         )?;
+        if !(options.turn_resolution.is_finite() && options.turn_resolution > 0.0) {
+            return Err(GraspError::input(
+                "pose_reach.turn_resolution",
+                format!("must be positive, got {}", options.turn_resolution),
+            ));
+        }
         let k = gripper.fingertips.len();
         let dofs: Vec<Vec<usize>> = (0..k)
             .map(|f| {
@@ -252,6 +272,12 @@ impl PoseReach {
         })
     }
 
+    /// The length at which a turn counts as a move: a box whose moves are
+    /// within the resolution then turns by at most the turn resolution.
+    fn turn_length(&self) -> f64 {
+        self.options.resolution / self.options.turn_resolution
+    }
+
     /// Whether the test can refuse anything: no dof moves two fingers
     /// (otherwise everything passes).
     pub fn refuses_anything(&self) -> bool {
@@ -294,7 +320,15 @@ impl PoseReach {
         let Some(root) = self.root_box(&targets) else {
             return PoseVerdict::Refused;
         };
-        let mut trees: Vec<FingerTree> = self.fingers.iter().map(FingerTree::new).collect();
+        let turn_length = self.turn_length();
+        let mut trees: Vec<FingerTree> = self
+            .fingers
+            .iter()
+            .map(|f| FingerTree::new(f, turn_length))
+            .collect();
+        // a turn of the pose counts as a move at this lever at least, so
+        // that a passing box also turns less than the turn resolution
+        let lever = targets.lever.max(turn_length);
         let mut stack = vec![root];
         let mut boxes = 0usize;
         while let Some(mut pose) = stack.pop() {
@@ -310,11 +344,11 @@ impl PoseReach {
             let fine = kept
                 .iter()
                 .zip(&trees)
-                .all(|(list, tree)| list.iter().all(|&n| tree.moves(n) <= resolution));
-            if pose.spread(targets.lever) <= resolution && fine {
+                .all(|(list, tree)| list.iter().all(|&n| tree.size(n) <= resolution));
+            if pose.spread(lever) <= resolution && fine {
                 return PoseVerdict::Passed(self.witness(&pose, &kept, &trees, &targets));
             }
-            let (lower, upper) = pose.halves(targets.lever, kept);
+            let (lower, upper) = pose.halves(lever, kept);
             stack.push(upper);
             stack.push(lower);
         }
@@ -450,7 +484,7 @@ impl Finger {
     /// over joint boxes halved until each moves the tip by at most
     /// [`WORKSPACE_SHARE`] of the whole box's motion.
     fn bound_workspace(&self) -> (Point3<f64>, Point3<f64>) {
-        let mut tree = FingerTree::new(self);
+        let mut tree = FingerTree::new(self, 0.0);
         let limit = WORKSPACE_SHARE * tree.moves(0);
         let mut lo = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
         let mut hi = -lo;
@@ -612,6 +646,8 @@ impl PoseBox {
 /// node's children are made the first time they are asked for.
 struct FingerTree<'a> {
     finger: &'a Finger,
+    /// [`PoseReach::turn_length`].
+    turn_length: f64,
     /// Each node's box and children.
     nodes: Vec<FingerNode>,
     /// Each node's tip, apart from its box: the test reads only these.
@@ -639,7 +675,7 @@ struct NodeTip {
 }
 
 impl<'a> FingerTree<'a> {
-    fn new(finger: &'a Finger) -> FingerTree<'a> {
+    fn new(finger: &'a Finger, turn_length: f64) -> FingerTree<'a> {
         let mut lo = [0.0; MOST_FINGER_DOFS];
         let mut hi = [0.0; MOST_FINGER_DOFS];
         for (u, &(l, h)) in finger.root.iter().enumerate() {
@@ -648,6 +684,7 @@ impl<'a> FingerTree<'a> {
         }
         let mut tree = FingerTree {
             finger,
+            turn_length,
             nodes: Vec::new(),
             tips: Vec::new(),
             todo: Vec::new(),
@@ -690,6 +727,13 @@ impl<'a> FingerTree<'a> {
     /// How far node `n`'s tip moves within its box, at most.
     fn moves(&self, n: u32) -> f64 {
         self.tips[n as usize].moves
+    }
+
+    /// Node `n`'s size for halving and passing: how far its tip moves, or
+    /// its normal's turn at the turn length, whichever is more.
+    fn size(&self, n: u32) -> f64 {
+        let tip = &self.tips[n as usize];
+        tip.moves.max(tip.turns * self.turn_length)
     }
 
     /// Whether node `n`'s box can be halved (it has a dof of positive width).
@@ -749,7 +793,7 @@ impl<'a> FingerTree<'a> {
             if !self.meets(n, query) {
                 continue;
             }
-            if self.moves(n) > fine && self.splits(n) {
+            if self.size(n) > fine && self.splits(n) {
                 let (a, b) = self.children(n);
                 todo.extend([a, b]);
             } else {
@@ -887,11 +931,14 @@ mod tests {
 
     /// An exact configuration's contacts are never refused, and a pass
     /// comes with a witness whose fingertips are within the resolution of
-    /// them, normals within about the threshold.
+    /// them, normals within twice the turn resolution of the cones.
     #[test]
     fn a_pass_comes_with_a_configuration_near_the_contacts() {
         let g = Gripper::builtin("three-finger").unwrap();
-        let options = PoseReachOptions::default();
+        let options = PoseReachOptions {
+            turn_resolution: 0.02,
+            ..PoseReachOptions::default()
+        };
         let reach = PoseReach::new(&g, &options).unwrap();
         let mut rng = Rng::new(13);
         let mut passed = 0;
@@ -911,13 +958,28 @@ mod tests {
                     off <= 3.0 * options.resolution,
                     "trial {trial} finger {f}: {off}"
                 );
+                // the pose box and the joint box each turn by at most
+                // the turn resolution about their centres
                 let turn = angle(&kin.tip_normals[f], &(near.rotation * r.axis));
-                // joint boxes whose tips move by 1 mm turn them by
-                // a few hundredths of a radian
-                assert!(turn <= r.angle + 0.05, "trial {trial} finger {f}: {turn}");
+                let most = r.angle + 2.0 * options.turn_resolution + 1e-9;
+                assert!(turn <= most, "trial {trial} finger {f}: {turn}");
             }
         }
         assert!(passed >= 1, "{passed} of 6 passed");
+    }
+
+    /// A turn resolution that is not a positive number is refused by name.
+    #[test]
+    fn a_bad_turn_resolution_is_an_input_error() {
+        let g = Gripper::builtin("three-finger").unwrap();
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let options = PoseReachOptions {
+                turn_resolution: bad,
+                ..PoseReachOptions::default()
+            };
+            let error = PoseReach::new(&g, &options).unwrap_err().to_string();
+            assert!(error.contains("turn_resolution"), "{bad}: {error}");
+        }
     }
 
     /// A gripper with a dof moving two fingers (the Barrett hand's spread)

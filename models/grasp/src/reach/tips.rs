@@ -53,17 +53,6 @@ impl TipReach {
             .then_some(TipReach::Pose(by_pose)))
     }
 
-    /// The joint reach alone, where it can refuse something.
-    pub fn by_joints(
-        gripper: &Gripper,
-        joint: &JointReachOptions,
-    ) -> Result<Option<TipReach>, GraspError> {
-        let by_joints = JointReach::new(gripper, joint)?;
-        Ok(by_joints
-            .refuses_anything()
-            .then_some(TipReach::Joint(by_joints)))
-    }
-
     /// Whether some configuration may put every fingertip in its region
     /// (finger order); `false` is a proof that none does.
     pub fn admits(&self, regions: &[ContactRegion]) -> bool {
