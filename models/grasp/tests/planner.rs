@@ -517,8 +517,9 @@ fn the_pair_reach_changes_the_checks_not_the_proof() {
 /// The joint reach of all fingertips refuses leaves without an MICP and
 /// proves the same: on the Barrett hand's small prism case above both
 /// plans prove that no grasp exists, the one with the joint reach from
-/// fewer MICP solves, and the same on one thread and on two. The 3-finger gripper's fingertips move more dofs
-/// than the test bisects: there it changes nothing at all.
+/// fewer MICP solves, and the same on one thread and on two. On the
+/// 3-finger gripper the pose reach refuses leaves before their MICP, and
+/// the plan keeps its BBNodes, its checks and its optimum.
 #[test]
 fn the_joint_reach_changes_the_solves_not_the_proof() {
     let barrett = Gripper::builtin("barrett").unwrap();
@@ -572,7 +573,9 @@ fn the_joint_reach_changes_the_solves_not_the_proof() {
         },
         ..o
     });
-    assert_eq!(three.stats.joint_refused, 0);
+    // the 3-finger gripper's refusals are the pose reach's, at leaves
+    // before their MICP: the same search, fewer solves
+    assert!(three.stats.joint_refused > 0);
 }
 
 /// Plans the 3-finger small case with its options and with `change` made

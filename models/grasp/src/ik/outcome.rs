@@ -36,6 +36,9 @@ pub enum Refutation {
     /// The joint reach of all fingertips refuses the targets
     /// ([`crate::reach::joint`]).
     JointReach,
+    /// The pose reach of all fingertips refuses the targets
+    /// ([`crate::reach::pose`]).
+    PoseReach,
 }
 
 /// Why a check proved nothing either way.
@@ -214,13 +217,13 @@ impl IkOutcome {
         }
     }
 
-    /// Whether the joint reach of all fingertips refused the targets before
-    /// any solve.
+    /// Whether the joint or the pose reach of all fingertips refused the
+    /// targets before any solve.
     pub fn joint_refused(&self) -> bool {
         matches!(
             self.verdict,
             IkVerdict::Infeasible {
-                by: Refutation::JointReach
+                by: Refutation::JointReach | Refutation::PoseReach
             }
         )
     }

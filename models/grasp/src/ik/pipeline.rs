@@ -105,20 +105,13 @@ pub fn solve_node_ik(
         ));
     }
     let clock = Instant::now();
+    if let Some(found) = solve_node_local(gripper, object, targets, request, warm)? {
+        return Ok(found);
+    }
     let local = request.local.clone().map(|l| LocalOptions {
         eps: request.ik.eps,
         ..l
     });
-    if let Some(l) = &local {
-        if let Some(answer) = local_first(gripper, object, targets, warm, l)? {
-            let mut outcome = IkOutcome::without_solve(IkVerdict::Feasible {
-                answer,
-                by: Found::Local,
-            });
-            outcome.seconds = clock.elapsed().as_secs_f64();
-            return Ok(outcome);
-        }
-    }
     let polish = LocalOptions {
         starts: 1,
         ..local.unwrap_or(LocalOptions {
@@ -129,6 +122,48 @@ pub fn solve_node_ik(
     let mut outcome = collision_loop(gripper, object, targets, request, &polish, &clock)?;
     outcome.seconds = clock.elapsed().as_secs_f64();
     Ok(outcome)
+}
+
+/// The first step of [`solve_node_ik`] alone: the local exact solve from
+/// `warm` when `request.local` asks for it, its feasible outcome when it
+/// meets the targets exactly, `None` otherwise (and without a local solve).
+/// A caller with a cheaper refutation than the MICP runs it between this
+/// and [`solve_node_ik`] with `local` off.
+///
+/// ```
+/// use mixcone_grasp::ik::pipeline::solve_node_local;
+/// use mixcone_grasp::{FingerTarget, Contact, Gripper, IkRequest};
+/// let g = Gripper::builtin("three-finger").unwrap();
+/// let kin = g.forward(&g.mid()).unwrap();
+/// let targets: Vec<FingerTarget> = kin.tip_points.iter().zip(&kin.tip_normals)
+///     .map(|(p, n)| FingerTarget::Point(Contact { point: *p, inward_normal: *n })).collect();
+/// let found = solve_node_local(&g, None, &targets, &IkRequest::default(), None).unwrap();
+/// assert!(found.and_then(|o| o.answer().cloned()).is_some());
+/// ```
+pub fn solve_node_local(
+    gripper: &Gripper,
+    object: Option<&Object>,
+    targets: &[FingerTarget],
+    request: &IkRequest,
+    warm: Option<&IkAnswer>,
+) -> Result<Option<IkOutcome>, GraspError> {
+    let clock = Instant::now();
+    let Some(local) = request.local.clone() else {
+        return Ok(None);
+    };
+    let local = LocalOptions {
+        eps: request.ik.eps,
+        ..local
+    };
+    let found = local_first(gripper, object, targets, warm, &local)?;
+    Ok(found.map(|answer| {
+        let mut outcome = IkOutcome::without_solve(IkVerdict::Feasible {
+            answer,
+            by: Found::Local,
+        });
+        outcome.seconds = clock.elapsed().as_secs_f64();
+        outcome
+    }))
 }
 
 /// The local exact solve from `warm` (Section V of Liu et al.).

@@ -56,7 +56,7 @@ use rayon::prelude::*;
 use crate::error::GraspError;
 use crate::ik::model::IkAnswer;
 use crate::ik::outcome::{IkOutcome, IkVerdict, Refutation, Unresolved};
-use crate::ik::pipeline::solve_node_ik;
+use crate::ik::pipeline::{solve_node_ik, solve_node_local};
 use crate::ik::target::FingerTarget;
 
 use super::Search;
@@ -146,6 +146,23 @@ impl Search<'_> {
                 request.local = None;
             }
         }
+        let clock = Instant::now();
+        if let Some(t) = tuple {
+            // a leaf: the local solve, then the reach at the acceptance's
+            // tolerance, which refutes in a fraction of the MICP's time,
+            // then the MICP
+            if let Some(found) =
+                solve_node_local(self.gripper, Some(self.object), targets, &request, warm)?
+            {
+                return Ok(found);
+            }
+            request.local = None;
+            if let Some(by) = self.refuted_before_micp(t) {
+                let mut outcome = IkOutcome::without_solve(IkVerdict::Infeasible { by });
+                outcome.seconds = clock.elapsed().as_secs_f64();
+                return Ok(outcome);
+            }
+        }
         // the plan's time limit bounds every MICP solve too
         if let Some(deadline) = self.deadline {
             let left = deadline
@@ -156,16 +173,22 @@ impl Search<'_> {
                     why: Unresolved::PlanTimeLimit,
                 }));
             }
+            // each MICP solve, and the collision loop's solves together
             request.ik.time_limit = Some(request.ik.time_limit.map_or(left, |t| t.min(left)));
+            request.time_budget = Some(request.time_budget.map_or(left, |t| t.min(left)));
         }
-        match solve_node_ik(self.gripper, Some(self.object), targets, &request, warm) {
-            Err(e) if e.is_unproven_solve() => {
-                Ok(IkOutcome::without_solve(IkVerdict::Unresolved {
-                    why: Unresolved::Solve(Arc::new(e)),
-                }))
-            }
-            other => other,
-        }
+        let mut outcome =
+            match solve_node_ik(self.gripper, Some(self.object), targets, &request, warm) {
+                Err(e) if e.is_unproven_solve() => {
+                    IkOutcome::without_solve(IkVerdict::Unresolved {
+                        why: Unresolved::Solve(Arc::new(e)),
+                    })
+                }
+                other => other?,
+            };
+        // with the local solve and the reach before it
+        outcome.seconds = clock.elapsed().as_secs_f64();
+        Ok(outcome)
     }
 
     /// Counts what a check did.

@@ -8,9 +8,11 @@
 
 use rayon::prelude::*;
 
+use crate::ik::outcome::Refutation;
 use crate::ik::target::FingerTarget;
 use crate::reach::joint::ContactRegion;
 use crate::reach::pose::PoseVerdict;
+use crate::reach::tips::TipReach;
 
 use super::Search;
 
@@ -22,6 +24,13 @@ const BATCH_PER_THREAD: usize = 8;
 /// cones, which refute less often than points, so it gets a sixteenth of a
 /// leaf's budget.
 const INTERNAL_BOX_SHARE: usize = 16;
+
+/// Most boxes of the reach at the acceptance's tolerance on a leaf before
+/// its MICP. On the cylinder with the 3-finger gripper (P = 100, N = 8) the
+/// pose reach refuted 82 of 89 leaves that went to the MICP within 2^17
+/// boxes, in 0.1 to 1 s each, where their MICP solves took 0.6 to 6 s
+/// (within 2^14 boxes it refuted none).
+const LEAF_REACH_BOXES: usize = 1 << 17;
 
 impl Search<'_> {
     /// The regions of point contacts `tuple` (finger order).
@@ -120,6 +129,20 @@ impl Search<'_> {
             .map_or(PoseVerdict::Unsettled, |reach| {
                 reach.search(&self.point_regions(tuple), reach.max_boxes(), self.deadline)
             })
+    }
+
+    /// The reach at the acceptance's tolerance on leaf `tuple` before its
+    /// MICP, within [`LEAF_REACH_BOXES`]: the refutation when it refuses.
+    pub(super) fn refuted_before_micp(&self, tuple: &[usize]) -> Option<Refutation> {
+        let reach = self.exact_reach.as_ref()?;
+        let boxes = LEAF_REACH_BOXES.min(reach.max_boxes());
+        match reach.search(&self.point_regions(tuple), boxes, self.deadline) {
+            PoseVerdict::Refused => Some(match reach {
+                TipReach::Joint(_) => Refutation::JointReach,
+                TipReach::Pose(_) => Refutation::PoseReach,
+            }),
+            PoseVerdict::Passed(_) | PoseVerdict::Unsettled => None,
+        }
     }
 
     /// Whether the joint reach has refused leaf `tuple` already.

@@ -179,8 +179,10 @@ pub struct PlanStats {
     /// See `leaf_checks`.
     pub leaf_solves: u64,
     /// Kinematics checks the joint reach
-    /// ([`crate::planner::SearchPolicy::joint_reach`]) proved infeasible
-    /// without an MICP (each also in `kinematics_checks`).
+    /// ([`crate::planner::SearchPolicy::joint_reach`]), or at a leaf
+    /// before its MICP the joint or pose reach at the acceptance's
+    /// tolerance, proved infeasible without an MICP (each also in
+    /// `kinematics_checks`).
     pub joint_refused: u64,
     /// Local solves of the seed before the search
     /// ([`crate::planner::SearchPolicy::seed_tuples`]).

@@ -138,6 +138,15 @@ impl Walk {
                 self.queue.clear();
                 return Ok(Ending::Exhausted);
             }
+            if self.full() && self.within_tolerance(bound, options) {
+                // no open BBNode can beat the incumbent by more than the
+                // certified Q1's tolerance: optimal within it, the bound
+                // (and so the gap) covering them
+                self.unproven = self.unproven.max(bound);
+                search.stats.cut_by_bound += 1 + self.queue.len() as u64;
+                self.queue.clear();
+                return Ok(Ending::Exhausted);
+            }
             if self.limit_reached(search, options, plan_clock) {
                 self.queue.push(Open(bound, b));
                 return Ok(Ending::Stopped);
