@@ -62,7 +62,9 @@ pub use ik::dai::{solve_dai_ik, DaiModel};
 pub use ik::local::{solve_local, LocalOptions};
 pub use ik::model::{node_feasible, solve_ik, IkAnswer, IkModel, IkOptions, MicpAlgorithm};
 pub use ik::outcome::{Found, IkOutcome, IkVerdict, Refutation, Unresolved};
-pub use ik::pipeline::{solve_grasp_ik, solve_node_ik, solve_node_local, IkRequest};
+pub use ik::pipeline::{
+    solve_grasp_ik, solve_node_ik, solve_node_local, solve_node_micp, IkRequest,
+};
 pub use ik::target::FingerTarget;
 pub use ik::verify::{Acceptance, GraspCheck};
 pub use metric::{Q1Bracket, Q1Options, WrenchSpace, DEFAULT_DIRECTIONS, DEFAULT_MU};

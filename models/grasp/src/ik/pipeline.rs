@@ -98,6 +98,21 @@ pub fn solve_node_ik(
     request: &IkRequest,
     warm: Option<&IkAnswer>,
 ) -> Result<IkOutcome, GraspError> {
+    if let Some(found) = solve_node_local(gripper, object, targets, request, warm)? {
+        return Ok(found);
+    }
+    solve_node_micp(gripper, object, targets, request)
+}
+
+/// The rest of [`solve_node_ik`] after its local solve: the MICP and its
+/// collision loop (Algorithm 4), each answer polished by one local solve
+/// with `request.local`'s options (the defaults without).
+pub fn solve_node_micp(
+    gripper: &Gripper,
+    object: Option<&Object>,
+    targets: &[FingerTarget],
+    request: &IkRequest,
+) -> Result<IkOutcome, GraspError> {
     if request.directions == 0 {
         return Err(GraspError::input(
             "directions",
@@ -105,9 +120,6 @@ pub fn solve_node_ik(
         ));
     }
     let clock = Instant::now();
-    if let Some(found) = solve_node_local(gripper, object, targets, request, warm)? {
-        return Ok(found);
-    }
     let local = request.local.clone().map(|l| LocalOptions {
         eps: request.ik.eps,
         ..l
@@ -128,17 +140,25 @@ pub fn solve_node_ik(
 /// `warm` when `request.local` asks for it, its feasible outcome when it
 /// meets the targets exactly, `None` otherwise (and without a local solve).
 /// A caller with a cheaper refutation than the MICP runs it between this
-/// and [`solve_node_ik`] with `local` off.
+/// and [`solve_node_micp`].
 ///
 /// ```
 /// use mixcone_grasp::ik::pipeline::solve_node_local;
-/// use mixcone_grasp::{FingerTarget, Contact, Gripper, IkRequest};
+/// use mixcone_grasp::{Contact, FingerTarget, Gripper, IkRequest};
+/// use nalgebra::{Point3, Vector3};
 /// let g = Gripper::builtin("three-finger").unwrap();
-/// let kin = g.forward(&g.mid()).unwrap();
-/// let targets: Vec<FingerTarget> = kin.tip_points.iter().zip(&kin.tip_normals)
-///     .map(|(p, n)| FingerTarget::Point(Contact { point: *p, inward_normal: *n })).collect();
-/// let found = solve_node_local(&g, None, &targets, &IkRequest::default(), None).unwrap();
-/// assert!(found.and_then(|o| o.answer().cloned()).is_some());
+/// // three contacts a metre apart: no configuration reaches them
+/// let far: Vec<FingerTarget> = (0..3)
+///     .map(|i| FingerTarget::Point(Contact {
+///         point: Point3::new(i as f64, 0.0, 0.0),
+///         inward_normal: Vector3::x(),
+///     }))
+///     .collect();
+/// let request = IkRequest::default();
+/// assert!(solve_node_local(&g, None, &far, &request, None).unwrap().is_none());
+/// // without a local solve asked for, nothing is tried
+/// let micp_only = IkRequest { local: None, ..request };
+/// assert!(solve_node_local(&g, None, &far, &micp_only, None).unwrap().is_none());
 /// ```
 pub fn solve_node_local(
     gripper: &Gripper,

@@ -56,7 +56,7 @@ use rayon::prelude::*;
 use crate::error::GraspError;
 use crate::ik::model::IkAnswer;
 use crate::ik::outcome::{IkOutcome, IkVerdict, Refutation, Unresolved};
-use crate::ik::pipeline::{solve_node_ik, solve_node_local};
+use crate::ik::pipeline::{solve_node_ik, solve_node_local, solve_node_micp};
 use crate::ik::target::FingerTarget;
 
 use super::Search;
@@ -156,7 +156,6 @@ impl Search<'_> {
             {
                 return Ok(found);
             }
-            request.local = None;
             if let Some(by) = self.refuted_before_micp(t) {
                 let mut outcome = IkOutcome::without_solve(IkVerdict::Infeasible { by });
                 outcome.seconds = clock.elapsed().as_secs_f64();
@@ -177,15 +176,17 @@ impl Search<'_> {
             request.ik.time_limit = Some(request.ik.time_limit.map_or(left, |t| t.min(left)));
             request.time_budget = Some(request.time_budget.map_or(left, |t| t.min(left)));
         }
-        let mut outcome =
-            match solve_node_ik(self.gripper, Some(self.object), targets, &request, warm) {
-                Err(e) if e.is_unproven_solve() => {
-                    IkOutcome::without_solve(IkVerdict::Unresolved {
-                        why: Unresolved::Solve(Arc::new(e)),
-                    })
-                }
-                other => other?,
-            };
+        let solved = match tuple {
+            // the leaf's local solve ran above
+            Some(_) => solve_node_micp(self.gripper, Some(self.object), targets, &request),
+            None => solve_node_ik(self.gripper, Some(self.object), targets, &request, warm),
+        };
+        let mut outcome = match solved {
+            Err(e) if e.is_unproven_solve() => IkOutcome::without_solve(IkVerdict::Unresolved {
+                why: Unresolved::Solve(Arc::new(e)),
+            }),
+            other => other?,
+        };
         // with the local solve and the reach before it
         outcome.seconds = clock.elapsed().as_secs_f64();
         Ok(outcome)
