@@ -704,8 +704,10 @@ fn the_seed_leaves_the_search_its_time() {
             cells: 2,
             ..Default::default()
         },
+        // long enough for the precompute (about a second in the test
+        // profile) and the seed's quarter on a loaded machine
         limits: mixcone_grasp::PlanLimits {
-            time_limit: Some(4.0),
+            time_limit: Some(10.0),
             ..Default::default()
         },
         ..Default::default()
