@@ -704,15 +704,20 @@ fn the_seed_leaves_the_search_its_time() {
             cells: 2,
             ..Default::default()
         },
-        // long enough for the precompute (about a second in the test
-        // profile) and the seed's quarter on a loaded machine
         limits: mixcone_grasp::PlanLimits {
-            time_limit: Some(10.0),
+            time_limit: Some(4.0),
             ..Default::default()
         },
         ..Default::default()
     };
-    let result = plan(&object, &gripper, &options, &mut ()).unwrap();
+    // on a pool of its own: the tests running beside it keep the global
+    // pool's threads busy with their checks, and the seed's local solves
+    // would wait for them past the limit
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let result = pool.install(|| plan(&object, &gripper, &options, &mut ()).unwrap());
     assert!(result.stats.nodes > 0, "{:?}", result.stats);
     assert!(
         result.stats.seed_local_solves < options.policy.seed_tuples as u64,

@@ -13,7 +13,9 @@
 //! (`crate::reach::pair`), and any BBNode's targets against the joint reach of
 //! all fingertips (`joint.rs`, `crate::reach::joint`).
 //!
-//! A leaf gets the whole check (local solve, MICP, collision loop). An
+//! A leaf gets the whole check: the local solve, then the joint or pose
+//! reach at the acceptance's tolerance (`Search::refuted_before_micp`),
+//! then the MICP and its collision loop. An
 //! internal BBNode only serves to cut, so unless
 //! `PlanOptions::internal_collisions` it gets a refutation: the MICP without
 //! collision rows (a relaxation), by branch-and-bound within
