@@ -517,9 +517,9 @@ fn the_pair_reach_changes_the_checks_not_the_proof() {
 /// The joint reach of all fingertips refuses leaves without an MICP and
 /// proves the same: on the Barrett hand's small prism case above both
 /// plans prove that no grasp exists, the one with the joint reach from
-/// fewer MICP solves, and the same on one thread and on two. On the
-/// 3-finger gripper the pose reach refuses leaves before their MICP, and
-/// the plan keeps its BBNodes, its checks and its optimum.
+/// fewer MICP solves, and the same on one thread and on two. The 3-finger
+/// gripper's fingertips move more dofs than the test bisects: there it
+/// changes nothing at all.
 #[test]
 fn the_joint_reach_changes_the_solves_not_the_proof() {
     let barrett = Gripper::builtin("barrett").unwrap();
@@ -573,9 +573,29 @@ fn the_joint_reach_changes_the_solves_not_the_proof() {
         },
         ..o
     });
-    // the 3-finger gripper's refusals are the pose reach's, at leaves
-    // before their MICP: the same search, fewer solves
-    assert!(three.stats.joint_refused > 0);
+    // on the small grid a leaf goes straight from its local solve to the
+    // MICP, and the 3-finger gripper's joint reach refuses nothing
+    assert_eq!(three.stats.joint_refused, 0);
+}
+
+/// Above the small grids, a 3-finger leaf whose local solve fails meets
+/// the pose reach at the acceptance's tolerance before its MICP: it
+/// refuses leaves, and the plan proves the optimum the small grid does.
+#[test]
+fn the_pose_reach_refuses_leaves_before_their_micp() {
+    let (object, three, small) = small_case();
+    let finer = PlanOptions {
+        problem: PlanProblem {
+            cells: 5,
+            ..small.problem.clone()
+        },
+        ..small.clone()
+    };
+    let a = plan(&object, &three, &small, &mut ()).unwrap();
+    let b = plan(&object, &three, &finer, &mut ()).unwrap();
+    assert_eq!(b.status, PlanStatus::Optimal);
+    assert!(b.stats.joint_refused > 0, "{:?}", b.stats);
+    assert_eq!(a.grasps[0].samples, b.grasps[0].samples);
 }
 
 /// Plans the 3-finger small case with its options and with `change` made

@@ -64,7 +64,8 @@ use crate::ik::target::FingerTarget;
 use super::Search;
 
 /// Grids up to this many cells per axis count as small: an internal
-/// BBNode's refutation on them skips the local solve.
+/// BBNode's refutation on them skips the local solve, and a leaf's check
+/// the reach before its MICP.
 const SMALL_GRID_CELLS: usize = 4;
 
 /// What one check proved.
@@ -158,7 +159,12 @@ impl Search<'_> {
             {
                 return Ok(found);
             }
-            if let Some(by) = self.refuted_before_micp(t) {
+            // on a small grid the MICP is the cheaper test
+            let refuted = match request.ik.cells <= SMALL_GRID_CELLS {
+                true => None,
+                false => self.refuted_before_micp(t),
+            };
+            if let Some(by) = refuted {
                 let mut outcome = IkOutcome::without_solve(IkVerdict::Infeasible { by });
                 outcome.seconds = clock.elapsed().as_secs_f64();
                 return Ok(outcome);
