@@ -152,3 +152,25 @@ fn a_region_around_reachable_targets_is_feasible_and_one_around_far_targets_is_n
         .collect();
     assert!(node_feasible(&g, &tight, &opts).unwrap().is_none());
 }
+
+/// A request without separating directions is refused by name before any
+/// solve, also where the local solve alone would meet the targets.
+#[test]
+fn a_request_without_directions_is_an_input_error() {
+    let g = Gripper::builtin("three-finger").unwrap();
+    let request = mixcone_grasp::IkRequest {
+        directions: 0,
+        ..Default::default()
+    };
+    for seed in 0..4 {
+        let (_, contacts) = targets(&g, seed);
+        let points: Vec<mixcone_grasp::FingerTarget> = contacts
+            .iter()
+            .map(|&c| mixcone_grasp::FingerTarget::Point(c))
+            .collect();
+        let error = mixcone_grasp::solve_node_ik(&g, None, &points, &request, None)
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("directions"), "seed {seed}: {error}");
+    }
+}

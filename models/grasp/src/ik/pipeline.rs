@@ -98,10 +98,30 @@ pub fn solve_node_ik(
     request: &IkRequest,
     warm: Option<&IkAnswer>,
 ) -> Result<IkOutcome, GraspError> {
+    check_directions(request)?;
     if let Some(found) = solve_node_local(gripper, object, targets, request, warm)? {
         return Ok(found);
     }
     solve_node_micp(gripper, object, targets, request)
+}
+
+/// A request's separating directions: at least one per colliding pair.
+fn check_directions(request: &IkRequest) -> Result<(), GraspError> {
+    if request.directions == 0 {
+        return Err(GraspError::input(
+            "directions",
+            "needs at least one separating direction per colliding pair",
+        ));
+    }
+    Ok(())
+}
+
+/// `request.local` with the MICP's eps (`None` when no local solve is asked for).
+fn local_options(request: &IkRequest) -> Option<LocalOptions> {
+    request.local.clone().map(|l| LocalOptions {
+        eps: request.ik.eps,
+        ..l
+    })
 }
 
 /// The rest of [`solve_node_ik`] after its local solve: the MICP and its
@@ -113,20 +133,11 @@ pub fn solve_node_micp(
     targets: &[FingerTarget],
     request: &IkRequest,
 ) -> Result<IkOutcome, GraspError> {
-    if request.directions == 0 {
-        return Err(GraspError::input(
-            "directions",
-            "needs at least one separating direction per colliding pair",
-        ));
-    }
+    check_directions(request)?;
     let clock = Instant::now();
-    let local = request.local.clone().map(|l| LocalOptions {
-        eps: request.ik.eps,
-        ..l
-    });
     let polish = LocalOptions {
         starts: 1,
-        ..local.unwrap_or(LocalOptions {
+        ..local_options(request).unwrap_or(LocalOptions {
             eps: request.ik.eps,
             ..Default::default()
         })
@@ -168,12 +179,8 @@ pub fn solve_node_local(
     warm: Option<&IkAnswer>,
 ) -> Result<Option<IkOutcome>, GraspError> {
     let clock = Instant::now();
-    let Some(local) = request.local.clone() else {
+    let Some(local) = local_options(request) else {
         return Ok(None);
-    };
-    let local = LocalOptions {
-        eps: request.ik.eps,
-        ..local
     };
     let found = local_first(gripper, object, targets, warm, &local)?;
     Ok(found.map(|answer| {
