@@ -200,6 +200,61 @@ fn an_object_far_larger_than_the_gripper_is_infeasible() {
     assert!(result.stats.cut_by_kinematics > 0);
 }
 
+/// What a plan's observer sees of the thread it is called on.
+#[derive(Default)]
+struct ThreadsSeen {
+    updates: usize,
+    pool_sizes: Vec<usize>,
+    names: Vec<String>,
+}
+
+impl mixcone_grasp::PlanObserver for ThreadsSeen {
+    fn update(&mut self, _: u64, _: f64, _: f64, _: u64) {
+        self.updates += 1;
+        self.pool_sizes.push(rayon::current_num_threads());
+        let name = std::thread::current().name().unwrap_or("").to_string();
+        self.names.push(name);
+    }
+}
+
+/// A plan runs on a thread pool of its own, of `threads` threads, not on
+/// rayon's global pool: plans side by side in one process (tests, a
+/// user's batch) then cannot starve each other's time limits.
+#[test]
+fn a_plan_runs_on_threads_of_its_own() {
+    let object = Object::load(mixcone_grasp::object::catalogue::path("prism.obj"), 20.0).unwrap();
+    let gripper = Gripper::builtin("three-finger").unwrap();
+    let threads = rayon::current_num_threads() + 1;
+    let options = PlanOptions {
+        problem: PlanProblem {
+            points: 12,
+            cells: 2,
+            ..Default::default()
+        },
+        policy: SearchPolicy {
+            threads,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let mut seen = ThreadsSeen::default();
+    let result = plan(&object, &gripper, &options, &mut seen).unwrap();
+    assert_eq!(result.status, PlanStatus::Infeasible);
+    assert!(seen.updates > 0);
+    assert!(
+        seen.pool_sizes.iter().all(|&n| n == threads),
+        "{:?}",
+        seen.pool_sizes
+    );
+    assert!(
+        seen.names
+            .iter()
+            .all(|n| n.starts_with("mixcone-grasp-plan-")),
+        "{:?}",
+        seen.names
+    );
+}
+
 /// Without friction three contacts are never in force closure (each
 /// wrench set is a ray, and three rays cannot span the wrench space), so
 /// every tuple's Q1 is 0: no grasp, proven without a kinematics check.
@@ -730,14 +785,9 @@ fn the_seed_leaves_the_search_its_time() {
         },
         ..Default::default()
     };
-    // on a pool of its own: the tests running beside it keep the global
-    // pool's threads busy with their checks, and the seed's local solves
-    // would wait for them past the limit
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .build()
-        .unwrap();
-    let result = pool.install(|| plan(&object, &gripper, &options, &mut ()).unwrap());
+    // the plan runs on threads of its own: the tests beside it keep the
+    // global pool busy with their checks
+    let result = plan(&object, &gripper, &options, &mut ()).unwrap();
     assert!(result.stats.nodes > 0, "{:?}", result.stats);
     assert!(
         result.stats.seed_local_solves < options.policy.seed_tuples as u64,

@@ -16,6 +16,9 @@ use std::process::ExitCode;
 
 use mixcone::io::read_model;
 use mixcone::{Backend, SolveOptions};
+/// The command line.
+const USAGE: &str = "usage: mixcone-bench FOLDER [--time-limit S] [--out FILE] [--algorithms NAME,NAME] [--scip TABLE]";
+
 /// The MISOCP algorithms, in the configuration `mixcone solve --backend` uses.
 const ALGORITHMS: &[&str] = &["bnb", "oa", "oa_tree", "race"];
 
@@ -51,13 +54,19 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             },
+            "--help" | "-h" => {
+                println!("{USAGE}");
+                return ExitCode::SUCCESS;
+            }
+            flag if flag.starts_with('-') => {
+                eprintln!("mixcone-bench: unknown option `{flag}`\n{USAGE}");
+                return ExitCode::from(2);
+            }
             _ => folder = Some(PathBuf::from(a)),
         }
     }
     let Some(folder) = folder else {
-        eprintln!(
-            "usage: mixcone-bench FOLDER [--time-limit S] [--out FILE] [--algorithms NAME,NAME] [--scip TABLE]"
-        );
+        eprintln!("{USAGE}");
         return ExitCode::from(2);
     };
     let scip = match &scip_table {

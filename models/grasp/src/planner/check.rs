@@ -50,6 +50,7 @@
 //! the answer of the nearest ancestor known feasible (the warm start of
 //! Fig. 4d).
 
+use std::sync::atomic::Ordering as AtomicOrdering;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -117,14 +118,14 @@ impl Search<'_> {
         warm: Option<&IkAnswer>,
     ) -> Result<IkOutcome, GraspError> {
         if let (Some(t), Some(reach)) = (tuple, &self.pair_reach) {
-            if !reach.admits(t) {
+            if !self.timed_reach(|| reach.admits(t)).0 {
                 // no exact configuration reaches these samples (reach.rs)
                 return Ok(IkOutcome::without_solve(IkVerdict::Infeasible {
                     by: Refutation::PairReach,
                 }));
             }
         }
-        if !self.joint_admits(targets, tuple) {
+        if !self.timed_reach(|| self.joint_admits(targets, tuple)).0 {
             // nor do any joint values reach these targets together
             // (joint.rs)
             return Ok(IkOutcome::without_solve(IkVerdict::Infeasible {
@@ -150,6 +151,8 @@ impl Search<'_> {
             }
         }
         let clock = Instant::now();
+        // the IK's seconds: the check's, less its reach tests'
+        let mut reach_seconds = 0.0;
         if let Some(t) = tuple {
             // a leaf: the local solve, then the reach at the acceptance's
             // tolerance, which refutes in a fraction of the MICP's time,
@@ -162,11 +165,15 @@ impl Search<'_> {
             // on a small grid the MICP is the cheaper test
             let refuted = match request.ik.cells <= SMALL_GRID_CELLS {
                 true => None,
-                false => self.refuted_before_micp(t),
+                false => {
+                    let (refuted, seconds) = self.timed_reach(|| self.refuted_before_micp(t));
+                    reach_seconds = seconds;
+                    refuted
+                }
             };
             if let Some(by) = refuted {
                 let mut outcome = IkOutcome::without_solve(IkVerdict::Infeasible { by });
-                outcome.seconds = clock.elapsed().as_secs_f64();
+                outcome.seconds = clock.elapsed().as_secs_f64() - reach_seconds;
                 return Ok(outcome);
             }
         }
@@ -195,9 +202,20 @@ impl Search<'_> {
             }),
             other => other?,
         };
-        // with the local solve and the reach before it
-        outcome.seconds = clock.elapsed().as_secs_f64();
+        // with the local solve before it
+        outcome.seconds = clock.elapsed().as_secs_f64() - reach_seconds;
         Ok(outcome)
+    }
+
+    /// `reach()` and its seconds, which are booked as the reach's
+    /// (`PhaseSeconds::reach`).
+    pub(super) fn timed_reach<T>(&self, reach: impl FnOnce() -> T) -> (T, f64) {
+        let clock = Instant::now();
+        let verdict = reach();
+        let elapsed = clock.elapsed();
+        let nanos = u64::try_from(elapsed.as_nanos()).unwrap_or(u64::MAX);
+        self.reach_nanos.fetch_add(nanos, AtomicOrdering::Relaxed);
+        (verdict, elapsed.as_secs_f64())
     }
 
     /// Counts what a check did.

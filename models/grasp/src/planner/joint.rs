@@ -74,7 +74,7 @@ impl Search<'_> {
         let this = &*self;
         let verdicts: Vec<bool> = todo
             .par_iter()
-            .map(|t| reach.admits(&this.point_regions(t)))
+            .map(|t| this.timed_reach(|| reach.admits(&this.point_regions(t))).0)
             .collect();
         self.joint_memo.extend(todo.into_iter().zip(verdicts));
     }

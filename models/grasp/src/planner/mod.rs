@@ -78,6 +78,33 @@ pub fn plan(
 ) -> Result<PlanResult, GraspError> {
     let clock = Instant::now();
     options.validate(gripper)?;
-    let search = Search::prepare(object, gripper, options, clock)?;
-    walk::search_best_first(search, options, clock, observer)
+    // the plan's parallel work runs on threads of its own, so plans side by
+    // side in one process do not wait for each other's checks
+    let pool = plan_pool(options.policy.threads)?;
+    pool.install(|| {
+        let search = Search::prepare(object, gripper, options, clock)?;
+        walk::search_best_first(search, options, clock, observer)
+    })
+}
+
+/// The number of threads a plan checks on: `threads`, or one per core
+/// when it is 0 ([`SearchPolicy::threads`]).
+pub(crate) fn resolved_threads(threads: usize) -> usize {
+    match threads {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    }
+}
+
+/// A rayon pool of the plan's threads.
+fn plan_pool(threads: usize) -> Result<rayon::ThreadPool, GraspError> {
+    let threads = resolved_threads(threads);
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .thread_name(|i| format!("mixcone-grasp-plan-{i}"))
+        .build()
+        .map_err(|e| GraspError::Input {
+            what: "PlanOptions::policy.threads".into(),
+            message: format!("no pool of {threads} threads: {e}"),
+        })
 }

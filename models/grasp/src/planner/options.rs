@@ -139,7 +139,8 @@ pub struct SearchPolicy {
     pub symmetry: bool,
     /// Kinematics checks run at once, speculatively up a leaf's chain of
     /// ancestors (0: one per core). The plan is the same for every value;
-    /// only its speed changes.
+    /// only its speed changes. The plan runs on a thread pool of this many
+    /// threads of its own, not on rayon's global pool.
     pub threads: usize,
     /// Most sets of K distinct samples listed for exact BBNode bounds (0:
     /// none). With C(P, K) at most this, every set's Q1 is computed before

@@ -103,17 +103,25 @@ pub struct Progress {
     pub bound: f64,
 }
 
-/// Seconds per phase.
+/// Seconds per phase. The phases of the kinematics checks (`micp`,
+/// `local`, `reach`) are summed over the threads that ran them, so with
+/// several threads they can add up to more than `total`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PhaseSeconds {
     /// Sampling, KD-tree and bounds.
     pub precompute: f64,
-    /// The high-level search without the IK.
+    /// The high-level search without the kinematics checks: what `total`
+    /// leaves after the other phases.
     pub search: f64,
     /// MICP solves.
     pub micp: f64,
-    /// Local solves.
+    /// Local solves, and the rest of the IK's checks outside its MICP
+    /// solves (models, collision queries).
     pub local: f64,
+    /// The reach tests of the checks (pairwise, joint and pose reach,
+    /// `crate::reach`), before any solve.
+    #[serde(default)]
+    pub reach: f64,
     /// Certified Q1 of leaf tuples ([`crate::metric::WrenchSpace::q1_certified`]).
     pub certify: f64,
     /// Everything.

@@ -4,6 +4,7 @@
 
 use std::cmp::Ordering;
 use std::collections::{HashMap, HashSet};
+use std::sync::atomic::AtomicU64;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -118,6 +119,9 @@ pub(super) struct Search<'a> {
     pub(super) acceptance: Acceptance,
     pub(super) stats: PlanStats,
     pub(super) seconds: PhaseSeconds,
+    /// Nanoseconds in the reach tests of leaves before their MICP, summed
+    /// over threads (the checks run in parallel on a shared search).
+    pub(super) reach_nanos: AtomicU64,
 }
 
 impl<'a> Search<'a> {
@@ -227,10 +231,7 @@ impl<'a> Search<'a> {
                 .time_limit
                 .and_then(|t| std::time::Duration::try_from_secs_f64(t.max(0.0)).ok())
                 .and_then(|d| clock.checked_add(d)),
-            threads: match policy.threads {
-                0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
-                n => n,
-            },
+            threads: super::resolved_threads(policy.threads),
             cyclic: policy.symmetry && gripper.is_cyclic(),
             internal_collisions: policy.internal_collisions,
             refute_node_limit: policy.refute_node_limit,
@@ -246,6 +247,7 @@ impl<'a> Search<'a> {
                 precompute: clock.elapsed().as_secs_f64(),
                 ..PhaseSeconds::default()
             },
+            reach_nanos: AtomicU64::new(0),
         })
     }
 }

@@ -4,6 +4,7 @@
 //! convergence history; then the verdict.
 
 use std::collections::BinaryHeap;
+use std::sync::atomic::Ordering as AtomicOrdering;
 use std::time::Instant;
 
 use crate::error::GraspError;
@@ -15,8 +16,9 @@ use super::options::PlanOptions;
 use super::result::{Grasp, PlanResult, PlanStatus, Progress};
 use super::search::{BbNode, Open, Search};
 
-/// Progress reports while planning (for a progress bar).
-pub trait PlanObserver {
+/// Progress reports while planning (for a progress bar). It is called on
+/// one of the plan's own threads, hence `Send`.
+pub trait PlanObserver: Send {
     /// Called after every BBNode with the counts so far.
     fn update(&mut self, _nodes: u64, _incumbent: f64, _bound: f64, _micp_solves: u64) {}
 }
@@ -396,9 +398,10 @@ impl Walk {
         });
         let seconds = &mut search.seconds;
         seconds.total = plan_clock.elapsed().as_secs_f64();
-        seconds.search =
-            (seconds.total - seconds.precompute - seconds.micp - seconds.local - seconds.certify)
-                .max(0.0);
+        seconds.reach = search.reach_nanos.load(AtomicOrdering::Relaxed) as f64 * 1e-9;
+        let phases =
+            seconds.precompute + seconds.micp + seconds.local + seconds.reach + seconds.certify;
+        seconds.search = (seconds.total - phases).max(0.0);
         PlanResult {
             status,
             grasps: self.grasps,
