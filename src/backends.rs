@@ -92,11 +92,10 @@ pub fn single_tree_outer_approximation() -> Box<dyn Backend> {
 }
 
 /// Branch-and-bound over Clarabel and the single tree over HiGHS, raced on
-/// two threads ([`mixcone_api::Race`]): the proof that takes the fewer
-/// nodes wins, a Clarabel node counting for two of the single tree's (their
-/// ratio of times per node on the IK models and the CBLIB set), so the
-/// answer is the same on every run and machine. Both searches are
-/// heavy-tailed on feasibility models, and rarely on the same ones.
+/// two threads ([`mixcone_api::Race`]): the proof that takes the less work
+/// wins, work being each solver's iterations weighted by the sizes of the
+/// systems they solve (`mixcone_api::work`), so the answer is the same on
+/// every run and machine. The two are heavy-tailed on different models.
 #[cfg(all(feature = "highs", feature = "clarabel"))]
 pub fn race() -> Box<dyn Backend> {
     Box::new(Race::new(
@@ -104,11 +103,9 @@ pub fn race() -> Box<dyn Backend> {
         vec![
             Racer {
                 make: branch_and_bound,
-                node_work: 2,
             },
             Racer {
                 make: single_tree_outer_approximation,
-                node_work: 1,
             },
         ],
     ))

@@ -43,14 +43,20 @@ const FEASIBILITY: Condition = Condition {
 impl Default for Registry {
     /// The default registry, in this order: Clarabel for LP and SOCP, HiGHS for
     /// MILP, branch-and-bound over Clarabel for MISOCP feasibility problems,
-    /// single-tree outer approximation (one tree over warm HiGHS linear
-    /// programs, Clarabel subproblems) for the other MISOCP, then outer
-    /// approximation over MILP masters and branch-and-bound; each as far
-    /// as its Cargo features are on.
+    /// on a machine of two cores or more the race of branch-and-bound and
+    /// the single tree for the other MISOCP, then single-tree outer
+    /// approximation (one tree over warm HiGHS linear programs, Clarabel
+    /// subproblems), outer approximation over MILP masters and
+    /// branch-and-bound; each as far as its Cargo features are on.
     ///
-    /// The single tree is the fastest of our three algorithms on the CBLIB
-    /// benchmark set by shifted geometric mean (`docs/results/cblib.md`),
-    /// whose instances all have objectives. A feasibility problem has no
+    /// The race has the least shifted geometric mean on the CBLIB benchmark
+    /// set (`docs/results/cblib.md`), whose instances all have objectives,
+    /// and on the synthetic instances of its families at larger sizes
+    /// (`docs/results/families.md`), where each of the two racers alone is
+    /// several times slower than the other on some family: it runs both on
+    /// two threads and returns the proof of least work, so its answer is
+    /// the same on every run. On one core the single tree, the faster of
+    /// the two on the CBLIB set, comes first instead. A feasibility problem has no
     /// objective gains to prune by: its nodes fall only to proofs of
     /// infeasibility, which the conic relaxation gives as soon as the node
     /// is empty and the linear outer approximation only once its cuts close
@@ -67,13 +73,24 @@ impl Default for Registry {
         #[cfg(feature = "clarabel")]
         registry.register_for_feasibility(crate::backends::branch_and_bound());
         #[cfg(all(feature = "highs", feature = "clarabel"))]
-        registry
-            .register(crate::backends::single_tree_outer_approximation())
-            .register(crate::backends::outer_approximation());
+        {
+            if two_cores() {
+                registry.register(crate::backends::race());
+            }
+            registry
+                .register(crate::backends::single_tree_outer_approximation())
+                .register(crate::backends::outer_approximation());
+        }
         #[cfg(feature = "clarabel")]
         registry.register(crate::backends::branch_and_bound());
         registry
     }
+}
+
+/// Whether the machine has two cores or more for the race's two threads.
+#[cfg(all(feature = "highs", feature = "clarabel"))]
+fn two_cores() -> bool {
+    std::thread::available_parallelism().is_ok_and(|n| n.get() >= 2)
 }
 
 impl Registry {

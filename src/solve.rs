@@ -52,6 +52,9 @@ pub struct ModelSolution {
     pub nodes: u64,
     /// Solver iterations.
     pub iterations: u64,
+    /// The backend's estimate of its work, the same on every run
+    /// ([`mixcone_api::Solution::work`]).
+    pub work: u64,
     /// Wall-clock seconds of the backend.
     pub seconds: f64,
     /// Name of the backend that solved it.
@@ -295,6 +298,7 @@ impl Model {
             values,
             nodes: raw.nodes,
             iterations: raw.iterations,
+            work: raw.work,
             seconds: raw.seconds,
             backend: backend.name().to_string(),
             check,

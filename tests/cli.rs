@@ -233,11 +233,16 @@ fn cblib_instances_convert_to_json_and_back_to_cbf() {
 #[test]
 fn progress_goes_to_stderr_unless_quiet() {
     let file = instance("cblib/estein4_A.cbf");
+    let auto_progress = match std::thread::available_parallelism().map_or(1, |n| n.get()) {
+        1 => "oa_tree: nodes",
+        _ => "bnb: nodes",
+    };
     for (backend, head) in [
         ("bnb", "bnb: nodes"),
         ("oa", "oa: iterations"),
         ("oa_tree", "oa_tree: nodes"),
-        ("auto", "oa_tree: nodes"),
+        // the race's progress is its first racer's
+        ("auto", auto_progress),
     ] {
         let (code, out, err) = mixcone(&["solve", &file, "--backend", backend, "--json"]);
         assert_eq!(code, 0);

@@ -15,8 +15,19 @@ fn bnb() -> BranchAndBound {
     BranchAndBound::new(Box::new(ClarabelBackend::default()))
 }
 
+/// `auto`'s algorithm for a MISOCP with an objective: the race of
+/// branch-and-bound and the single tree on two cores or more, else the
+/// single tree.
+fn auto_for_misocp() -> &'static str {
+    match std::thread::available_parallelism().map_or(1, |n| n.get()) {
+        1 => "oa_tree",
+        _ => "race",
+    }
+}
+
 /// `auto` keeps branch-and-bound for MISOCP feasibility problems and the
-/// single tree for the others; MILP stays with HiGHS either way.
+/// race (or the single tree) for the others; MILP stays with HiGHS either
+/// way.
 #[test]
 fn auto_takes_branch_and_bound_for_a_misocp_without_objective() {
     let disc = |objective: bool, cone: bool| {
@@ -40,7 +51,7 @@ fn auto_takes_branch_and_bound_for_a_misocp_without_objective() {
         feasibility.values.unwrap()[1],
     );
     assert!(x.hypot(y) <= 3.2 + 1e-6 && x + y >= 3.5 - 1e-6);
-    assert_eq!(disc(true, true).backend, "oa_tree");
+    assert_eq!(disc(true, true).backend, auto_for_misocp());
     assert_eq!(disc(false, false).backend, "highs");
     let registry = mixcone::Registry::default();
     assert!(registry
@@ -58,7 +69,7 @@ fn integer_point_in_a_disc() {
     m.maximize(3.0 * x + 2.0 * y).unwrap();
     let s = m.solve().unwrap();
     assert_eq!(s.status, Status::Optimal);
-    assert_eq!(s.backend, "oa_tree");
+    assert_eq!(s.backend, auto_for_misocp());
     assert!(
         (s.objective.unwrap() - 11.0).abs() < 1e-6,
         "{:?}",
@@ -266,8 +277,8 @@ fn cblib_instances_solve_to_their_reference_optima_by_the_race() {
 }
 
 /// The race returns what the racer whose proof takes the least work
-/// (nodes times its node work: 2 for branch-and-bound, 1 for the single
-/// tree) returns alone, node for node, whatever the threads' timing.
+/// (its iterations weighted by the sizes of the systems they solved)
+/// returns alone, node for node, whatever the threads' timing.
 #[test]
 fn the_race_returns_the_proof_of_least_work() {
     for file in [
@@ -279,27 +290,23 @@ fn the_race_returns_the_proof_of_least_work() {
         let m = read_model(instance(file)).unwrap();
         let o = SolveOptions::default();
         let alone = [
-            (
-                2,
-                m.solve_with(mixcone::backends::branch_and_bound().as_ref(), &o)
-                    .unwrap(),
-            ),
-            (
-                1,
-                m.solve_with(
-                    mixcone::backends::single_tree_outer_approximation().as_ref(),
-                    &o,
-                )
+            m.solve_with(mixcone::backends::branch_and_bound().as_ref(), &o)
                 .unwrap(),
-            ),
+            m.solve_with(
+                mixcone::backends::single_tree_outer_approximation().as_ref(),
+                &o,
+            )
+            .unwrap(),
         ];
-        let (_, expected) = alone.iter().min_by_key(|(work, s)| s.nodes * work).unwrap();
+        assert!(alone.iter().all(|s| s.work > 0), "{file}");
+        let expected = alone.iter().min_by_key(|s| s.work).unwrap();
         for _ in 0..2 {
             let raced = m
                 .solve_with(mixcone::backends::race().as_ref(), &o)
                 .unwrap();
             assert_eq!(raced.status, Status::Optimal, "{file}");
             assert_eq!(raced.nodes, expected.nodes, "{file}");
+            assert_eq!(raced.work, expected.work, "{file}");
             assert_eq!(raced.values, expected.values, "{file}");
             assert_eq!(raced.backend, "race");
         }

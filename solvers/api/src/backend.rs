@@ -107,23 +107,24 @@ pub struct SolveOptions {
     /// with [`Status::SolutionLimit`](crate::Status::SolutionLimit); an
     /// accepted start may count as the first (default: none).
     pub solution_limit: Option<u64>,
-    /// Asked before every branch-and-bound node with the number of nodes
-    /// processed so far; when it answers `false` the search stops as at its
-    /// node limit. [`Race`](crate::Race) stops its losers through it.
+    /// Asked before every branch-and-bound node with the work done so far
+    /// ([`Solution::work`](crate::Solution::work)); when it answers `false`
+    /// the search stops as at its node limit. [`Race`](crate::Race) stops
+    /// its losers through it.
     /// Backends without nodes ignore it; not serialised (default: none).
     #[serde(skip)]
     pub pace: Option<Pace>,
 }
 
-/// The callback of [`SolveOptions::pace`]: nodes processed so far in, whether
+/// The callback of [`SolveOptions::pace`]: the work done so far in, whether
 /// to go on out.
 #[derive(Clone)]
 pub struct Pace(pub std::sync::Arc<dyn Fn(u64) -> bool + Send + Sync>);
 
 impl Pace {
-    /// Whether a search that has processed `nodes` nodes goes on.
-    pub fn go_on(&self, nodes: u64) -> bool {
-        (self.0)(nodes)
+    /// Whether a search that has done `work` so far goes on.
+    pub fn go_on(&self, work: u64) -> bool {
+        (self.0)(work)
     }
 }
 

@@ -41,6 +41,7 @@ mod race;
 mod session;
 mod solution;
 mod sos;
+pub mod work;
 
 pub use backend::{Backend, BackendError, Capabilities, Pace, SolveOptions};
 pub use cones::{ConeBlock, ConeKind, ConeRows};

@@ -54,7 +54,10 @@ pub struct OuterSolution {
 pub trait OuterSession {
     /// Solves the linear program under the column box `[lower, upper]`,
     /// separating the cones its points violate and solving again, for a
-    /// few rounds (more at the root of a search, `at_root`).
+    /// few rounds (more at the root of a search, `at_root`). Between rounds
+    /// it asks `options.pace`, if any, with the work of its solves so far
+    /// ([`Solution::work`](crate::Solution::work)) and stops separating
+    /// when told: a bound of fewer rounds is still a bound.
     fn solve_within(
         &mut self,
         lower: &[f64],

@@ -1,11 +1,12 @@
 //! Racing: several backends solve the same form at once, one thread each,
 //! and the proof that took the least work wins.
 //!
-//! Work is counted in branch-and-bound nodes, each racer's weighted by
-//! [`Racer::node_work`], never in seconds, so the answer does not depend on
-//! the machine's timing: a racer is stopped (through
-//! [`SolveOptions::pace`]) only once another has proven its answer in no
-//! more work than the stopped one has already done, and of the proofs that
+//! Work is the racers' own estimate of their effort ([`Solution::work`],
+//! [`crate::work`]: iterations weighted by the sizes of the systems they
+//! solved), never seconds, so the answer does not depend on the machine's
+//! timing: a racer is stopped (through [`SolveOptions::pace`]) only once
+//! another has proven its answer in no more work than the stopped one has
+//! already done, and of the proofs that
 //! finish, the one with the least work wins, ties to the racer listed
 //! first. The racer whose proof takes the least work is never stopped, so
 //! every run returns its answer. When no racer proves anything, the answer
@@ -20,16 +21,14 @@ use crate::backend::{Backend, BackendError, Capabilities, Pace, SolveOptions};
 use crate::form::{Sense, StandardForm};
 use crate::solution::Solution;
 
-/// One racer: how to make its backend, and the work one of its nodes counts for.
+/// One racer: how to make its backend.
 #[derive(Clone, Copy, Debug)]
 pub struct Racer {
     /// Makes the racer's backend, inside the racer's own thread (backends
-    /// need not be `Send`).
+    /// need not be `Send`). Its solutions report their work
+    /// ([`Solution::work`]) and it asks [`SolveOptions::pace`] with the
+    /// work done so far.
     pub make: fn() -> Box<dyn Backend>,
-    /// Work units one node of this racer counts for (at least 1): the ratio
-    /// of the racers' times per node, so that a slower node is not
-    /// outnumbered by a faster racer's cheaper ones.
-    pub node_work: u64,
 }
 
 /// A backend that races others (see the module documentation).
@@ -95,17 +94,16 @@ impl Backend for Race {
                 .iter()
                 .enumerate()
                 .map(|(i, racer)| {
-                    let work = racer.node_work.max(1);
-                    let paced = racer_options(options, i, work, &least);
+                    let paced = racer_options(options, i, &least);
                     let least = Arc::clone(&least);
                     scope.spawn(move || {
                         let result = (racer.make)().solve(form, &paced);
                         if let Ok(s) = &result {
                             if s.status.is_definitive() {
-                                least.fetch_min(s.nodes.saturating_mul(work), Ordering::SeqCst);
+                                least.fetch_min(s.work, Ordering::SeqCst);
                             }
                         }
-                        Finish { result, work }
+                        Finish { result }
                     })
                 })
                 .collect();
@@ -116,7 +114,6 @@ impl Backend for Race {
                             backend: self.name.clone(),
                             message: "a racer panicked".into(),
                         }),
-                        work: 1,
                     })
                 })
                 .collect()
@@ -127,30 +124,23 @@ impl Backend for Race {
     }
 }
 
-/// A racer's result and the work one of its nodes counts for.
+/// A racer's result.
 struct Finish {
     result: Result<Solution, BackendError>,
-    work: u64,
 }
 
 /// Racer `i`'s options: the race's own, with progress from the first racer
 /// only and a pace that stops it once a proof took no more work than it has
-/// done, counting `work` per node (and whenever the race's own pace says so).
-fn racer_options(
-    options: &SolveOptions,
-    i: usize,
-    work: u64,
-    least: &Arc<AtomicU64>,
-) -> SolveOptions {
+/// done (and whenever the race's own pace says so).
+fn racer_options(options: &SolveOptions, i: usize, least: &Arc<AtomicU64>) -> SolveOptions {
     let mut paced = options.clone();
     paced.progress = options.progress && i == 0;
     let outer = options.pace.clone();
     let least = Arc::clone(least);
-    paced.pace = Some(Pace(Arc::new(move |nodes: u64| {
-        // having done `nodes` nodes, this racer's proof would take more work
-        // than `nodes * work`: it cannot beat a proof of at most that
-        nodes.saturating_mul(work) < least.load(Ordering::SeqCst)
-            && outer.as_ref().is_none_or(|p| p.go_on(nodes))
+    paced.pace = Some(Pace(Arc::new(move |work: u64| {
+        // having done `work`, this racer's proof would take more: it cannot
+        // beat a proof of at most that
+        work < least.load(Ordering::SeqCst) && outer.as_ref().is_none_or(|p| p.go_on(work))
     })));
     paced
 }
@@ -163,7 +153,7 @@ fn winner(finished: Vec<Finish>, sense: Sense) -> Result<Solution, BackendError>
         .iter()
         .enumerate()
         .filter_map(|(i, f)| match &f.result {
-            Ok(s) if s.status.is_definitive() => Some((s.nodes.saturating_mul(f.work), i)),
+            Ok(s) if s.status.is_definitive() => Some((s.work, i)),
             _ => None,
         })
         .min();

@@ -77,6 +77,12 @@ pub struct Solution {
     pub nodes: u64,
     /// Solver iterations (interior-point or simplex).
     pub iterations: u64,
+    /// The solve's work, estimated from its iterations and the sizes of the
+    /// systems they solved ([`crate::work`]): a count that is the same on
+    /// every run and machine, about a microsecond each on the machine the
+    /// estimates were measured on. Searches sum their inner solves'.
+    #[serde(default)]
+    pub work: u64,
     /// Wall-clock seconds.
     pub seconds: f64,
 }
@@ -91,6 +97,7 @@ impl Solution {
             x: None,
             nodes: 0,
             iterations: 0,
+            work: 0,
             seconds: 0.0,
         }
     }

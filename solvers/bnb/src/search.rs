@@ -96,6 +96,8 @@ pub(crate) struct Search<'a> {
     pruned: f64,
     nodes: u64,
     iterations: u64,
+    /// The inner solves' work ([`Solution::work`]), which the pace reads.
+    work: u64,
     pseudo: PseudoCosts,
     /// Branching priorities found by probing, for a form that states none
     /// (empty when probing found no order).
@@ -183,6 +185,7 @@ impl<'a> Search<'a> {
             pruned: f64::INFINITY,
             nodes: 0,
             iterations: 0,
+            work: 0,
             pseudo: PseudoCosts::new(form.num_cols()),
             inferred_priority: Vec::new(),
             root_proven_empty: false,
@@ -386,6 +389,7 @@ impl<'a> Search<'a> {
         let opts = self.options.for_inner_solve(self.elapsed());
         let s = self.session.solve_within(lower, upper, &opts)?;
         self.iterations += s.iterations;
+        self.work = self.work.saturating_add(s.work);
         Ok(s)
     }
 
@@ -646,7 +650,7 @@ impl<'a> Search<'a> {
             .options
             .pace
             .as_ref()
-            .is_some_and(|p| !p.go_on(self.nodes))
+            .is_some_and(|p| !p.go_on(self.work))
         {
             return Some(Stop::Nodes);
         }
@@ -873,6 +877,7 @@ impl<'a> Search<'a> {
             x: self.incumbent.map(|(_, x)| x),
             nodes: self.nodes,
             iterations: self.iterations,
+            work: self.work,
             seconds,
         }
     }

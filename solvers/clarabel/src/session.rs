@@ -19,7 +19,8 @@ use std::time::Instant;
 use clarabel::algebra::CscMatrix as ClarabelCsc;
 use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver};
 use mixcone_api::{
-    empty_box, BackendError, BoundSession, LinearRow, Solution, SolveOptions, StandardForm, Status,
+    empty_box, work, BackendError, BoundSession, LinearRow, Solution, SolveOptions, StandardForm,
+    Status,
 };
 
 use crate::certificates::CertificatePool;
@@ -71,6 +72,17 @@ struct Run {
 }
 
 impl<'a> ClarabelSession<'a> {
+    /// The work of `iterations` interior-point iterations on the current
+    /// node's data (`mixcone_api::work`).
+    fn work_of(&self, iterations: u64) -> u64 {
+        work::interior_point(
+            iterations,
+            self.node.b.len(),
+            self.node.n,
+            self.node.a.nzval.len(),
+        )
+    }
+
     /// A session for `form`, which must be valid and within the backend's
     /// capabilities (checked by the caller).
     pub(crate) fn new(backend: &'a ClarabelBackend, form: &StandardForm) -> Self {
@@ -288,6 +300,7 @@ impl BoundSession for ClarabelSession<'_> {
         let to_user = |v: f64| sign * (v + constant) + offset;
         let mut solution = Solution::with_status(Status::NumericalError);
         solution.iterations = iterations;
+        solution.work = self.work_of(iterations);
         match outcome {
             Outcome::Solved => {
                 self.last_dual = LastDual::Run(z);
@@ -330,6 +343,9 @@ impl BoundSession for ClarabelSession<'_> {
                 let zero = vec![0.0; q.len()];
                 let feasibility = self.run(&zero, options)?;
                 solution.iterations += feasibility.iterations;
+                solution.work = solution
+                    .work
+                    .saturating_add(self.work_of(feasibility.iterations));
                 solution.status = match feasibility.outcome {
                     Outcome::Solved => {
                         let mut x = feasibility.x;

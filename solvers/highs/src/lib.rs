@@ -45,6 +45,7 @@ use std::time::Instant;
 use deadline::Deadline;
 
 use highs::{ColProblem, HighsModelStatus, HighsOptionValue, HighsSolutionStatus, Row};
+use mixcone_api::work;
 use mixcone_api::{
     Backend, BackendError, BoundSession, Capabilities, FreshSolves, RowSession, Sense, Solution,
     SolveOptions, StandardForm, Status,
@@ -319,6 +320,7 @@ impl HighsBackend {
         let mut solution = Solution::with_status(Status::NumericalError);
         solution.nodes = run.nodes;
         solution.iterations = run.iterations;
+        solution.work = work::simplex(run.iterations);
         let objective = run.objective + form.objective_constant;
         let bound = run.dual_bound.map(|b| b + form.objective_constant);
         match run.status {

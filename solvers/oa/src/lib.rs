@@ -152,6 +152,8 @@ struct Run<'a> {
     incumbent: Option<(f64, Vec<f64>)>,
     bound: f64,
     iterations: u64,
+    /// The masters' and subproblems' work ([`Solution::work`]).
+    work: u64,
     nodes: u64,
     last_report: f64,
     /// Improving incumbents found (starts not counted).
@@ -186,6 +188,7 @@ impl<'a> Run<'a> {
             incumbent: None,
             bound: f64::NEG_INFINITY,
             iterations: 0,
+            work: 0,
             nodes: 0,
             last_report: 0.0,
             improvements: 0,
@@ -292,6 +295,7 @@ impl<'a> Run<'a> {
         lo.push(0.0);
         up.push(f64::INFINITY);
         let s = session.solve_within(&lo, &up, &options)?;
+        self.work = self.work.saturating_add(s.work);
         if let (Status::Optimal, Some(mut y)) = (s.status, s.x) {
             y.truncate(self.form.num_cols());
             let tol = self.oa.feasibility_tolerance * y.iter().fold(1.0f64, |m, v| m.max(v.abs()));
@@ -315,6 +319,7 @@ impl<'a> Run<'a> {
         let s = self
             .conic
             .solve_within(&self.form.col_lower, &self.form.col_upper, &options)?;
+        self.work = self.work.saturating_add(s.work);
         match (s.status, s.x) {
             (Status::Optimal, Some(x)) => {
                 self.bound = self
@@ -437,6 +442,7 @@ impl<'a> Run<'a> {
             .solve(&master_form, &master_options)?;
         self.iterations += 1;
         self.nodes += master.nodes;
+        self.work = self.work.saturating_add(master.work);
         let master_bound = match master.status {
             Status::Optimal => master.bound.or(master.objective),
             Status::SolutionLimit if master.x.is_some() => master.bound,
@@ -493,6 +499,7 @@ impl<'a> Run<'a> {
         } else {
             self.conic.solve_within(&lower, &upper, &options)?
         };
+        self.work = self.work.saturating_add(s.work);
         if let (Status::Optimal, Some(y)) = (s.status, s.x) {
             let mut y = y;
             self.form.round_integers(&mut y);
@@ -550,6 +557,7 @@ impl<'a> Run<'a> {
             x: self.incumbent.map(|(_, x)| x),
             nodes: self.nodes,
             iterations: self.iterations,
+            work: self.work,
             seconds: self.start.elapsed().as_secs_f64(),
         }
     }

@@ -186,12 +186,15 @@ impl OuterSession for CutSession<'_> {
             self.cuts.node_rounds
         };
         let mut iterations = 0;
+        let mut work = 0u64;
         let mut last = f64::NEG_INFINITY;
         let mut round = 0;
         loop {
             let mut s = self.lp.solve_within(&lo, &up, options)?;
             iterations += s.iterations;
             s.iterations = iterations;
+            work = work.saturating_add(s.work);
+            s.work = work;
             let full = match (s.status, s.x.take()) {
                 (Status::Optimal, Some(full)) => full,
                 _ => {
@@ -205,7 +208,10 @@ impl OuterSession for CutSession<'_> {
             let value = s.objective.unwrap_or(f64::NAN);
             let stalled = (value - last).abs() <= self.cuts.stall * (1.0 + value.abs());
             last = value;
-            if cuts.is_empty() || round >= rounds || stalled {
+            // the search's pace, asked with this solve's work so far: fewer
+            // rounds leave a weaker bound, still a bound
+            let paced_out = options.pace.as_ref().is_some_and(|p| !p.go_on(work));
+            if cuts.is_empty() || round >= rounds || stalled || paced_out {
                 let x = full[..self.columns].to_vec();
                 let in_cones = self.in_cones(&x);
                 s.x = Some(x);

@@ -11,11 +11,14 @@
 mod summary;
 
 use std::fmt::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use mixcone::io::read_model;
 use mixcone::{Backend, SolveOptions};
+/// Where the table goes without `--out`.
+const DEFAULT_OUT: &str = "docs/results/cblib.md";
+
 /// The command line.
 const USAGE: &str = "usage: mixcone-bench FOLDER [--time-limit S] [--out FILE] [--algorithms NAME,NAME] [--scip TABLE]";
 
@@ -33,7 +36,7 @@ fn algorithms(names: &[String]) -> Result<Vec<Box<dyn Backend>>, String> {
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
     let mut folder = None;
-    let mut out = PathBuf::from("docs/results/cblib.md");
+    let mut out = PathBuf::from(DEFAULT_OUT);
     let mut time_limit = 60.0;
     let mut names: Vec<String> = ALGORITHMS.iter().map(|n| n.to_string()).collect();
     let mut scip_table = None;
@@ -104,12 +107,23 @@ fn main() -> ExitCode {
     let mut table = String::new();
     let shown = relative_to_current(&folder);
     let _ = writeln!(table, "# MISOCP benchmark: {}\n", shown.display());
-    let scip_flag = scip_table.as_ref().map_or(String::new(), |p| {
-        format!(" --scip {}", relative_to_current(p).display())
-    });
+    let mut flags = String::new();
+    if names
+        .iter()
+        .map(String::as_str)
+        .ne(ALGORITHMS.iter().copied())
+    {
+        flags += &format!(" --algorithms {}", names.join(","));
+    }
+    if let Some(p) = &scip_table {
+        flags += &format!(" --scip {}", relative_to_current(p).display());
+    }
+    if out != Path::new(DEFAULT_OUT) {
+        flags += &format!(" --out {}", relative_to_current(&out).display());
+    }
     let _ = writeln!(
         table,
-        "Time limit {time_limit} s per solve. Regenerate with `cargo run --release --bin mixcone-bench -- {} --time-limit {time_limit}{scip_flag}`.\n\nMachine: {}, release build.\n",
+        "Time limit {time_limit} s per solve. Regenerate with `cargo run --release --bin mixcone-bench -- {} --time-limit {time_limit}{flags}`.\n\nMachine: {}, release build.\n",
         shown.display(),
         mixcone::machine::describe()
     );

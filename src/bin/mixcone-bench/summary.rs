@@ -6,8 +6,8 @@ use std::fmt::Write;
 
 use mixcone::benchmark::{shifted_geomean, SHIFT};
 
-/// The algorithms that race others on several threads: `auto` is chosen
-/// among the rest, which run on one.
+/// The algorithms that race others on several threads (the rest run on
+/// one).
 const RACES: &[&str] = &["race"];
 
 /// One solve: its instance, algorithm, whether it was proven, and its
@@ -61,10 +61,8 @@ pub fn write(
             shifted_geomean(&times)
         );
     }
-    // `auto` runs one algorithm on one thread; `race` takes two
     let best = algorithms
         .iter()
-        .filter(|alg| !RACES.contains(&alg.as_str()))
         .map(|alg| {
             let times: Vec<f64> = timings
                 .iter()
@@ -90,11 +88,9 @@ pub fn write(
         .collect();
     if let (Some((best, _)), Some(auto)) = (best, auto) {
         let verdict = if *best == auto {
-            "the one-thread algorithm with the least shifted geometric mean here".to_string()
+            "the algorithm with the least shifted geometric mean here".to_string()
         } else {
-            format!(
-                "but the least shifted geometric mean of a one-thread algorithm here is `{best}`'s"
-            )
+            format!("but the least shifted geometric mean here is `{best}`'s")
         };
         let raced: Vec<String> = algorithms
             .iter()

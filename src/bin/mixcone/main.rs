@@ -90,7 +90,7 @@ enum Command {
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug)]
 #[value(rename_all = "snake_case")]
 enum BackendChoice {
-    /// Chosen by the model's attributes.
+    /// Chosen by the model's attributes (a MISOCP with an objective: race on two cores or more).
     Auto,
     /// Branch-and-bound over conic relaxations.
     Bnb,
@@ -98,7 +98,7 @@ enum BackendChoice {
     Oa,
     /// Single-tree outer approximation: one tree over warm LPs with tangent cuts.
     OaTree,
-    /// bnb and oa_tree raced on two threads; the proof in fewer nodes wins (deterministic).
+    /// bnb and oa_tree raced on two threads; the proof of less work wins (deterministic).
     Race,
     /// Clarabel (LP, SOCP).
     Clarabel,

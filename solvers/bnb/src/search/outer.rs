@@ -2,7 +2,9 @@
 //! relaxations from the outer session, and the conic subproblem at an
 //! integral point outside the cones.
 
-use mixcone_api::{BackendError, Solution, Status};
+use std::sync::Arc;
+
+use mixcone_api::{BackendError, Pace, Solution, Status};
 
 use super::{Node, Open, Search};
 
@@ -21,12 +23,21 @@ impl Search<'_> {
         upper: &[f64],
         at_root: bool,
     ) -> Result<(Solution, bool), BackendError> {
-        let options = self.options.for_inner_solve(self.elapsed());
+        let mut options = self.options.for_inner_solve(self.elapsed());
+        if let Some(pace) = options.pace.take() {
+            // asked between separation rounds with the rounds' own work,
+            // after the search's so far
+            let before = self.work;
+            options.pace = Some(Pace(Arc::new(move |work: u64| {
+                pace.go_on(before.saturating_add(work))
+            })));
+        }
         let Some(outer) = self.outer.as_mut() else {
             return Ok((self.relaxation_solve(lower, upper)?, true));
         };
         let s = outer.solve_within(lower, upper, at_root, &options)?;
         self.iterations += s.solution.iterations;
+        self.work = self.work.saturating_add(s.solution.work);
         if s.solution.status == Status::Unbounded {
             // the cuts do not bound the linear program yet, which proves
             // nothing of the cones: the node's conic relaxation answers
