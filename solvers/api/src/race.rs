@@ -203,3 +203,90 @@ fn winner(finished: Vec<Finish>, sense: Sense) -> Result<Solution, BackendError>
         None => Err(first_error.expect("a race has at least one racer")),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solution::Status;
+
+    /// A racer that "proves" optimality after `nodes` nodes of `work` each,
+    /// asking the pace before every node as the searches do.
+    struct Scripted {
+        name: &'static str,
+        nodes: u64,
+        work_per_node: u64,
+        objective: f64,
+    }
+
+    impl Backend for Scripted {
+        fn name(&self) -> &str {
+            self.name
+        }
+
+        fn capabilities(&self) -> Capabilities {
+            Capabilities::default()
+        }
+
+        fn solve(
+            &self,
+            _: &StandardForm,
+            options: &SolveOptions,
+        ) -> Result<Solution, BackendError> {
+            let mut s = Solution::with_status(Status::Optimal);
+            for node in 0..self.nodes {
+                let work = node * self.work_per_node;
+                if options.pace.as_ref().is_some_and(|p| !p.go_on(work)) {
+                    s.status = Status::NodeLimit;
+                    break;
+                }
+                // time passes, so that a clock would favour the other racer
+                std::thread::sleep(std::time::Duration::from_millis(1));
+                s.nodes = node + 1;
+                s.work = s.nodes * self.work_per_node;
+            }
+            s.objective = Some(self.objective);
+            Ok(s)
+        }
+    }
+
+    /// Few expensive nodes against many cheap ones.
+    fn few_heavy_nodes() -> Box<dyn Backend> {
+        Box::new(Scripted {
+            name: "few heavy nodes",
+            nodes: 3,
+            work_per_node: 100,
+            objective: 1.0,
+        })
+    }
+
+    fn many_light_nodes() -> Box<dyn Backend> {
+        Box::new(Scripted {
+            name: "many light nodes",
+            nodes: 40,
+            work_per_node: 1,
+            objective: 2.0,
+        })
+    }
+
+    #[test]
+    fn the_proof_of_least_work_wins_not_the_one_of_fewest_nodes() {
+        let race = Race::new(
+            "race",
+            vec![
+                Racer {
+                    make: few_heavy_nodes,
+                },
+                Racer {
+                    make: many_light_nodes,
+                },
+            ],
+        );
+        let form = StandardForm::default();
+        for _ in 0..3 {
+            let s = race.solve(&form, &SolveOptions::default()).unwrap();
+            assert_eq!(s.status, Status::Optimal);
+            // 40 nodes of work 1 beat 3 nodes of work 100
+            assert_eq!((s.nodes, s.work, s.objective), (40, 40, Some(2.0)));
+        }
+    }
+}
