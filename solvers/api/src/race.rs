@@ -239,7 +239,8 @@ mod tests {
                     s.status = Status::NodeLimit;
                     break;
                 }
-                // time passes, so that a clock would favour the other racer
+                // each node takes time: a race by the clock would go to the
+                // racer of fewer nodes
                 std::thread::sleep(std::time::Duration::from_millis(1));
                 s.nodes = node + 1;
                 s.work = s.nodes * self.work_per_node;
