@@ -168,7 +168,11 @@ impl BoundSession for LpSession<'_> {
                 time_limit: left,
                 ..options.clone()
             };
+            let first = solution;
             solution = self.solve_instance(cold, &rest)?;
+            // both runs' effort
+            solution.iterations += first.iterations;
+            solution.work = solution.work.saturating_add(first.work);
         }
         solution.seconds = start.elapsed().as_secs_f64();
         Ok(solution)

@@ -119,7 +119,8 @@ pub struct PhaseSeconds {
     /// solves (models, collision queries).
     pub local: f64,
     /// The reach tests of the checks (pairwise, joint and pose reach,
-    /// `crate::reach`), before any solve.
+    /// `crate::reach`): before a check's solves, and on a leaf between its
+    /// local solve and its MICP.
     #[serde(default)]
     pub reach: f64,
     /// Certified Q1 of leaf tuples ([`crate::metric::WrenchSpace::q1_certified`]).

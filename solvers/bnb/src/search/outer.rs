@@ -23,7 +23,13 @@ impl Search<'_> {
         upper: &[f64],
         at_root: bool,
     ) -> Result<(Solution, bool), BackendError> {
-        let mut options = self.options.for_inner_solve(self.elapsed());
+        let Some(outer) = self.outer.as_mut() else {
+            return Ok((self.relaxation_solve(lower, upper)?, true));
+        };
+        // (fields, not `self.elapsed()`: `outer` holds `self.outer`)
+        let mut options = self
+            .options
+            .for_inner_solve(self.start.elapsed().as_secs_f64());
         if let Some(pace) = options.pace.take() {
             // asked between separation rounds with the rounds' own work,
             // after the search's so far
@@ -32,9 +38,6 @@ impl Search<'_> {
                 pace.go_on(before.saturating_add(work))
             })));
         }
-        let Some(outer) = self.outer.as_mut() else {
-            return Ok((self.relaxation_solve(lower, upper)?, true));
-        };
         let s = outer.solve_within(lower, upper, at_root, &options)?;
         self.iterations += s.solution.iterations;
         self.work = self.work.saturating_add(s.solution.work);
